@@ -1,0 +1,36 @@
+// Ground-truth maps from source to target vertices: the identity (same connectivity), a TOSCA .sym
+// file (vertex i maps to line i, 1-based), or a pair of .vts files (row k of A corresponds to row k
+// of B). Vertices absent from A.vts take the partner of the nearest source vertex that is present.
+#pragma once
+
+#include "algorithms/surface.h"
+
+#include <stdexcept>
+#include <string>
+#include <vector>
+
+namespace isoring::ground_truth {
+
+class TruthError : public std::runtime_error {
+ public:
+  using std::runtime_error::runtime_error;
+};
+
+struct Map {
+  std::vector<int> target_of;  // one entry per source vertex (file indices), -1 where unknown
+  std::string description;
+  bool empty() const { return target_of.empty(); }
+};
+
+// Parses a spec: "identity", "sym:FILE", "vts:A.vts,B.vts", or "" (no ground truth, an empty Map).
+// Indices are those of the files the meshes were read from; the error node maps decimated meshes.
+// `source` is used to fill vertices absent from a .vts file.
+Map parse(const std::string& spec, const Surface& source, int n_target_vertices);
+
+// 1-based vertex indices, one per line; refused with the file and line when malformed or out of range.
+std::vector<int> read_index_file(const std::string& path, int n_vertices);
+
+// For every vertex, the nearest (along edges) vertex with labelled[v] true; -1 in components with none.
+std::vector<int> nearest_labelled(const Surface& surface, const std::vector<char>& labelled);
+
+}  // namespace isoring::ground_truth

@@ -1,0 +1,449 @@
+#include "algorithms/mesh_io.h"
+
+#include <OpenMesh/Core/IO/IOManager.hh>
+#include <OpenMesh/Core/IO/MeshIO.hh>
+#include <OpenMesh/Core/IO/importer/BaseImporter.hh>
+#include <fmt/format.h>
+
+#include <algorithm>
+#include <cmath>
+#include <filesystem>
+#include <fstream>
+#include <map>
+#include <numeric>
+#include <sstream>
+
+namespace isoring::mesh_io {
+
+namespace {
+
+// Collects what OpenMesh's readers parse into plain arrays; no halfedge structure is built, so
+// nothing is split or dropped. Problems are remembered and reported after the read.
+class ArrayImporter : public OpenMesh::IO::BaseImporter {
+ public:
+  std::vector<Vec3> positions;
+  std::vector<Face> faces;
+  std::string problem;
+  long long polygons = 0;
+  long long announced_vertices = -1, announced_faces = -1;
+
+  using VH = OpenMesh::VertexHandle;
+  using FH = OpenMesh::FaceHandle;
+  using HH = OpenMesh::HalfedgeHandle;
+
+  VH add_vertex(const OpenMesh::Vec3f& p) override { return push(Vec3(p[0], p[1], p[2])); }
+  VH add_vertex(const OpenMesh::Vec3d& p) override { return push(Vec3(p[0], p[1], p[2])); }
+  VH add_vertex() override { return push(Vec3::Zero()); }
+  HH add_edge(VH, VH) override { return HH(); }
+  FH add_face(const VHandles& ids) override {
+    ++polygons;
+    if (!problem.empty()) return FH();
+    const long long n = static_cast<long long>(positions.size());
+    if (ids.size() < 3) {
+      problem = fmt::format("face {} has {} vertices; a face needs at least 3", polygons - 1, ids.size());
+      return FH();
+    }
+    for (const auto& h : ids)
+      if (h.idx() < 0 || h.idx() >= n) {
+        problem = fmt::format("face {} uses vertex index {}, but the file has {} vertices (valid: 0..{})",
+                              polygons - 1, h.idx(), n, n - 1);
+        return FH();
+      }
+    for (size_t a = 0; a < ids.size(); ++a)
+      for (size_t b = a + 1; b < ids.size(); ++b)
+        if (ids[a] == ids[b]) {
+          problem = fmt::format("face {} uses vertex {} twice (a degenerate face)", polygons - 1, ids[a].idx());
+          return FH();
+        }
+    for (size_t k = 1; k + 1 < ids.size(); ++k) faces.push_back({ids[0].idx(), ids[k].idx(), ids[k + 1].idx()});
+    return FH(static_cast<int>(faces.size()) - 1);
+  }
+  FH add_face(HH) override { return FH(); }
+  void add_face_texcoords(FH, VH, const std::vector<OpenMesh::Vec2f>&) override {}
+  void add_face_texcoords(FH, VH, const std::vector<OpenMesh::Vec3f>&) override {}
+  void set_face_texindex(FH, int) override {}
+  void set_point(VH v, const OpenMesh::Vec3f& p) override {
+    if (v.idx() >= 0 && v.idx() < static_cast<int>(positions.size())) positions[v.idx()] = Vec3(p[0], p[1], p[2]);
+  }
+  void set_halfedge(VH, HH) override {}
+  void set_normal(VH, const OpenMesh::Vec3f&) override {}
+  void set_normal(VH, const OpenMesh::Vec3d&) override {}
+  void set_color(VH, const OpenMesh::Vec3uc&) override {}
+  void set_color(VH, const OpenMesh::Vec4uc&) override {}
+  void set_color(VH, const OpenMesh::Vec3f&) override {}
+  void set_color(VH, const OpenMesh::Vec4f&) override {}
+  void set_texcoord(VH, const OpenMesh::Vec2f&) override {}
+  void set_status(VH, const OpenMesh::Attributes::StatusInfo&) override {}
+  void set_next(HH, HH) override {}
+  void set_face(HH, FH) override {}
+  void request_face_texcoords2D() override {}
+  void set_texcoord(HH, const OpenMesh::Vec2f&) override {}
+  void set_texcoord(VH, const OpenMesh::Vec3f&) override {}
+  void set_texcoord(HH, const OpenMesh::Vec3f&) override {}
+  void set_status(HH, const OpenMesh::Attributes::StatusInfo&) override {}
+  void set_color(OpenMesh::EdgeHandle, const OpenMesh::Vec3uc&) override {}
+  void set_color(OpenMesh::EdgeHandle, const OpenMesh::Vec4uc&) override {}
+  void set_color(OpenMesh::EdgeHandle, const OpenMesh::Vec3f&) override {}
+  void set_color(OpenMesh::EdgeHandle, const OpenMesh::Vec4f&) override {}
+  void set_status(OpenMesh::EdgeHandle, const OpenMesh::Attributes::StatusInfo&) override {}
+  void set_normal(FH, const OpenMesh::Vec3f&) override {}
+  void set_normal(FH, const OpenMesh::Vec3d&) override {}
+  void set_color(FH, const OpenMesh::Vec3uc&) override {}
+  void set_color(FH, const OpenMesh::Vec4uc&) override {}
+  void set_color(FH, const OpenMesh::Vec3f&) override {}
+  void set_color(FH, const OpenMesh::Vec4f&) override {}
+  void set_status(FH, const OpenMesh::Attributes::StatusInfo&) override {}
+  void add_texture_information(int, std::string) override {}
+  bool is_triangle_mesh() const override { return false; }
+  void reserve(unsigned int nv, unsigned int, unsigned int nf) override {
+    announced_vertices = nv;
+    announced_faces = nf;
+  }
+  size_t n_vertices() const override { return positions.size(); }
+  size_t n_faces() const override { return faces.size(); }
+  size_t n_edges() const override { return 0; }
+
+ private:
+  VH push(const Vec3& p) {
+    positions.push_back(p);
+    return VH(static_cast<int>(positions.size()) - 1);
+  }
+};
+
+std::string lower_extension(const std::string& path) {
+  std::string ext = std::filesystem::path(path).extension().string();
+  std::transform(ext.begin(), ext.end(), ext.begin(), [](unsigned char c) { return std::tolower(c); });
+  return ext;
+}
+
+// Lines with content, skipping blank lines and '#' comments.
+std::vector<std::string> content_lines(std::istream& in, size_t max_lines) {
+  std::vector<std::string> out;
+  std::string line;
+  while (out.size() < max_lines && std::getline(in, line)) {
+    size_t hash = line.find('#');
+    if (hash != std::string::npos) line.resize(hash);
+    if (line.find_first_not_of(" \t\r") == std::string::npos) continue;
+    out.push_back(line);
+  }
+  return out;
+}
+
+bool is_number_token(const std::string& t) {
+  if (t.empty()) return false;
+  char* end = nullptr;
+  std::strtod(t.c_str(), &end);
+  return end == t.c_str() + t.size();
+}
+
+struct Counts {
+  long long vertices = -1;
+  long long faces = -1;
+  bool binary = false;
+  long long data_lines = -1;       // ascii: content lines after the header; -1 when unknown
+  long long header_lines = 0;      // ascii OFF: lines holding header and counts
+  long long min_bytes = 0;         // smallest file that could hold the announced elements
+};
+
+// Reads the element counts a header announces, so that lies and absurd sizes are caught before
+// OpenMesh's readers loop over them.
+Counts announced_counts(const std::string& path, const std::string& ext, long long file_size) {
+  Counts c;
+  std::ifstream in(path, std::ios::binary);
+  if (ext == ".off") {
+    std::string first;
+    std::getline(in, first);
+    if (!first.empty() && first.back() == '\r') first.pop_back();
+    std::istringstream fl(first);
+    std::string magic;
+    fl >> magic;
+    if (magic.size() < 3 || magic.substr(magic.size() - 3) != "OFF")
+      throw MeshError(path, fmt::format("not an OFF file: the first line is \"{}\", expected \"OFF\"", first.substr(0, 40)));
+    std::string rest;
+    std::getline(fl, rest);
+    c.binary = rest.find("BINARY") != std::string::npos;
+    if (c.binary) return c;  // binary OFF: left to the reader and the count check after it
+    std::vector<std::string> tokens;
+    std::string t;
+    while (fl >> t) tokens.push_back(t);
+    c.header_lines = 1;
+    if (tokens.empty()) {
+      auto lines = content_lines(in, 1);
+      if (lines.empty()) throw MeshError(path, "the OFF header has no vertex and face counts (the file ends early)");
+      std::istringstream cl(lines[0]);
+      while (cl >> t) tokens.push_back(t);
+      c.header_lines = 2;
+    }
+    if (tokens.size() < 2 || !is_number_token(tokens[0]) || !is_number_token(tokens[1]))
+      throw MeshError(path, "the OFF counts line should be \"VERTICES FACES EDGES\"");
+    double nv = std::strtod(tokens[0].c_str(), nullptr), nf = std::strtod(tokens[1].c_str(), nullptr);
+    if (nv < 0 || nf < 0 || nv != std::floor(nv) || nf != std::floor(nf))
+      throw MeshError(path, fmt::format("the OFF header's counts ({} vertices, {} faces) are not whole non-negative numbers",
+                                        tokens[0], tokens[1]));
+    c.vertices = static_cast<long long>(nv);
+    c.faces = static_cast<long long>(nf);
+    c.min_bytes = c.vertices * 6 + c.faces * 8;
+  } else if (ext == ".ply") {
+    std::string line;
+    std::getline(in, line);
+    if (line.rfind("ply", 0) != 0) throw MeshError(path, "not a PLY file: it does not start with \"ply\"");
+    std::string element;
+    long long vertex_bytes = 0;
+    bool saw_end = false;
+    for (int guard = 0; guard < 10000 && std::getline(in, line); ++guard) {
+      if (!line.empty() && line.back() == '\r') line.pop_back();
+      std::istringstream ls(line);
+      std::string word;
+      ls >> word;
+      if (word == "format") {
+        std::string f;
+        ls >> f;
+        c.binary = f.rfind("binary", 0) == 0;
+      } else if (word == "element") {
+        long long n = -1;
+        ls >> element >> n;
+        if (n < 0) throw MeshError(path, fmt::format("the PLY header's element line \"{}\" has no valid count", line));
+        if (element == "vertex") c.vertices = n;
+        if (element == "face") c.faces = n;
+      } else if (word == "property" && element == "vertex") {
+        std::string type;
+        ls >> type;
+        static const std::map<std::string, int> sizes{{"char", 1},   {"uchar", 1},  {"int8", 1},    {"uint8", 1},
+                                                      {"short", 2},  {"ushort", 2}, {"int16", 2},   {"uint16", 2},
+                                                      {"int", 4},    {"uint", 4},   {"int32", 4},   {"uint32", 4},
+                                                      {"float", 4},  {"float32", 4}, {"double", 8}, {"float64", 8}};
+        auto it = sizes.find(type);
+        vertex_bytes += it == sizes.end() ? 0 : it->second;
+      } else if (word == "end_header") {
+        saw_end = true;
+        break;
+      }
+    }
+    if (!saw_end) throw MeshError(path, "the PLY header has no end_header line (truncated or not a PLY file)");
+    if (c.vertices < 0) throw MeshError(path, "the PLY header declares no vertex element");
+    if (c.faces < 0) c.faces = 0;
+    c.min_bytes = c.binary ? c.vertices * vertex_bytes + c.faces * 13 : c.vertices * 6 + c.faces * 8;
+    if (!c.binary) {
+      long long n = 0;
+      while (std::getline(in, line))
+        if (line.find_first_not_of(" \t\r") != std::string::npos) ++n;
+      c.data_lines = n;
+    }
+  }
+  (void)file_size;
+  return c;
+}
+
+}  // namespace
+
+RawMesh read_mesh(const std::string& path, const LoadOptions& options) {
+  namespace fs = std::filesystem;
+  std::error_code ec;
+  if (!fs::exists(path, ec)) throw MeshError(path, "no such file");
+  if (fs::is_directory(path, ec)) throw MeshError(path, "is a directory, not a mesh file");
+  const std::string ext = lower_extension(path);
+  if (ext != ".off" && ext != ".ply" && ext != ".obj")
+    throw MeshError(path, fmt::format("unknown mesh format \"{}\"; expected .off, .ply or .obj", ext));
+  const long long size = static_cast<long long>(fs::file_size(path, ec));
+  if (ec) throw MeshError(path, "cannot read the file: " + ec.message());
+  if (size == 0) throw MeshError(path, "the file is empty");
+  {
+    std::ifstream probe(path, std::ios::binary);
+    if (!probe) throw MeshError(path, "cannot open the file (permissions?)");
+  }
+
+  Counts counts = announced_counts(path, ext, size);
+  if (counts.vertices > options.max_elements || counts.faces > options.max_elements)
+    throw MeshError(path, fmt::format("the header announces {} vertices and {} faces, more than the limit of {}",
+                                      counts.vertices, counts.faces, options.max_elements));
+  if (counts.min_bytes > size)
+    throw MeshError(path, fmt::format("the header announces {} vertices and {} faces, but the file has only {} bytes "
+                                      "(truncated, or the counts are wrong)",
+                                      counts.vertices, counts.faces, size));
+  if (ext == ".off" && !counts.binary) {
+    std::ifstream in(path, std::ios::binary);
+    auto lines = content_lines(in, static_cast<size_t>(counts.header_lines + counts.vertices + counts.faces + 1));
+    long long body = static_cast<long long>(lines.size()) - counts.header_lines;
+    if (body < counts.vertices + counts.faces)
+      throw MeshError(path, fmt::format("the header announces {} vertices and {} faces, but the file holds only {} "
+                                        "lines of data (truncated, or the counts are wrong)",
+                                        counts.vertices, counts.faces, body));
+    if (body > counts.vertices + counts.faces)
+      throw MeshError(path, fmt::format("the header announces {} vertices and {} faces, but the file holds more lines "
+                                        "of data (the counts are wrong)",
+                                        counts.vertices, counts.faces));
+    for (long long i = 0; i < counts.vertices; ++i) {
+      std::istringstream ls(lines[counts.header_lines + i]);
+      std::string t;
+      int k = 0;
+      while (ls >> t) {
+        if (!is_number_token(t))
+          throw MeshError(path, fmt::format("vertex {}: \"{}\" is not a number", i, t.substr(0, 20)));
+        if (k < 3 && !std::isfinite(std::strtod(t.c_str(), nullptr)))
+          throw MeshError(path, fmt::format("vertex {} has a coordinate that is not finite (\"{}\")", i, t.substr(0, 20)));
+        ++k;
+      }
+      if (k < 3) throw MeshError(path, fmt::format("vertex {} has {} coordinates, expected 3", i, k));
+    }
+    for (long long i = 0; i < counts.faces; ++i) {
+      std::istringstream ls(lines[counts.header_lines + counts.vertices + i]);
+      std::vector<std::string> t;
+      std::string w;
+      while (ls >> w) t.push_back(w);
+      for (const auto& x : t)
+        if (!is_number_token(x)) throw MeshError(path, fmt::format("face {}: \"{}\" is not a number", i, x.substr(0, 20)));
+      long long n = t.empty() ? 0 : std::atoll(t[0].c_str());
+      if (n < 3 || static_cast<long long>(t.size()) < n + 1)
+        throw MeshError(path, fmt::format("face {} should list its vertex count and that many indices", i));
+      for (long long k = 1; k <= n; ++k) {
+        long long idx = std::atoll(t[k].c_str());
+        if (idx < 0 || idx >= counts.vertices)
+          throw MeshError(path, fmt::format("face {} uses vertex index {}, but the file has {} vertices (valid: 0..{})",
+                                            i, t[k], counts.vertices, counts.vertices - 1));
+      }
+    }
+  }
+  if (ext == ".ply" && !counts.binary && counts.data_lines >= 0 && counts.data_lines < counts.vertices + counts.faces)
+    throw MeshError(path, fmt::format("the header announces {} vertices and {} faces, but the file holds only {} lines "
+                                      "of data (truncated, or the counts are wrong)",
+                                      counts.vertices, counts.faces, counts.data_lines));
+
+  ArrayImporter importer;
+  OpenMesh::IO::Options opt;
+  bool ok = false;
+  try {
+    ok = OpenMesh::IO::IOManager().read(path, importer, opt);
+  } catch (const std::exception& e) {
+    throw MeshError(path, std::string("the reader failed: ") + e.what());
+  }
+  if (!importer.problem.empty()) throw MeshError(path, importer.problem);
+  if (!ok) throw MeshError(path, "OpenMesh's reader could not parse the file (garbled or truncated data)");
+
+  RawMesh raw;
+  raw.positions = std::move(importer.positions);
+  raw.faces = std::move(importer.faces);
+  if (counts.vertices >= 0 && static_cast<long long>(raw.positions.size()) != counts.vertices)
+    throw MeshError(path, fmt::format("the header announces {} vertices, but {} were read (truncated?)", counts.vertices,
+                                      raw.positions.size()));
+  if (counts.faces >= 0 && importer.polygons != counts.faces)
+    throw MeshError(path, fmt::format("the header announces {} faces, but {} were read (truncated?)", counts.faces,
+                                      importer.polygons));
+  if (raw.positions.empty()) throw MeshError(path, "the mesh has no vertices");
+  if (raw.faces.empty()) throw MeshError(path, "the mesh has no faces");
+  for (size_t i = 0; i < raw.positions.size(); ++i)
+    if (!raw.positions[i].allFinite())
+      throw MeshError(path, fmt::format("vertex {} has a coordinate that is not finite ({}, {}, {})", i,
+                                        raw.positions[i].x(), raw.positions[i].y(), raw.positions[i].z()));
+
+  // Degenerate (zero-area) faces: a few are tolerated, a mesh of nothing else is not.
+  double total = 0.0;
+  std::vector<double> areas(raw.faces.size());
+  for (size_t f = 0; f < raw.faces.size(); ++f) {
+    const Face& t = raw.faces[f];
+    areas[f] = triangle_area(raw.positions[t[0]], raw.positions[t[1]], raw.positions[t[2]]);
+    total += areas[f];
+  }
+  if (!(total > 0.0)) throw MeshError(path, "every face has zero area (all faces are degenerate)");
+  const double tiny = 1e-12 * total / static_cast<double>(raw.faces.size());
+  long long degenerate = std::count_if(areas.begin(), areas.end(), [&](double a) { return a <= tiny; });
+  if (degenerate * 2 > static_cast<long long>(raw.faces.size()))
+    throw MeshError(path, fmt::format("{} of {} faces have zero area (degenerate mesh)", degenerate, raw.faces.size()));
+  if (degenerate > 0) raw.warnings.push_back(fmt::format("{} faces have zero area", degenerate));
+  return raw;
+}
+
+Topology analyze(const Surface& s) {
+  Topology t;
+  const int nv = s.n_vertices();
+  // Components by union-find over face vertices.
+  std::vector<int> parent(nv);
+  std::iota(parent.begin(), parent.end(), 0);
+  auto find = [&](int x) {
+    while (parent[x] != x) x = parent[x] = parent[parent[x]];
+    return x;
+  };
+  for (const Face& f : s.faces)
+    for (int k = 1; k < 3; ++k) parent[find(f[k])] = find(f[0]);
+  std::vector<bool> used(nv, false);
+  for (const Face& f : s.faces)
+    for (int v : f) used[v] = true;
+  for (int v = 0; v < nv; ++v) {
+    if (!used[v]) ++t.isolated_vertices;
+    else if (find(v) == v) ++t.components;
+  }
+
+  // Edge uses: count faces per undirected edge and how they traverse it.
+  std::map<std::pair<int, int>, std::pair<int, int>> edges;  // (a<b) -> (faces, forward traversals)
+  for (const Face& f : s.faces)
+    for (int k = 0; k < 3; ++k) {
+      int a = f[k], b = f[(k + 1) % 3];
+      auto& e = edges[{std::min(a, b), std::max(a, b)}];
+      ++e.first;
+      if (a < b) ++e.second;
+    }
+  std::vector<std::pair<int, int>> boundary;
+  for (const auto& [key, e] : edges) {
+    if (e.first == 1) boundary.push_back(key);
+    if (e.first > 2) ++t.nonmanifold_edges;
+    if (e.first == 2 && e.second != 1) ++t.inconsistent_edges;
+  }
+  t.boundary_edges = static_cast<int>(boundary.size());
+  // Boundary loops: components of the boundary-edge graph.
+  std::vector<int> bparent(nv);
+  std::iota(bparent.begin(), bparent.end(), 0);
+  auto bfind = [&](int x) {
+    while (bparent[x] != x) x = bparent[x] = bparent[bparent[x]];
+    return x;
+  };
+  std::vector<bool> on_boundary(nv, false);
+  for (const auto& [a, b] : boundary) {
+    on_boundary[a] = on_boundary[b] = true;
+    bparent[bfind(a)] = bfind(b);
+  }
+  for (int v = 0; v < nv; ++v)
+    if (on_boundary[v] && bfind(v) == v) ++t.boundary_loops;
+  return t;
+}
+
+int orient_consistently(std::vector<Face>& faces) {
+  const int nf = static_cast<int>(faces.size());
+  // Faces around each undirected edge.
+  std::map<std::pair<int, int>, std::vector<int>> edge_faces;
+  for (int f = 0; f < nf; ++f)
+    for (int k = 0; k < 3; ++k) {
+      int a = faces[f][k], b = faces[f][(k + 1) % 3];
+      edge_faces[{std::min(a, b), std::max(a, b)}].push_back(f);
+    }
+  auto has_directed = [&](int f, int a, int b) {
+    for (int k = 0; k < 3; ++k)
+      if (faces[f][k] == a && faces[f][(k + 1) % 3] == b) return true;
+    return false;
+  };
+  std::vector<char> seen(nf, 0);
+  std::vector<int> queue;
+  int flipped = 0;
+  for (int seed = 0; seed < nf; ++seed) {
+    if (seen[seed]) continue;
+    seen[seed] = 1;
+    queue.assign(1, seed);
+    for (size_t q = 0; q < queue.size(); ++q) {
+      int f = queue[q];
+      for (int k = 0; k < 3; ++k) {
+        int a = faces[f][k], b = faces[f][(k + 1) % 3];
+        const auto& around = edge_faces[{std::min(a, b), std::max(a, b)}];
+        if (around.size() != 2) continue;  // only manifold edges say how a neighbour should turn
+        int g = around[0] == f ? around[1] : around[0];
+        if (seen[g]) continue;
+        seen[g] = 1;
+        if (has_directed(g, a, b)) {  // same direction as f: g is flipped relative to f
+          std::swap(faces[g][1], faces[g][2]);
+          ++flipped;
+        }
+        queue.push_back(g);
+      }
+    }
+  }
+  return flipped;
+}
+
+}  // namespace isoring::mesh_io

@@ -1,0 +1,52 @@
+// Reading triangle meshes (OFF, PLY ascii/binary, OBJ) through OpenMesh's readers, keeping the file's
+// vertices, their order and every face. OpenMesh's own halfedge builder would split vertices at
+// "complex edges" (inconsistently oriented or non-manifold faces) and so break vertex-indexed ground
+// truth; here its readers fill plain arrays instead, and every defect is named.
+#pragma once
+
+#include "algorithms/surface.h"
+
+#include <stdexcept>
+#include <string>
+#include <vector>
+
+namespace isoring::mesh_io {
+
+// A file that cannot be used as a mesh; what() is "FILE: problem".
+class MeshError : public std::runtime_error {
+ public:
+  MeshError(const std::string& file, const std::string& problem) : std::runtime_error(file + ": " + problem) {}
+};
+
+struct RawMesh {
+  std::vector<Vec3> positions;
+  std::vector<Face> faces;  // polygons are fan-triangulated
+  std::vector<std::string> warnings;
+};
+
+struct LoadOptions {
+  // Refuse files whose header announces more elements than this (they would allocate gigabytes).
+  long long max_elements = 50'000'000;
+};
+
+// Reads and validates: unreadable or unknown files, counts that lie, NaN/inf coordinates, indices out
+// of range, faces with a repeated vertex, all-degenerate or empty meshes are refused with MeshError.
+// Zero-area faces among good ones are kept with a warning (they carry no area and no geodesic path).
+RawMesh read_mesh(const std::string& path, const LoadOptions& options = {});
+
+struct Topology {
+  int components = 0;
+  int boundary_loops = 0;
+  int boundary_edges = 0;
+  int nonmanifold_edges = 0;     // edges with more than two faces
+  int inconsistent_edges = 0;    // interior edges whose two faces disagree on orientation
+  int isolated_vertices = 0;     // vertices in no face
+};
+
+Topology analyze(const Surface& surface);
+
+// Flips faces so neighbours agree on orientation across each manifold edge (breadth-first per
+// component). Returns how many faces were flipped. Non-orientable parts keep a few disagreements.
+int orient_consistently(std::vector<Face>& faces);
+
+}  // namespace isoring::mesh_io

@@ -1,0 +1,41 @@
+#include "engine/context.h"
+
+#include "engine/atomic_file.h"
+
+namespace isoring::engine {
+
+NodeContext::NodeContext(const GraphNode& node, std::vector<Value> inputs, Log& log, std::filesystem::path run_dir,
+                         const std::atomic<bool>* stop)
+    : node_(node),
+      inputs_(std::move(inputs)),
+      outputs_(node.type->outputs.size()),
+      log_(log),
+      run_dir_(std::move(run_dir)),
+      stop_(stop) {}
+
+int NodeContext::input_index(const std::string& port) const {
+  for (size_t i = 0; i < node_.type->inputs.size(); ++i)
+    if (node_.type->inputs[i].name == port) return static_cast<int>(i);
+  throw std::logic_error("node type " + node_.type->name + " has no input '" + port + "'");
+}
+
+int NodeContext::output_index(const std::string& port) const {
+  for (size_t i = 0; i < node_.type->outputs.size(); ++i)
+    if (node_.type->outputs[i].name == port) return static_cast<int>(i);
+  throw std::logic_error("node type " + node_.type->name + " has no output '" + port + "'");
+}
+
+void NodeContext::write_file(const std::string& name, const std::string& contents) {
+  if (!has_run_folder()) return;
+  const std::filesystem::path relative(name);
+  if (name.empty() || relative.is_absolute() || name.find("..") != std::string::npos)
+    throw NodeError("output file name \"" + name + "\" must be a plain name inside the run folder");
+  write_file_atomically(run_dir_ / name, contents);
+  files_.push_back(name);
+}
+
+void NodeContext::check_stop() const {
+  if (stop_ && stop_->load(std::memory_order_relaxed)) throw NodeError("stopped by a signal");
+}
+
+}  // namespace isoring::engine

@@ -1,0 +1,124 @@
+#include "engine/executor.h"
+
+#include "engine/run_folder.h"
+
+#include <oneapi/tbb/flow_graph.h>
+#include <oneapi/tbb/task_arena.h>
+
+#include <chrono>
+#include <map>
+#include <memory>
+#include <mutex>
+
+namespace isoring::engine {
+
+namespace {
+using Clock = std::chrono::steady_clock;
+double seconds_since(Clock::time_point t0) { return std::chrono::duration<double>(Clock::now() - t0).count(); }
+}  // namespace
+
+nlohmann::json merge_metrics(const std::vector<NodeRecord>& nodes) {
+  std::map<std::string, int> count;
+  for (const auto& n : nodes)
+    for (const auto& [key, _] : n.metrics.items()) ++count[key];
+  nlohmann::json merged = nlohmann::json::object();
+  for (const auto& n : nodes)
+    for (const auto& [key, value] : n.metrics.items()) merged[count[key] > 1 ? n.id + "." + key : key] = value;
+  return merged;
+}
+
+RunResult execute(const Graph& graph, const RunOptions& options) {
+  Log quiet(false);
+  Log& log = options.log ? *options.log : quiet;
+  const size_t n = graph.nodes.size();
+
+  RunResult result;
+  result.nodes.resize(n);
+  result.outputs.resize(n);
+  for (size_t i = 0; i < n; ++i) {
+    result.nodes[i].id = graph.nodes[i].id;
+    result.nodes[i].type = graph.nodes[i].type->name;
+    result.outputs[i].resize(graph.nodes[i].type->outputs.size());
+  }
+
+  std::unique_ptr<RunFolder> folder;
+  if (!options.run_dir.empty()) {
+    folder = std::make_unique<RunFolder>(options.run_dir);
+    folder->start(graph, options.command_line);
+    log.open_file(options.run_dir / "run.log");
+  }
+
+  std::mutex mutex;  // guards result.nodes, result.error and the folder's status file
+  const auto t0 = Clock::now();
+
+  auto run_node = [&](size_t i) {
+    const GraphNode& node = graph.nodes[i];
+    std::vector<Value> inputs;
+    for (const auto& in : node.inputs) inputs.push_back(result.outputs[in.producer][in.producer_port_index]);
+    NodeContext ctx(node, std::move(inputs), log, options.run_dir, options.stop);
+    const auto start = Clock::now();
+    try {
+      ctx.check_stop();
+      node.type->run(ctx);
+      for (size_t k = 0; k < ctx.outputs().size(); ++k)
+        if (!ctx.outputs()[k].data)
+          throw std::logic_error("node produced no value on output '" + node.type->outputs[k].name + "'");
+    } catch (const std::exception& e) {
+      std::lock_guard lock(mutex);
+      NodeRecord& r = result.nodes[i];
+      r.status = "failed";
+      r.seconds = seconds_since(start);
+      r.error = e.what();
+      if (result.failed_node.empty()) {
+        result.failed_node = node.id;
+        result.error = "node '" + node.id + "' (" + node.type->name + "): " + e.what();
+      }
+      if (folder) folder->update(result.nodes);
+      throw;  // cancels the flow graph; caught at wait_for_all
+    }
+    std::lock_guard lock(mutex);
+    result.outputs[i] = std::move(ctx.outputs());
+    NodeRecord& r = result.nodes[i];
+    r.status = "ok";
+    r.seconds = seconds_since(start);
+    r.metrics = std::move(ctx.metrics());
+    r.files = ctx.files();
+    log.info("[{}] {} done in {:.3f} s", node.id, node.type->name, r.seconds);
+    if (folder) folder->update(result.nodes);
+  };
+
+  auto body = [&] {
+    tbb::flow::graph g;
+    std::vector<std::unique_ptr<tbb::flow::continue_node<tbb::flow::continue_msg>>> flow_nodes;
+    flow_nodes.reserve(n);
+    for (size_t i = 0; i < n; ++i)
+      flow_nodes.push_back(std::make_unique<tbb::flow::continue_node<tbb::flow::continue_msg>>(
+          g, [&run_node, i](const tbb::flow::continue_msg&) { run_node(i); }));
+    for (size_t i = 0; i < n; ++i)
+      for (const auto& in : graph.nodes[i].inputs) tbb::flow::make_edge(*flow_nodes[in.producer], *flow_nodes[i]);
+    for (size_t i = 0; i < n; ++i)
+      if (graph.nodes[i].inputs.empty()) flow_nodes[i]->try_put(tbb::flow::continue_msg());
+    try {
+      g.wait_for_all();
+    } catch (...) {
+      // The failing node recorded itself; the graph is cancelled and the rest does not run.
+    }
+  };
+
+  if (options.threads > 0) {
+    tbb::task_arena arena(options.threads);
+    arena.execute(body);
+  } else {
+    body();
+  }
+
+  result.seconds = seconds_since(t0);
+  for (auto& r : result.nodes)
+    if (r.status == "pending") r.status = "cancelled";
+  result.ok = result.failed_node.empty();
+  result.metrics = merge_metrics(result.nodes);
+  if (folder) folder->finish(result);
+  return result;
+}
+
+}  // namespace isoring::engine

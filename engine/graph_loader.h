@@ -1,0 +1,28 @@
+// YAML graph files to validated graphs. Validation is complete before anything runs: unknown keys,
+// types, params, ports and vars, duplicate keys, bad values, missing or doubly bound inputs, port type
+// mismatches and cycles are all refused as GraphError (file:line:col: error: key.path: message).
+//
+// Overrides (from the command line) are `name=value`:
+//   radius=0.06            a var declared under `vars:`
+//   desc_src.rings=5       a node param, as NODE.PARAM
+//   nodes.desc_src.rings=5 the same, spelled as its key path in the file
+#pragma once
+
+#include "engine/graph.h"
+
+#include <string>
+#include <vector>
+
+namespace isoring::engine {
+
+Graph load_graph_file(const std::string& path, const std::vector<std::string>& overrides = {},
+                      const Registry& registry = Registry::global());
+
+// `file_name` is only used in messages.
+Graph load_graph_text(const std::string& text, const std::string& file_name,
+                      const std::vector<std::string>& overrides = {}, const Registry& registry = Registry::global());
+
+// The raw text of a graph file, or a GraphError naming the file when it cannot be read.
+std::string read_graph_file(const std::string& path);
+
+}  // namespace isoring::engine

@@ -1,0 +1,32 @@
+// The run log: lines to stderr (and to the run folder's run.log when there is one), one writer at a
+// time because nodes log from several threads.
+#pragma once
+
+#include <fmt/format.h>
+
+#include <filesystem>
+#include <fstream>
+#include <mutex>
+#include <string>
+
+namespace isoring::engine {
+
+class Log {
+ public:
+  explicit Log(bool to_stderr = true) : to_stderr_(to_stderr) {}
+  void open_file(const std::filesystem::path& path);
+  void line(const std::string& text);
+  void set_quiet(bool quiet) { to_stderr_ = !quiet; }
+
+  template <class... Args>
+  void info(fmt::format_string<Args...> f, Args&&... args) {
+    line(fmt::format(f, std::forward<Args>(args)...));
+  }
+
+ private:
+  std::mutex mutex_;
+  bool to_stderr_;
+  std::ofstream file_;
+};
+
+}  // namespace isoring::engine

@@ -1,0 +1,56 @@
+// Node parameters: declared by name with a kind, a default, a range or choices and a one-line doc,
+// so the registry can list them and `key=value` overrides can set them.
+#pragma once
+
+#include <cstdint>
+#include <map>
+#include <optional>
+#include <string>
+#include <variant>
+#include <vector>
+
+namespace isoring::engine {
+
+enum class ParamKind { integer, real, boolean, string, choice };
+
+std::string kind_name(ParamKind kind);
+
+using ParamValue = std::variant<std::int64_t, double, bool, std::string>;
+
+std::string to_string(const ParamValue& value);
+
+struct ParamSpec {
+  std::string name;
+  ParamKind kind = ParamKind::real;
+  ParamValue default_value;
+  std::optional<double> min;  // inclusive unless min_exclusive
+  std::optional<double> max;  // inclusive
+  bool min_exclusive = false;
+  std::vector<std::string> choices;  // for ParamKind::choice
+  std::string doc;
+
+  // Text such as "(0, 1]" or "one of [first, second, double]", empty when unconstrained.
+  std::string range_text() const;
+};
+
+// Parses `text` as this param's kind and checks its range; on failure returns the message.
+// Strings are taken verbatim; reals accept integers.
+std::variant<ParamValue, std::string> parse_param(const ParamSpec& spec, const std::string& text);
+
+// Resolved parameters of one node: every declared param has a value.
+class Params {
+ public:
+  void set(const std::string& name, ParamValue value) { values_[name] = std::move(value); }
+  bool has(const std::string& name) const { return values_.count(name) != 0; }
+  double real(const std::string& name) const;
+  std::int64_t integer(const std::string& name) const;
+  bool boolean(const std::string& name) const;
+  const std::string& string(const std::string& name) const;  // also for choices
+  const std::map<std::string, ParamValue>& all() const { return values_; }
+
+ private:
+  const ParamValue& get(const std::string& name) const;
+  std::map<std::string, ParamValue> values_;
+};
+
+}  // namespace isoring::engine

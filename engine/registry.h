@@ -1,0 +1,94 @@
+// The node registry: every node type declares its typed ports, its params and a run function.
+// Port types are C++ types; the graph loader checks them before anything runs.
+#pragma once
+
+#include "engine/param.h"
+
+#include <functional>
+#include <map>
+#include <memory>
+#include <string>
+#include <typeindex>
+#include <vector>
+
+namespace isoring::engine {
+
+class NodeContext;
+
+// A port value is shared and immutable; its C++ type travels beside it.
+struct Value {
+  std::shared_ptr<const void> data;
+  std::type_index type = typeid(void);
+};
+
+// Human-readable port type names ("Mesh", "Geodesics"); a type must be declared with
+// ISORING_PORT_TYPE before it is used on a port.
+template <class T>
+struct PortTypeName;
+
+#define ISORING_PORT_TYPE(T, NAME)                          \
+  template <>                                               \
+  struct isoring::engine::PortTypeName<T> {                 \
+    static constexpr const char* value = NAME;              \
+  }
+
+struct PortSpec {
+  std::string name;
+  std::type_index type;
+  std::string type_name;
+  std::string doc;
+};
+
+template <class T>
+PortSpec port(std::string name, std::string doc) {
+  return PortSpec{std::move(name), typeid(T), PortTypeName<T>::value, std::move(doc)};
+}
+
+struct NodeType {
+  std::string name;
+  std::string doc;
+  // Bump when the algorithm's results change, so cached outputs are not reused.
+  int version = 1;
+  std::vector<PortSpec> inputs;
+  std::vector<PortSpec> outputs;
+  std::vector<ParamSpec> params;
+  std::function<void(NodeContext&)> run;
+
+  const PortSpec* input(const std::string& port) const;
+  const PortSpec* output(const std::string& port) const;
+  const ParamSpec* param(const std::string& name) const;
+};
+
+class Registry {
+ public:
+  // The registry that nodes/ fills from static initializers.
+  static Registry& global();
+
+  void add(NodeType type);  // throws std::logic_error on a duplicate name
+  const NodeType* find(const std::string& name) const;
+  std::vector<std::string> names() const;
+
+ private:
+  std::map<std::string, NodeType> types_;
+};
+
+// Registers a node type at static-initialization time:
+//   ISORING_REGISTER_NODE(load_node_type);   // a function returning NodeType
+#define ISORING_REGISTER_NODE(factory)                                              \
+  namespace {                                                                      \
+  const bool isoring_registered_##factory = [] {                                   \
+    ::isoring::engine::Registry::global().add(factory());                          \
+    return true;                                                                   \
+  }();                                                                             \
+  }
+
+// Helpers to declare params tersely in node files.
+ParamSpec real_param(std::string name, double def, std::string doc, std::optional<double> min = std::nullopt,
+                     std::optional<double> max = std::nullopt, bool min_exclusive = false);
+ParamSpec int_param(std::string name, std::int64_t def, std::string doc, std::optional<double> min = std::nullopt,
+                    std::optional<double> max = std::nullopt);
+ParamSpec bool_param(std::string name, bool def, std::string doc);
+ParamSpec string_param(std::string name, std::string def, std::string doc);
+ParamSpec choice_param(std::string name, std::string def, std::vector<std::string> choices, std::string doc);
+
+}  // namespace isoring::engine

@@ -1,0 +1,67 @@
+#include "engine/run_folder.h"
+
+#include "engine/atomic_file.h"
+#include "engine/executor.h"
+
+#include <ctime>
+#include <stdexcept>
+
+namespace isoring::engine {
+
+namespace {
+nlohmann::json nodes_json(const std::vector<NodeRecord>& nodes) {
+  nlohmann::json out = nlohmann::json::array();
+  for (const auto& r : nodes) {
+    nlohmann::json j{{"id", r.id}, {"type", r.type}, {"status", r.status}, {"seconds", r.seconds}};
+    if (!r.error.empty()) j["error"] = r.error;
+    if (!r.files.empty()) j["files"] = r.files;
+    out.push_back(std::move(j));
+  }
+  return out;
+}
+}  // namespace
+
+RunFolder::RunFolder(std::filesystem::path dir) : dir_(std::move(dir)) {
+  std::error_code ec;
+  std::filesystem::create_directories(dir_, ec);
+  if (ec || !std::filesystem::is_directory(dir_))
+    throw std::runtime_error("cannot create the run folder " + dir_.string() + (ec ? ": " + ec.message() : ""));
+}
+
+void RunFolder::start(const Graph& graph, const std::string& command_line) {
+  // A folder reused for a new run must not show the previous run's results as this one's.
+  std::error_code ec;
+  std::filesystem::remove(dir_ / "metrics.json", ec);
+  write_file_atomically(dir_ / "graph.yaml", graph.resolved_yaml());
+  write_file_atomically(dir_ / "command.txt", command_line + "\n");
+}
+
+void RunFolder::update(const std::vector<NodeRecord>& nodes) {
+  write_file_atomically(dir_ / "nodes.json", nodes_json(nodes).dump(2) + "\n");
+}
+
+void RunFolder::finish(const RunResult& result) {
+  update(result.nodes);
+  nlohmann::json metrics = result.metrics;
+  metrics["ok"] = result.ok;
+  if (!result.ok) metrics["error"] = result.error;
+  nlohmann::json timings = nlohmann::json::object();
+  for (const auto& r : result.nodes) timings[r.id] = r.seconds;
+  metrics["timings"] = timings;
+  metrics["total_seconds"] = result.seconds;
+  write_file_atomically(dir_ / "metrics.json", metrics.dump(2) + "\n");
+}
+
+std::filesystem::path default_run_dir(const std::string& graph_name) {
+  std::time_t now = std::time(nullptr);
+  std::tm tm{};
+  localtime_r(&now, &tm);
+  char stamp[32];
+  std::strftime(stamp, sizeof stamp, "%Y%m%d-%H%M%S", &tm);
+  std::filesystem::path base = std::filesystem::path("runs") / (graph_name + "-" + stamp);
+  std::filesystem::path dir = base;
+  for (int k = 2; std::filesystem::exists(dir); ++k) dir = base.string() + "-" + std::to_string(k);
+  return dir;
+}
+
+}  // namespace isoring::engine

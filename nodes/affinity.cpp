@@ -1,0 +1,89 @@
+// affinity: Features x2 -> Affinity, the candidate assignments and the spectral matching matrix.
+#include "algorithms/affinity.h"
+#include "engine/context.h"
+#include "nodes/scale.h"
+#include "nodes/types.h"
+
+namespace isoring::nodes {
+
+using namespace engine;
+
+namespace {
+
+NodeType affinity_node_type() {
+  NodeType t;
+  t.name = "affinity";
+  t.doc = "Candidate assignments and the affinity matrix: first order (eq. 5.4) on the diagonal, second order "
+          "(eq. 5.7) off it; feature-to-feature distances come from each side's geodesics";
+  t.inputs = {port<Features>("source", "source features"), port<Features>("target", "target features")};
+  t.outputs = {port<Affinity>("affinity", "candidates and the sparse symmetric matrix")};
+  t.params = {
+      choice_param("order", "double", {"first", "second", "double"},
+                   "first: descriptor agreement only; second: geodesic consistency only; double: both (thesis)"),
+      real_param("sd1", 0.1, "first-order tolerance on ring scores (eq. 5.4)", 0.0, std::nullopt, true),
+      real_param("sd2", 0.05, "second-order tolerance: a length in `units` (absolute) or a fraction (distortion)", 0.0,
+                 std::nullopt, true),
+      choice_param("tolerance", "absolute", {"absolute", "distortion"},
+                   "absolute: sd2 is a length (thesis); distortion: sd2 is a fraction of the two distances"),
+      real_param("sd2_floor", 0.01, "distortion mode: the smallest second-order sigma, in `units`", 0.0),
+      units_param(),
+      int_param("candidates", 0, "0: all source x target pairs (thesis); k: the k most alike per feature, both ways",
+                0),
+      real_param("cutoff", 1e-3, "second-order terms below this are left out (sparsity)", 0.0, 1.0),
+      choice_param("conflicts", "zero", {"zero", "literal"},
+                   "pairs sharing a feature: 0 as in Leordeanu-Hebert, or the thesis's literal formula"),
+  };
+  t.run = [](NodeContext& ctx) {
+    auto src = ctx.in<Features>("source");
+    auto tgt = ctx.in<Features>("target");
+    if (src->vertices.empty() || tgt->vertices.empty())
+      throw NodeError(fmt::format("no features to match ({} source, {} target); lower the descriptor radius",
+                                  src->vertices.size(), tgt->vertices.size()));
+    if (src->scores.cols() != tgt->scores.cols())
+      throw NodeError(fmt::format("the source descriptor has {} rings and the target {}; they must agree",
+                                  src->scores.cols(), tgt->scores.cols()));
+    const auto& p = ctx.params();
+    const Surface& ts = tgt->descriptor->geodesics->mesh->surface;
+    affinity::Options o;
+    const std::string order = p.string("order");
+    o.order = order == "first" ? affinity::Order::first
+                               : order == "second" ? affinity::Order::second : affinity::Order::both;
+    o.sd1 = p.real("sd1");
+    o.tolerance = p.string("tolerance") == "distortion" ? affinity::Tolerance::distortion : affinity::Tolerance::absolute;
+    // Lengths are scaled by the target's size; the two shapes are near-isometric.
+    o.sd2 = o.tolerance == affinity::Tolerance::absolute ? to_absolute(p, "sd2", ts) : p.real("sd2");
+    o.sd2_floor = to_absolute(p, "sd2_floor", ts);
+    o.candidates_per_feature = static_cast<int>(p.integer("candidates"));
+    o.cutoff = p.real("cutoff");
+    o.literal_conflicts = p.string("conflicts") == "literal";
+
+    Eigen::MatrixXd sd, td;
+    if (o.order != affinity::Order::first) {
+      sd = src->descriptor->geodesics->among(src->vertices);
+      ctx.check_stop();
+      td = tgt->descriptor->geodesics->among(tgt->vertices);
+    }
+    ctx.check_stop();
+    auto result = affinity::build(src->scores, tgt->scores, sd, td, o);
+    auto a = std::make_shared<Affinity>();
+    a->source = src;
+    a->target = tgt;
+    a->candidates = std::move(result.candidates);
+    a->matrix = std::move(result.matrix);
+    a->order = order;
+    const double mib = affinity::matrix_bytes(a->matrix) / (1024.0 * 1024.0);
+    ctx.info(fmt::format("{} x {} features, {} candidates, {} nonzeros ({:.1f} MiB)", src->vertices.size(),
+                         tgt->vertices.size(), a->candidates.size(), a->matrix.nonZeros(), mib));
+    ctx.metric("n_candidates", static_cast<int>(a->candidates.size()));
+    ctx.metric("affinity_nonzeros", static_cast<long long>(a->matrix.nonZeros()));
+    ctx.metric("affinity_mib", mib);
+    ctx.out<Affinity>("affinity", std::move(a));
+  };
+  return t;
+}
+
+}  // namespace
+
+ISORING_REGISTER_NODE(affinity_node_type)
+
+}  // namespace isoring::nodes

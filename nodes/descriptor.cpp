@@ -1,0 +1,57 @@
+// descriptor: Geodesics -> Descriptor, the multi-ring vicinity area of every vertex.
+#include "algorithms/vicinity_area.h"
+#include "engine/context.h"
+#include "nodes/scale.h"
+#include "nodes/types.h"
+
+namespace isoring::nodes {
+
+using namespace engine;
+
+namespace {
+
+NodeType descriptor_node_type() {
+  NodeType t;
+  t.name = "descriptor";
+  t.doc = "Vicinity area descriptor (thesis 4.2-4.3): area within each of R isorings over pi*rho^2";
+  t.inputs = {port<Geodesics>("geodesics", "geodesics in local mode (or all_pairs) reaching at least the radius")};
+  t.outputs = {port<Descriptor>("descriptor", "#V by R normalized ring areas")};
+  t.params = {
+      real_param("radius", 0.075, "base radius rho_B, in `units`", 0.0, std::nullopt, true),
+      units_param(),
+      int_param("rings", 9, "number of isorings R", 1, 64),
+      choice_param("spacing", "exponential", {"exponential", "linear"},
+                   "ring radii: geometric from rho_B/R to rho_B, or rho_B*d/R"),
+      choice_param("area", "whole", {"whole", "partial"},
+                   "whole triangles only (thesis), or also the part of a triangle inside the isoline"),
+  };
+  t.run = [](NodeContext& ctx) {
+    auto geo = ctx.in<Geodesics>("geodesics");
+    const Surface& s = geo->mesh->surface;
+    const double radius = to_absolute(ctx.params(), "radius", s);
+    if (geo->balls.empty() || geo->balls.radius < radius * (1 - 1e-9))
+      throw NodeError(fmt::format("the geodesics reach {:.6g} around each vertex, but the descriptor radius is {:.6g}; "
+                                  "give the geodesic node a radius at least as large",
+                                  geo->balls.radius, radius));
+    descriptor::Options options;
+    const auto spacing = ctx.params().string("spacing") == "linear" ? descriptor::Spacing::linear
+                                                                    : descriptor::Spacing::exponential;
+    options.radii = descriptor::ring_radii(radius, static_cast<int>(ctx.params().integer("rings")), spacing);
+    options.area = ctx.params().string("area") == "partial" ? descriptor::Area::partial : descriptor::Area::whole;
+    auto d = std::make_shared<Descriptor>();
+    d->geodesics = geo;
+    d->radii = options.radii;
+    d->spacing = ctx.params().string("spacing");
+    d->area = ctx.params().string("area");
+    d->scores = descriptor::vicinity_areas(s, geo->balls, options);
+    ctx.metric("base_score_mean", d->scores.col(d->scores.cols() - 1).mean());
+    ctx.out<Descriptor>("descriptor", std::move(d));
+  };
+  return t;
+}
+
+}  // namespace
+
+ISORING_REGISTER_NODE(descriptor_node_type)
+
+}  // namespace isoring::nodes

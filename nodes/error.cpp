@@ -1,0 +1,160 @@
+// error: Correspondences x target Geodesics -> Metrics, the geodesic error against ground truth
+// (thesis 5.4; the field's protocol of BENCHMARK.md: errors over sqrt(target area), best of direct and
+// left-right flipped ground truth per map).
+#include "algorithms/ground_truth.h"
+#include "engine/context.h"
+#include "nodes/types.h"
+
+#include <oneapi/tbb/parallel_for.h>
+
+#include <algorithm>
+#include <cmath>
+
+namespace isoring::nodes {
+
+using namespace engine;
+
+namespace {
+
+// File index -> vertex of `mesh`; file vertices that decimation removed go to the nearest kept one.
+std::vector<int> file_to_vertex(const Mesh& mesh) {
+  const int n = mesh.surface.n_vertices();
+  if (mesh.original_index.empty()) {
+    std::vector<int> id(n);
+    for (int v = 0; v < n; ++v) id[v] = v;
+    return id;
+  }
+  const Surface& original = *mesh.original_surface;
+  std::vector<int> vertex_of(original.n_vertices(), -1);
+  std::vector<char> kept(original.n_vertices(), 0);
+  for (int v = 0; v < n; ++v) {
+    vertex_of[mesh.original_index[v]] = v;
+    kept[mesh.original_index[v]] = 1;
+  }
+  std::vector<int> nearest = ground_truth::nearest_labelled(original, kept);
+  for (int f = 0; f < original.n_vertices(); ++f)
+    if (vertex_of[f] < 0 && nearest[f] >= 0) vertex_of[f] = vertex_of[nearest[f]];
+  return vertex_of;
+}
+
+// Longest geodesic, by two sweeps (farthest from a vertex, then farthest from that): a lower bound
+// that is tight on elongated shapes, as the thesis's e_max is used.
+double diameter(const Geodesics& g) {
+  int start[1] = {0};
+  for (int sweep = 0; sweep < 2; ++sweep) {
+    std::vector<double> d = g.distances_from(start);
+    int far = 0;
+    for (int v = 0; v < static_cast<int>(d.size()); ++v)
+      if (std::isfinite(d[v]) && d[v] > d[far]) far = v;
+    if (sweep == 1) return d[far];
+    start[0] = far;
+  }
+  return 0;
+}
+
+struct MapErrors {
+  std::vector<double> errors;  // mesh units; NaN where the source vertex has no ground truth
+  double mean = NAN;
+};
+
+MapErrors errors_for(const Correspondences& c, const Geodesics& target, const ground_truth::Map& map,
+                     const std::vector<int>& target_vertex_of_file) {
+  MapErrors out;
+  out.errors.assign(c.matches.size(), NAN);
+  tbb::parallel_for(0, static_cast<int>(c.matches.size()), [&](int k) {
+    const Match& m = c.matches[k];
+    const int file_source = c.source->file_index(m.source_vertex);
+    if (file_source >= static_cast<int>(map.target_of.size())) return;
+    const int file_target = map.target_of[file_source];
+    if (file_target < 0 || file_target >= static_cast<int>(target_vertex_of_file.size())) return;
+    const int truth = target_vertex_of_file[file_target];
+    if (truth < 0) return;
+    out.errors[k] = target.oracle->between(m.target_vertex, truth);
+  });
+  double sum = 0;
+  int n = 0;
+  for (double e : out.errors)
+    if (std::isfinite(e)) {
+      sum += e;
+      ++n;
+    }
+  if (n > 0) out.mean = sum / n;
+  return out;
+}
+
+NodeType error_node_type() {
+  NodeType t;
+  t.name = "error";
+  t.doc = "Geodesic error of the correspondences on the target, against ground truth (identity, sym:FILE, "
+          "vts:A.vts,B.vts); direct, left-right flipped and the best of both, over sqrt(target area)";
+  t.inputs = {port<Correspondences>("correspondences", "the matches"),
+              port<Geodesics>("geodesics", "the target's geodesics, for the error distances")};
+  t.outputs = {port<Metrics>("metrics", "the metrics and the per-correspondence errors")};
+  t.params = {
+      string_param("truth", "", "direct ground truth: identity, sym:FILE, vts:A.vts,B.vts, or empty"),
+      string_param("truth_sym", "", "left-right flipped ground truth, same forms (empty: none)"),
+  };
+  t.run = [](NodeContext& ctx) {
+    auto c = ctx.in<Correspondences>("correspondences");
+    auto g = ctx.in<Geodesics>("geodesics");
+    if (g->mesh != c->target && g->mesh->surface.n_vertices() != c->target->surface.n_vertices())
+      throw NodeError("the geodesics are not those of the correspondences' target mesh");
+    const Surface& source_file = c->source->original_surface ? *c->source->original_surface : c->source->surface;
+    const int n_target_file = c->target->original_surface ? c->target->original_surface->n_vertices() : c->target->surface.n_vertices();
+    ground_truth::Map direct, flipped;
+    try {
+      direct = ground_truth::parse(ctx.params().string("truth"), source_file, n_target_file);
+      flipped = ground_truth::parse(ctx.params().string("truth_sym"), source_file, n_target_file);
+    } catch (const ground_truth::TruthError& e) {
+      throw NodeError(e.what());
+    }
+    auto metrics = std::make_shared<Metrics>();
+    auto& m = metrics->values;
+    const double scale = std::sqrt(c->target->surface.area);
+    m["n_matches"] = static_cast<int>(c->matches.size());
+    const double e_max = diameter(*g);
+    m["e_max"] = e_max;
+    if (direct.empty()) {
+      ctx.info("no ground truth: only the matches are reported");
+    } else {
+      const std::vector<int> vertex_of = file_to_vertex(*c->target);
+      MapErrors d = errors_for(*c, *g, direct, vertex_of);
+      MapErrors s = flipped.empty() ? MapErrors{} : errors_for(*c, *g, flipped, vertex_of);
+      const bool use_sym = std::isfinite(s.mean) && s.mean < d.mean;
+      const MapErrors& best = use_sym ? s : d;
+      m["mean_error"] = d.mean / scale;
+      m["mean_error_units"] = d.mean;
+      if (std::isfinite(s.mean)) m["mean_error_sym"] = s.mean / scale;
+      m["best_error"] = best.mean / scale;
+      m["best_is_sym"] = use_sym;
+      std::vector<double> e;
+      for (double x : best.errors)
+        if (std::isfinite(x)) e.push_back(x / scale);
+      auto fraction_within = [&](double thr) {
+        return e.empty() ? 0.0 : static_cast<double>(std::count_if(e.begin(), e.end(), [&](double x) { return x <= thr; })) / e.size();
+      };
+      m["hit_0.05"] = fraction_within(0.05);
+      m["hit_0.10"] = fraction_within(0.10);
+      m["hit_0.25"] = fraction_within(0.25);
+      nlohmann::json curve = nlohmann::json::array();
+      for (int k = 0; k <= 25; ++k) curve.push_back({{"threshold", k * 0.01}, {"fraction", fraction_within(k * 0.01)}});
+      m["curve"] = curve;
+      m["n_with_truth"] = static_cast<int>(e.size());
+      metrics->errors.assign(best.errors.size(), NAN);
+      for (size_t k = 0; k < best.errors.size(); ++k) metrics->errors[k] = best.errors[k] / scale;
+      ctx.info(fmt::format("{} matches: mean_error {:.4f}, best_error {:.4f}{}, hit@0.10 {:.2f}", c->matches.size(),
+                           d.mean / scale, best.mean / scale, use_sym ? " (flipped)" : "", fraction_within(0.10)));
+    }
+    for (const auto& [k, v] : m.items())
+      if (!v.is_array()) ctx.metric(k, v);
+    ctx.metric("curve", m.contains("curve") ? m["curve"] : nlohmann::json::array());
+    ctx.out<Metrics>("metrics", std::move(metrics));
+  };
+  return t;
+}
+
+}  // namespace
+
+ISORING_REGISTER_NODE(error_node_type)
+
+}  // namespace isoring::nodes

@@ -1,0 +1,83 @@
+// export_features: Features -> files: features.csv (vertex, x, y, z, ring scores) and the mesh as PLY
+// coloured by the base-ring score.
+#include "engine/context.h"
+#include "nodes/types.h"
+
+#include <fmt/format.h>
+
+#include <algorithm>
+
+namespace isoring::nodes {
+
+using namespace engine;
+
+namespace {
+
+// Blue (low) to red (high), through white.
+std::array<int, 3> heat_colour(double t) {
+  t = std::clamp(t, 0.0, 1.0);
+  if (t < 0.5) {
+    double a = t / 0.5;
+    return {static_cast<int>(255 * a), static_cast<int>(255 * a), 255};
+  }
+  double a = (t - 0.5) / 0.5;
+  return {255, static_cast<int>(255 * (1 - a)), static_cast<int>(255 * (1 - a))};
+}
+
+std::string features_csv(const Features& f) {
+  const Surface& s = f.descriptor->geodesics->mesh->surface;
+  std::string out = "vertex,x,y,z";
+  for (size_t r = 0; r < f.descriptor->radii.size(); ++r) out += fmt::format(",ring{}", r + 1);
+  out += "\n";
+  for (size_t i = 0; i < f.vertices.size(); ++i) {
+    const Vec3& p = s.positions[f.vertices[i]];
+    out += fmt::format("{},{:.9g},{:.9g},{:.9g}", f.vertices[i], p.x(), p.y(), p.z());
+    for (int r = 0; r < f.scores.cols(); ++r) out += fmt::format(",{:.9g}", f.scores(static_cast<int>(i), r));
+    out += "\n";
+  }
+  return out;
+}
+
+std::string coloured_ply(const Descriptor& d) {
+  const Surface& s = d.geodesics->mesh->surface;
+  const auto base = d.scores.col(d.scores.cols() - 1);
+  const double lo = base.minCoeff(), hi = base.maxCoeff();
+  std::string out = fmt::format(
+      "ply\nformat ascii 1.0\ncomment base-ring vicinity area score as colour, from {:.6g} (blue) to {:.6g} (red)\n"
+      "element vertex {}\nproperty float x\nproperty float y\nproperty float z\nproperty float score\n"
+      "property uchar red\nproperty uchar green\nproperty uchar blue\nelement face {}\n"
+      "property list uchar int vertex_indices\nend_header\n",
+      lo, hi, s.n_vertices(), s.n_faces());
+  for (int v = 0; v < s.n_vertices(); ++v) {
+    auto c = heat_colour(hi > lo ? (base[v] - lo) / (hi - lo) : 0.5);
+    const Vec3& p = s.positions[v];
+    out += fmt::format("{:.9g} {:.9g} {:.9g} {:.6g} {} {} {}\n", p.x(), p.y(), p.z(), base[v], c[0], c[1], c[2]);
+  }
+  for (const Face& f : s.faces) out += fmt::format("3 {} {} {}\n", f[0], f[1], f[2]);
+  return out;
+}
+
+NodeType export_features_node_type() {
+  NodeType t;
+  t.name = "export_features";
+  t.doc = "Writes the features as CSV and the mesh as PLY coloured by the base-ring score, into the run folder";
+  t.inputs = {port<Features>("features", "the features to write")};
+  t.outputs = {port<Features>("features", "the same features, passed on")};
+  t.params = {
+      string_param("csv", "features.csv", "CSV file name in the run folder (empty: none)"),
+      string_param("ply", "", "coloured PLY file name in the run folder (empty: none)"),
+  };
+  t.run = [](NodeContext& ctx) {
+    auto f = ctx.in<Features>("features");
+    if (!ctx.params().string("csv").empty()) ctx.write_file(ctx.params().string("csv"), features_csv(*f));
+    if (!ctx.params().string("ply").empty()) ctx.write_file(ctx.params().string("ply"), coloured_ply(*f->descriptor));
+    ctx.out<Features>("features", std::move(f));
+  };
+  return t;
+}
+
+}  // namespace
+
+ISORING_REGISTER_NODE(export_features_node_type)
+
+}  // namespace isoring::nodes

@@ -1,0 +1,125 @@
+// geodesic: Mesh -> Geodesics, a distance oracle with every vertex's vicinity (local mode) or the
+// thesis's all-pairs distance map.
+#include "engine/context.h"
+#include "nodes/scale.h"
+#include "nodes/types.h"
+
+#include <oneapi/tbb/parallel_for.h>
+
+namespace isoring::nodes {
+
+using namespace engine;
+
+namespace {
+
+geodesic::Method parse_method(const std::string& m) {
+  if (m == "fmm") return geodesic::Method::fmm;
+  if (m == "dijkstra") return geodesic::Method::dijkstra;
+  return geodesic::Method::exact;
+}
+
+// The thesis's distance map: one propagation per vertex, then (D_ij + D_ji) / 2.
+std::vector<float> all_pairs_map(const geodesic::DistanceOracle& oracle, int n, NodeContext& ctx) {
+  std::vector<float> d(static_cast<size_t>(n) * n);
+  tbb::parallel_for(0, n, [&](int i) {
+    if (i % 64 == 0) ctx.check_stop();
+    const int src[1] = {i};
+    std::vector<double> row = oracle.from(src);
+    for (int j = 0; j < n; ++j) d[static_cast<size_t>(i) * n + j] = static_cast<float>(row[j]);
+  });
+  for (int i = 0; i < n; ++i)
+    for (int j = i + 1; j < n; ++j) {
+      float m = 0.5f * (d[static_cast<size_t>(i) * n + j] + d[static_cast<size_t>(j) * n + i]);
+      d[static_cast<size_t>(i) * n + j] = d[static_cast<size_t>(j) * n + i] = m;
+    }
+  return d;
+}
+
+// Vicinities read off the distance map: the vertices within the radius, and their neighbours just
+// outside it (the front), as a bounded propagation would give them.
+geodesic::Balls balls_from_map(const Surface& s, const std::vector<float>& d, double radius) {
+  const int n = s.n_vertices();
+  geodesic::Balls balls;
+  balls.radius = radius;
+  std::vector<int> mark(n, -1);
+  for (int v = 0; v < n; ++v) {
+    const float* row = d.data() + static_cast<size_t>(v) * n;
+    size_t start = balls.items.size();
+    for (int u = 0; u < n; ++u)
+      if (row[u] <= radius) {
+        balls.items.push_back({u, row[u]});
+        mark[u] = v;
+      }
+    size_t inside_end = balls.items.size();
+    for (size_t k = start; k < inside_end; ++k) {
+      int u = balls.items[k].vertex;
+      for (int e = s.vertex_neighbors.begin(u); e < s.vertex_neighbors.end(u); ++e) {
+        int w = s.vertex_neighbors.items[e];
+        if (mark[w] != v) {
+          mark[w] = v;
+          balls.items.push_back({w, row[w]});
+        }
+      }
+    }
+    balls.offsets.push_back(static_cast<std::int64_t>(balls.items.size()));
+  }
+  return balls;
+}
+
+NodeType geodesic_node_type() {
+  NodeType t;
+  t.name = "geodesic";
+  t.doc = "Geodesic distance oracle: fast marching (Kimmel-Sethian with obtuse unfolding), exact (CGAL) or Dijkstra; "
+          "local vicinities up to a radius, or the all-pairs map";
+  t.inputs = {port<Mesh>("mesh", "the mesh")};
+  t.outputs = {port<Geodesics>("geodesics", "distance oracle, with vicinities in local mode")};
+  t.params = {
+      choice_param("method", "fmm", {"fmm", "exact", "dijkstra"}, "how distances are computed"),
+      choice_param("mode", "local", {"local", "all_pairs"},
+                   "local: each vertex's vicinity up to radius; all_pairs: the n x n map of the thesis"),
+      real_param("radius", 0.075, "vicinity radius for the descriptor and NMS (0: none), in `units`", 0.0),
+      units_param(),
+      real_param("memory_budget_mib", 4096, "all_pairs is refused when the n x n float map exceeds this", 1.0),
+  };
+  t.run = [](NodeContext& ctx) {
+    auto mesh = ctx.in<Mesh>("mesh");
+    const Surface& s = mesh->surface;
+    const std::string method = ctx.params().string("method");
+    auto result = std::make_shared<Geodesics>();
+    result->mesh = mesh;
+    try {
+      result->oracle = geodesic::make_propagation_oracle(s, parse_method(method));
+    } catch (const std::runtime_error& e) {
+      throw NodeError(e.what());
+    }
+    const double radius = to_absolute(ctx.params(), "radius", s);
+    const int n = s.n_vertices();
+    if (ctx.params().string("mode") == "all_pairs") {
+      const double mib = static_cast<double>(n) * n * sizeof(float) / (1024.0 * 1024.0);
+      const double budget = ctx.params().real("memory_budget_mib");
+      if (mib > budget)
+        throw NodeError(fmt::format("all_pairs on {} ({} vertices) needs {:.0f} MiB, over memory_budget_mib = {:.0f}; "
+                                    "use mode: local, or decimate the mesh first",
+                                    mesh->name, n, mib, budget));
+      result->all_pairs = all_pairs_map(*result->oracle, n, ctx);
+      if (radius > 0) result->balls = balls_from_map(s, result->all_pairs, radius);
+      ctx.metric("map_mib", mib);
+    } else if (radius > 0) {
+      result->balls = geodesic::compute_balls(*result->oracle, n, radius, [&] { ctx.check_stop(); });
+    }
+    if (!result->balls.empty()) {
+      const double mean = static_cast<double>(result->balls.items.size()) / n;
+      ctx.info(fmt::format("{} {}: radius {:.4g}, {:.0f} vertices per vicinity on average, {:.1f} MiB", mesh->name,
+                           method, radius, mean, result->balls.bytes() / (1024.0 * 1024.0)));
+      ctx.metric("mean_vicinity", mean);
+    }
+    ctx.out<Geodesics>("geodesics", std::move(result));
+  };
+  return t;
+}
+
+}  // namespace
+
+ISORING_REGISTER_NODE(geodesic_node_type)
+
+}  // namespace isoring::nodes

@@ -1,0 +1,81 @@
+// load: a mesh file (OFF, PLY, OBJ) or a procedural shape ("builtin:NAME") -> Mesh.
+#include "nodes/load.h"
+
+#include "algorithms/mesh_io.h"
+#include "algorithms/procedural.h"
+#include "engine/context.h"
+#include <filesystem>
+
+namespace isoring::nodes {
+
+using namespace engine;
+
+std::shared_ptr<Mesh> load_mesh(const std::string& path, NodeContext* ctx) {
+  auto mesh = std::make_shared<Mesh>();
+  mesh->path = path;
+  if (path.rfind("builtin:", 0) == 0) {
+    mesh->name = path.substr(8);
+    try {
+      mesh->surface = procedural::builtin(mesh->name);
+    } catch (const std::invalid_argument& e) {
+      throw NodeError(e.what());
+    }
+  } else {
+    mesh_io::RawMesh raw;
+    try {
+      raw = mesh_io::read_mesh(path);
+    } catch (const mesh_io::MeshError& e) {
+      throw NodeError(e.what());
+    }
+    for (const auto& w : raw.warnings)
+      if (ctx) ctx->warn(path + ": " + w);
+    mesh->name = std::filesystem::path(path).stem().string();
+    mesh->surface = Surface::build(std::move(raw.positions), std::move(raw.faces));
+  }
+  const mesh_io::Topology topo = mesh_io::analyze(mesh->surface);
+  mesh->components = topo.components;
+  mesh->boundary_loops = topo.boundary_loops;
+  if (ctx) {
+    if (topo.components > 1)
+      ctx->warn(fmt::format("{}: {} components; geodesics do not cross between them", path, topo.components));
+    if (topo.boundary_loops > 0) ctx->warn(fmt::format("{}: {} boundary loops", path, topo.boundary_loops));
+    if (topo.nonmanifold_edges > 0) ctx->warn(fmt::format("{}: {} non-manifold edges", path, topo.nonmanifold_edges));
+    if (topo.inconsistent_edges > 0)
+      ctx->warn(fmt::format("{}: {} edges where faces disagree on orientation (kept: geodesics ignore orientation)",
+                            path, topo.inconsistent_edges));
+    if (topo.isolated_vertices > 0)
+      ctx->warn(fmt::format("{}: {} vertices in no face (kept, unreachable)", path, topo.isolated_vertices));
+  }
+  return mesh;
+}
+
+namespace {
+
+NodeType load_node_type() {
+  NodeType t;
+  t.name = "load";
+  t.doc = "Reads a triangle mesh (OFF, PLY ascii/binary, OBJ) keeping the file's vertices and order, or makes a "
+          "procedural one from builtin:NAME (creature, creature-bent, creature-fine, creature-fine-bent)";
+  t.outputs = {port<Mesh>("mesh", "the mesh, validated")};
+  t.params = {string_param("path", "", "mesh file, relative to the working directory, or builtin:NAME")};
+  t.run = [](NodeContext& ctx) {
+    const std::string& path = ctx.params().string("path");
+    if (path.empty()) throw NodeError("param path is empty: give a mesh file or builtin:NAME");
+    auto mesh = load_mesh(path, &ctx);
+    const Surface& s = mesh->surface;
+    ctx.info(fmt::format("{}: {} vertices, {} faces, {} components, {} boundary loops, area {:.6g}, mean edge {:.4g}",
+                         mesh->name, s.n_vertices(), s.n_faces(), mesh->components, mesh->boundary_loops, s.area,
+                         s.mean_edge_length));
+    ctx.metric("vertices", s.n_vertices());
+    ctx.metric("faces", s.n_faces());
+    ctx.metric("area", s.area);
+    ctx.out<Mesh>("mesh", std::move(mesh));
+  };
+  return t;
+}
+
+}  // namespace
+
+ISORING_REGISTER_NODE(load_node_type)
+
+}  // namespace isoring::nodes

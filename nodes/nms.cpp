@@ -1,0 +1,49 @@
+// nms: Descriptor -> Features, the local maxima of the base-ring score (thesis 4.4, Algorithm 1).
+#include "algorithms/nms.h"
+#include "engine/context.h"
+#include "nodes/types.h"
+
+namespace isoring::nodes {
+
+using namespace engine;
+
+namespace {
+
+NodeType nms_node_type() {
+  NodeType t;
+  t.name = "nms";
+  t.doc = "Non-maximum suppression of the base-ring score over geodesic vicinities, with the exclusion step";
+  t.inputs = {port<Descriptor>("descriptor", "the vicinity area descriptor")};
+  t.outputs = {port<Features>("features", "feature vertices and their ring scores, by decreasing score")};
+  t.params = {
+      real_param("radius_factor", 1.0, "suppression radius as a multiple of the descriptor's base radius", 0.0,
+                 std::nullopt, true),
+      int_param("max_features", 0, "keep at most this many, the best scoring (0: all)", 0),
+  };
+  t.run = [](NodeContext& ctx) {
+    auto d = ctx.in<Descriptor>("descriptor");
+    const auto& balls = d->geodesics->balls;
+    nms::Options options;
+    options.radius = d->radii.back() * ctx.params().real("radius_factor");
+    options.max_features = static_cast<int>(ctx.params().integer("max_features"));
+    if (balls.radius < options.radius * (1 - 1e-9))
+      throw NodeError(fmt::format("the suppression radius {:.6g} exceeds the geodesics' vicinity radius {:.6g}; "
+                                  "lower radius_factor or raise the geodesic radius",
+                                  options.radius, balls.radius));
+    auto f = std::make_shared<Features>();
+    f->descriptor = d;
+    f->vertices = nms::suppress(d->scores.col(d->scores.cols() - 1), balls, options);
+    f->scores.resize(static_cast<int>(f->vertices.size()), d->scores.cols());
+    for (size_t i = 0; i < f->vertices.size(); ++i) f->scores.row(static_cast<int>(i)) = d->scores.row(f->vertices[i]);
+    ctx.info(fmt::format("{}: {} features", d->geodesics->mesh->name, f->vertices.size()));
+    ctx.metric("n_features", static_cast<int>(f->vertices.size()));
+    ctx.out<Features>("features", std::move(f));
+  };
+  return t;
+}
+
+}  // namespace
+
+ISORING_REGISTER_NODE(nms_node_type)
+
+}  // namespace isoring::nodes

@@ -1,0 +1,107 @@
+// The data types that travel on ports. Values are immutable and shared (std::shared_ptr<const T>);
+// each one keeps what it was computed from, so a consumer can reach the mesh behind a descriptor.
+#pragma once
+
+#include "algorithms/affinity.h"
+#include "algorithms/distance_oracle.h"
+#include "algorithms/surface.h"
+#include "engine/registry.h"
+
+#include <Eigen/Core>
+#include <Eigen/SparseCore>
+#include <nlohmann/json.hpp>
+
+#include <memory>
+#include <string>
+#include <vector>
+
+namespace isoring {
+
+struct Mesh {
+  std::string name;  // file stem, or the procedural shape's name
+  std::string path;
+  Surface surface;
+  // For each vertex, its index in the file it came from; empty means the identity (not decimated).
+  std::vector<int> original_index;
+  // The mesh as read, when this one was decimated from it (ground truth is given on it).
+  std::shared_ptr<const Surface> original_surface;
+  int components = 0;
+  int boundary_loops = 0;
+
+  int file_index(int v) const { return original_index.empty() ? v : original_index[v]; }
+};
+
+struct Geodesics {
+  std::shared_ptr<const Mesh> mesh;
+  std::shared_ptr<const geodesic::DistanceOracle> oracle;
+  geodesic::Balls balls;          // local mode: every vertex's vicinity up to balls.radius
+  std::vector<float> all_pairs;   // all-pairs mode: n*n, symmetrized (D_ij + D_ji) / 2; else empty
+
+  int n() const { return mesh->surface.n_vertices(); }
+  bool has_all_pairs() const { return !all_pairs.empty(); }
+  // Distances from the nearest source to every vertex.
+  std::vector<double> distances_from(std::span<const int> sources) const;
+  // Symmetric matrix of distances among `vertices`, each entry the mean of both directions.
+  Eigen::MatrixXd among(const std::vector<int>& vertices) const;
+};
+
+struct Descriptor {
+  std::shared_ptr<const Geodesics> geodesics;
+  std::vector<double> radii;  // absolute, ascending; the last is the base radius rho_B
+  std::string spacing;        // exponential or linear
+  std::string area;           // whole or partial
+  Eigen::MatrixXd scores;     // #V by R, column R-1 is the base ring
+};
+
+struct Features {
+  std::shared_ptr<const Descriptor> descriptor;
+  std::vector<int> vertices;  // by decreasing base-ring score
+  Eigen::MatrixXd scores;     // #features by R: the descriptor rows of the features
+};
+
+// source and target index into the two Features.
+using Candidate = affinity::Candidate;
+
+struct Affinity {
+  std::shared_ptr<const Features> source;
+  std::shared_ptr<const Features> target;
+  std::vector<Candidate> candidates;
+  Eigen::SparseMatrix<double> matrix;  // candidates x candidates, symmetric, non-negative
+  std::string order;                   // first, second or double
+};
+
+struct Scores {
+  std::shared_ptr<const Affinity> affinity;
+  Eigen::VectorXd vector;  // one entry per candidate, non-negative, unit norm
+  double eigenvalue = 0.0;
+  int iterations = 0;
+  double residual = 0.0;
+};
+
+struct Match {
+  int source_vertex;
+  int target_vertex;
+  double score;
+};
+
+struct Correspondences {
+  std::shared_ptr<const Mesh> source;
+  std::shared_ptr<const Mesh> target;
+  std::vector<Match> matches;
+};
+
+struct Metrics {
+  nlohmann::json values = nlohmann::json::object();
+  std::vector<double> errors;  // per correspondence, in units of sqrt(target area)
+};
+
+}  // namespace isoring
+
+ISORING_PORT_TYPE(isoring::Mesh, "Mesh");
+ISORING_PORT_TYPE(isoring::Geodesics, "Geodesics");
+ISORING_PORT_TYPE(isoring::Descriptor, "Descriptor");
+ISORING_PORT_TYPE(isoring::Features, "Features");
+ISORING_PORT_TYPE(isoring::Affinity, "Affinity");
+ISORING_PORT_TYPE(isoring::Scores, "Scores");
+ISORING_PORT_TYPE(isoring::Correspondences, "Correspondences");
+ISORING_PORT_TYPE(isoring::Metrics, "Metrics");

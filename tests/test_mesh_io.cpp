@@ -1,0 +1,141 @@
+// Mesh loading: files that work keep every vertex in order; broken files are refused with the file
+// and the problem named.
+#include "algorithms/mesh_io.h"
+#include "node_runner.h"
+
+#include <doctest/doctest.h>
+
+#include <filesystem>
+#include <fstream>
+
+using namespace isoring;
+namespace fs = std::filesystem;
+
+namespace {
+
+fs::path scratch_dir() {
+  fs::path d = fs::temp_directory_path() / "isoring-test-meshes";
+  fs::create_directories(d);
+  return d;
+}
+
+fs::path write(const std::string& name, const std::string& contents) {
+  fs::path p = scratch_dir() / name;
+  std::ofstream(p, std::ios::binary) << contents;
+  return p;
+}
+
+// The loader's message for a file, or "" when it loads.
+std::string refusal(const fs::path& p) {
+  try {
+    mesh_io::read_mesh(p.string());
+  } catch (const mesh_io::MeshError& e) {
+    return e.what();
+  }
+  return "";
+}
+
+const char* kTetra = "OFF\n4 4 0\n0 0 0\n1 0 0\n0 1 0\n0 0 1\n3 0 2 1\n3 0 1 3\n3 0 3 2\n3 1 2 3\n";
+
+}  // namespace
+
+TEST_CASE("a good OFF keeps its vertices, order and faces") {
+  auto raw = mesh_io::read_mesh(write("tetra.off", kTetra).string());
+  REQUIRE(raw.positions.size() == 4);
+  CHECK(raw.faces.size() == 4);
+  CHECK(raw.positions[3] == Vec3(0, 0, 1));
+  CHECK(raw.faces[0] == Face{0, 2, 1});
+}
+
+TEST_CASE("OBJ and PLY load; polygons are fan-triangulated") {
+  auto obj = mesh_io::read_mesh(write("quad.obj", "v 0 0 0\nv 1 0 0\nv 1 1 0\nv 0 1 0\nf 1 2 3 4\n").string());
+  CHECK(obj.positions.size() == 4);
+  CHECK(obj.faces.size() == 2);
+  auto ply = mesh_io::read_mesh(write("tri.ply",
+                                      "ply\nformat ascii 1.0\nelement vertex 3\nproperty float x\nproperty float y\n"
+                                      "property float z\nelement face 1\nproperty list uchar int vertex_indices\n"
+                                      "end_header\n0 0 0\n1 0 0\n0 1 0\n3 0 1 2\n")
+                                    .string());
+  CHECK(ply.positions.size() == 3);
+  CHECK(ply.faces.size() == 1);
+}
+
+TEST_CASE("broken files are refused with the file and the problem") {
+  struct Case {
+    const char* name;
+    std::string contents;
+    const char* expected;
+  };
+  const std::vector<Case> cases = {
+      {"empty.off", "", "the file is empty"},
+      {"header_only.off", "OFF\n", "no vertex and face counts"},
+      {"counts_lie_more.off", "OFF\n5 1 0\n0 0 0\n1 0 0\n0 1 0\n3 0 1 2\n", "truncated, or the counts are wrong"},
+      {"counts_lie_less.off", "OFF\n3 1 0\n0 0 0\n1 0 0\n0 1 0\n0 0 1\n3 0 1 2\n", "holds more lines"},
+      {"huge.off", "OFF\n900000000 900000000 0\n0 0 0\n", "more than the limit"},
+      {"nan.off", "OFF\n3 1 0\n0 0 0\nnan 0 0\n0 1 0\n3 0 1 2\n", "not finite"},
+      {"inf.off", "OFF\n3 1 0\n0 0 0\n1 inf 0\n0 1 0\n3 0 1 2\n", "not finite"},
+      {"index_range.off", "OFF\n3 1 0\n0 0 0\n1 0 0\n0 1 0\n3 0 1 7\n", "uses vertex index 7"},
+      {"index_negative.off", "OFF\n3 1 0\n0 0 0\n1 0 0\n0 1 0\n3 0 -1 2\n", "uses vertex index -1"},
+      {"text.off", "OFF\n3 1 0\n0 0 0\n1 zero 0\n0 1 0\n3 0 1 2\n", "\"zero\" is not a number"},
+      {"repeated.off", "OFF\n3 1 0\n0 0 0\n1 0 0\n0 1 0\n3 0 1 1\n", "twice"},
+      {"degenerate.off", "OFF\n3 1 0\n0 0 0\n1 0 0\n2 0 0\n3 0 1 2\n", "zero area"},
+      {"no_faces.off", "OFF\n3 0 0\n0 0 0\n1 0 0\n0 1 0\n", "no faces"},
+      {"garbage.off", "\x7f\x45\x4c\x46 garbage", "not an OFF file"},
+      {"mesh.stl", "solid x\n", "unknown mesh format \".stl\""},
+      {"bad.obj", "v 0 0 0\nv 1 0 0\nv 0 1 0\nf 1 2 9\n", "vertex index"},
+      {"truncated.ply",
+       "ply\nformat binary_little_endian 1.0\nelement vertex 100\nproperty float x\nproperty float y\n"
+       "property float z\nelement face 50\nproperty list uchar int vertex_indices\nend_header\n\x01\x02",
+       "truncated"},
+  };
+  for (const auto& c : cases) {
+    const fs::path p = write(c.name, c.contents);
+    const std::string e = refusal(p);
+    CHECK_MESSAGE(e.find(p.string() + ": ") == 0, (std::string(c.name) + ": " + e));
+    CHECK_MESSAGE(e.find(c.expected) != std::string::npos, (std::string(c.name) + ": " + e));
+  }
+  CHECK(refusal(scratch_dir() / "missing.off").find("no such file") != std::string::npos);
+  CHECK(refusal(scratch_dir()).find("is a directory") != std::string::npos);
+}
+
+TEST_CASE("topology: components, boundaries and orientation are counted") {
+  auto raw = mesh_io::read_mesh(write("tetra2.off", kTetra).string());
+  Surface s = Surface::build(raw.positions, raw.faces);
+  auto t = mesh_io::analyze(s);
+  CHECK(t.components == 1);
+  CHECK(t.boundary_loops == 0);
+  CHECK(t.inconsistent_edges == 0);
+  std::vector<Face> flipped = raw.faces;
+  std::swap(flipped[1][1], flipped[1][2]);
+  CHECK(mesh_io::analyze(Surface::build(raw.positions, flipped)).inconsistent_edges == 3);
+  CHECK(mesh_io::orient_consistently(flipped) == 1);
+  CHECK(mesh_io::analyze(Surface::build(raw.positions, flipped)).inconsistent_edges == 0);
+}
+
+TEST_CASE("every mesh in ../shared/data loads with the file's vertex count") {
+  const fs::path data = testing::shared_data();
+  if (data.empty()) {
+    MESSAGE("skipped: ../shared/data is not beside the repository");
+    return;
+  }
+  int checked = 0;
+  for (const auto& entry : fs::recursive_directory_iterator(data)) {
+    const std::string ext = entry.path().extension().string();
+    if (ext != ".off" && ext != ".ply") continue;
+    // The vertex count the header announces.
+    std::ifstream in(entry.path());
+    std::string line;
+    long long announced = -1;
+    if (ext == ".off") {
+      std::getline(in, line);
+      in >> announced;
+    } else {
+      while (std::getline(in, line) && line.rfind("end_header", 0) != 0)
+        if (line.rfind("element vertex ", 0) == 0) announced = std::stoll(line.substr(15));
+    }
+    auto raw = mesh_io::read_mesh(entry.path().string());
+    CHECK_MESSAGE(static_cast<long long>(raw.positions.size()) == announced, entry.path().string());
+    ++checked;
+  }
+  CHECK(checked >= 50);
+}
