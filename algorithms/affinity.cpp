@@ -4,6 +4,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <limits>
 #include <numeric>
 #include <set>
 
@@ -60,44 +61,70 @@ Result build(const Eigen::MatrixXd& ss, const Eigen::MatrixXd& ts, const Eigen::
   for (const auto& [i, a] : candidate_pairs(w, o.candidates_per_feature)) r.candidates.push_back({i, a, w(i, a)});
   const int n = static_cast<int>(r.candidates.size());
 
-  // Row p holds its entries with q > p; rows are computed independently and concatenated in order.
-  std::vector<std::vector<Eigen::Triplet<double>>> rows(n);
+  // Rows hold their entries right of the diagonal, computed independently; the matrix is symmetric,
+  // so the left parts are the mirror image, filled while laying rows end to end as compressed columns.
+  std::vector<std::vector<std::pair<int, double>>> upper(n);
   const bool pairwise = o.order != Order::first;
-  tbb::parallel_for(0, n, [&](int p) {
-    const Candidate& cp = r.candidates[p];
-    auto& row = rows[p];
-    const double diagonal = o.order == Order::second ? 0.0 : cp.first_order;
-    if (diagonal > 0) row.emplace_back(p, p, diagonal);
-    if (!pairwise) return;
-    for (int q = p + 1; q < n; ++q) {
-      const Candidate& cq = r.candidates[q];
-      const bool conflict = cp.source == cq.source || cp.target == cq.target;
-      if (conflict && !o.literal_conflicts) continue;
-      const double ds = sd(cp.source, cq.source), dt = td(cp.target, cq.target);
-      if (!std::isfinite(ds) || !std::isfinite(dt)) continue;  // different components
-      double sigma = o.sd2;
-      if (o.tolerance == Tolerance::distortion) {
-        const double rel = o.sd2 * 0.5 * (ds + dt);
-        sigma = std::sqrt(rel * rel + o.sd2_floor * o.sd2_floor);
+  // exp(-x) >= cutoff  <=>  x <= log(1/cutoff): most pairs are rejected before calling exp.
+  const double max_exponent = o.cutoff > 0 ? std::log(1.0 / o.cutoff) : std::numeric_limits<double>::infinity();
+  if (pairwise)
+    tbb::parallel_for(0, n, [&](int p) {
+      const Candidate& cp = r.candidates[p];
+      auto& row = upper[p];
+      for (int q = p + 1; q < n; ++q) {
+        const Candidate& cq = r.candidates[q];
+        const bool conflict = cp.source == cq.source || cp.target == cq.target;
+        if (conflict && !o.literal_conflicts) continue;
+        const double ds = sd(cp.source, cq.source), dt = td(cp.target, cq.target);
+        if (!std::isfinite(ds) || !std::isfinite(dt)) continue;  // different components
+        double sigma2 = o.sd2 * o.sd2;
+        if (o.tolerance == Tolerance::distortion) {
+          const double rel = o.sd2 * 0.5 * (ds + dt);
+          sigma2 = rel * rel + o.sd2_floor * o.sd2_floor;
+        }
+        const double diff = ds - dt;
+        double value;
+        if (sigma2 > 0) {
+          const double exponent = diff * diff / (2 * sigma2);
+          if (exponent > max_exponent) continue;
+          value = std::exp(-exponent);
+        } else {
+          value = diff == 0 ? 1.0 : 0.0;
+        }
+        if (value >= o.cutoff && value > 0) row.emplace_back(q, value);
       }
-      const double diff = ds - dt;
-      const double value = sigma > 0 ? std::exp(-diff * diff / (2 * sigma * sigma)) : (diff == 0 ? 1.0 : 0.0);
-      if (value >= o.cutoff) row.emplace_back(p, q, value);
-    }
-  });
-  std::vector<Eigen::Triplet<double>> triplets;
-  size_t total = 0;
-  for (const auto& row : rows) total += row.size();
-  triplets.reserve(2 * total);
-  for (auto& row : rows) {
-    for (const auto& t : row) {
-      triplets.push_back(t);
-      if (t.row() != t.col()) triplets.emplace_back(t.col(), t.row(), t.value());
-    }
-    std::vector<Eigen::Triplet<double>>().swap(row);
+    });
+  std::vector<int> count(n, 0);
+  for (int p = 0; p < n; ++p) {
+    count[p] += static_cast<int>(upper[p].size());
+    for (const auto& [q, v] : upper[p]) ++count[q];
+    const double diagonal = o.order == Order::second ? 0.0 : r.candidates[p].first_order;
+    if (diagonal > 0) ++count[p];
   }
   r.matrix.resize(n, n);
-  r.matrix.setFromTriplets(triplets.begin(), triplets.end());
+  r.matrix.resizeNonZeros(static_cast<Eigen::Index>(std::accumulate(count.begin(), count.end(), size_t{0})));
+  int* outer = r.matrix.outerIndexPtr();
+  int* inner = r.matrix.innerIndexPtr();
+  double* values = r.matrix.valuePtr();
+  outer[0] = 0;
+  for (int p = 0; p < n; ++p) outer[p + 1] = outer[p] + count[p];
+  // Column p: first the mirrored entries (rows q < p, in increasing q), then the diagonal, then its own
+  // upper entries (increasing); so every column's rows are sorted.
+  std::vector<int> cursor(outer, outer + n);
+  for (int p = 0; p < n; ++p) {
+    const double diagonal = o.order == Order::second ? 0.0 : r.candidates[p].first_order;
+    if (diagonal > 0) {
+      inner[cursor[p]] = p;
+      values[cursor[p]++] = diagonal;
+    }
+    for (const auto& [q, v] : upper[p]) {
+      inner[cursor[p]] = q;
+      values[cursor[p]++] = v;
+      inner[cursor[q]] = p;
+      values[cursor[q]++] = v;
+    }
+    std::vector<std::pair<int, double>>().swap(upper[p]);
+  }
   return r;
 }
 

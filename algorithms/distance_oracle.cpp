@@ -50,7 +50,14 @@ bool exact_available() { return false; }
 #endif
 
 Balls compute_balls(const DistanceOracle& oracle, int n, double radius, const std::function<void()>& poll) {
-  // Blocks of vertices are computed independently and concatenated in order, so the result does not
+  return compute_balls(oracle, n, {}, radius, poll);
+}
+
+Balls compute_balls(const DistanceOracle& oracle, int n_vertices, std::vector<int> centres, double radius,
+                    const std::function<void()>& poll) {
+  const int n = centres.empty() ? n_vertices : static_cast<int>(centres.size());
+  auto centre = [&](int r) { return centres.empty() ? r : centres[r]; };
+  // Blocks of rows are computed independently and concatenated in order, so the result does not
   // depend on scheduling.
   constexpr int kBlock = 256;
   const int blocks = (n + kBlock - 1) / kBlock;
@@ -63,13 +70,15 @@ Balls compute_balls(const DistanceOracle& oracle, int n, double radius, const st
     auto& sizes = block_sizes[b];
     for (int v = b * kBlock; v < std::min(n, (b + 1) * kBlock); ++v) {
       row.clear();
-      oracle.ball(v, radius, row);
+      oracle.ball(centre(v), radius, row);
       items.insert(items.end(), row.begin(), row.end());
       sizes.push_back(static_cast<std::int64_t>(row.size()));
     }
   });
   Balls balls;
   balls.radius = radius;
+  balls.n_vertices = n_vertices;
+  balls.centres = std::move(centres);
   size_t total = 0;
   for (const auto& items : block_items) total += items.size();
   balls.items.reserve(total);

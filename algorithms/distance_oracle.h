@@ -34,12 +34,17 @@ bool exact_available();
 
 // Radius-bounded neighbourhoods of every vertex, in compressed rows (vertex i's row is
 // items[offsets[i] .. offsets[i+1])).
+// Row r belongs to vertex centres[r], or to vertex r when centres is empty (every vertex a centre).
 struct Balls {
   double radius = 0.0;
+  int n_vertices = 0;
+  std::vector<int> centres;
   std::vector<std::int64_t> offsets{0};
   std::vector<Reached> items;
-  std::span<const Reached> row(int v) const {
-    return {items.data() + offsets[v], static_cast<size_t>(offsets[v + 1] - offsets[v])};
+  int rows() const { return static_cast<int>(offsets.size()) - 1; }
+  int centre(int row) const { return centres.empty() ? row : centres[row]; }
+  std::span<const Reached> row(int r) const {
+    return {items.data() + offsets[r], static_cast<size_t>(offsets[r + 1] - offsets[r])};
   }
   bool empty() const { return items.empty(); }
   size_t bytes() const { return items.size() * sizeof(Reached) + offsets.size() * sizeof(std::int64_t); }
@@ -48,5 +53,8 @@ struct Balls {
 // One ball per vertex, in parallel; rows come out in vertex order whatever the thread count.
 // `poll` (may be empty) runs between blocks; it throws to interrupt a long computation.
 Balls compute_balls(const DistanceOracle& oracle, int n_vertices, double radius, const std::function<void()>& poll = {});
+// The same for the given centres only (row r around centres[r]).
+Balls compute_balls(const DistanceOracle& oracle, int n_vertices, std::vector<int> centres, double radius,
+                    const std::function<void()>& poll = {});
 
 }  // namespace isoring::geodesic

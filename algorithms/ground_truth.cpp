@@ -1,10 +1,10 @@
 #include "algorithms/ground_truth.h"
+#include "algorithms/sampling.h"
 
 #include <fmt/format.h>
 
 #include <fstream>
 #include <limits>
-#include <queue>
 #include <sstream>
 
 namespace isoring::ground_truth {
@@ -30,35 +30,6 @@ std::vector<int> read_index_file(const std::string& path, int n_vertices) {
   }
   if (out.empty()) throw TruthError(path + ": the ground-truth file is empty");
   return out;
-}
-
-std::vector<int> nearest_labelled(const Surface& s, const std::vector<char>& labelled) {
-  const int n = s.n_vertices();
-  std::vector<double> dist(n, std::numeric_limits<double>::infinity());
-  std::vector<int> label(n, -1);
-  using Item = std::pair<double, int>;
-  std::priority_queue<Item, std::vector<Item>, std::greater<>> heap;
-  for (int v = 0; v < n; ++v)
-    if (labelled[v]) {
-      dist[v] = 0;
-      label[v] = v;
-      heap.push({0.0, v});
-    }
-  while (!heap.empty()) {
-    auto [d, u] = heap.top();
-    heap.pop();
-    if (d > dist[u]) continue;
-    for (int e = s.vertex_neighbors.begin(u); e < s.vertex_neighbors.end(u); ++e) {
-      const int w = s.vertex_neighbors.items[e];
-      const double nd = d + (s.positions[u] - s.positions[w]).norm();
-      if (nd < dist[w]) {
-        dist[w] = nd;
-        label[w] = label[u];
-        heap.push({nd, w});
-      }
-    }
-  }
-  return label;
 }
 
 Map parse(const std::string& spec, const Surface& source, int n_target) {
@@ -99,7 +70,7 @@ Map parse(const std::string& spec, const Surface& source, int n_target) {
       if (partner[a[k]] < 0) partner[a[k]] = b[k];
     std::vector<char> labelled(n_source, 0);
     for (int v = 0; v < n_source; ++v) labelled[v] = partner[v] >= 0;
-    std::vector<int> nearest = nearest_labelled(source, labelled);
+    std::vector<int> nearest = sampling::nearest_labelled(source, labelled);
     map.target_of.resize(n_source);
     for (int v = 0; v < n_source; ++v) map.target_of[v] = nearest[v] >= 0 ? partner[nearest[v]] : -1;
     map.description = spec;

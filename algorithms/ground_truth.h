@@ -30,7 +30,4 @@ Map parse(const std::string& spec, const Surface& source, int n_target_vertices)
 // 1-based vertex indices, one per line; refused with the file and line when malformed or out of range.
 std::vector<int> read_index_file(const std::string& path, int n_vertices);
 
-// For every vertex, the nearest (along edges) vertex with labelled[v] true; -1 in components with none.
-std::vector<int> nearest_labelled(const Surface& surface, const std::vector<char>& labelled);
-
 }  // namespace isoring::ground_truth

@@ -8,32 +8,40 @@
 namespace isoring::nms {
 
 std::vector<int> suppress(const Eigen::VectorXd& score, const geodesic::Balls& balls, const Options& options) {
-  const int n = static_cast<int>(score.size());
-  // a beats b: a higher score, or an equal one and a lower index.
+  const int rows = static_cast<int>(score.size());
+  // a beats b: a higher score, or an equal one and a lower row.
   auto beats = [&](int a, int b) { return score[a] > score[b] || (score[a] == score[b] && a < b); };
+  // Vertex -> row, for the vertices that are centres.
+  std::vector<int> row_of(balls.centres.empty() ? 0 : balls.n_vertices, -1);
+  for (int r = 0; r < static_cast<int>(balls.centres.size()); ++r) row_of[balls.centres[r]] = r;
+  auto row_at = [&](int vertex) { return balls.centres.empty() ? vertex : row_of[vertex]; };
 
   // Local maxima are independent of one another, so they are found in parallel.
-  std::vector<char> is_max(n, 0);
-  tbb::parallel_for(0, n, [&](int v) {
+  std::vector<char> is_max(rows, 0);
+  tbb::parallel_for(0, rows, [&](int r) {
     bool best = true;
-    for (const auto& r : balls.row(v))
-      if (r.distance <= options.radius && r.vertex != v && beats(r.vertex, v)) {
+    for (const auto& x : balls.row(r)) {
+      const int other = row_at(x.vertex);
+      if (x.distance <= options.radius && other >= 0 && other != r && beats(other, r)) {
         best = false;
         break;
       }
-    is_max[v] = best;
+    }
+    is_max[r] = best;
   });
 
-  // The exclusion step, in the thesis's vertex order: a maximum inside an earlier feature's vicinity
-  // is dropped. Strict maxima never fall in each other's vicinity, but fast marching distances are
-  // not exactly symmetric, so this keeps features at least a radius apart.
-  std::vector<char> excluded(n, 0);
+  // The exclusion step, in the thesis's order: a maximum inside an earlier feature's vicinity is
+  // dropped. Strict maxima never fall in each other's vicinity, but fast marching distances are not
+  // exactly symmetric, so this keeps features at least a radius apart.
+  std::vector<char> excluded(rows, 0);
   std::vector<int> features;
-  for (int v = 0; v < n; ++v) {
-    if (!is_max[v] || excluded[v]) continue;
-    features.push_back(v);
-    for (const auto& r : balls.row(v))
-      if (r.distance <= options.radius) excluded[r.vertex] = 1;
+  for (int r = 0; r < rows; ++r) {
+    if (!is_max[r] || excluded[r]) continue;
+    features.push_back(r);
+    for (const auto& x : balls.row(r)) {
+      const int other = row_at(x.vertex);
+      if (x.distance <= options.radius && other >= 0) excluded[other] = 1;
+    }
   }
   std::sort(features.begin(), features.end(), beats);
   if (options.max_features > 0 && static_cast<int>(features.size()) > options.max_features)

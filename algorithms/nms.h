@@ -16,8 +16,8 @@ struct Options {
   int max_features = 0;  // 0: no cap; otherwise the best-scoring ones are kept
 };
 
-// `score` has one entry per vertex. Ties are broken by the lower vertex index, so the result is
-// deterministic. Features are returned by decreasing score.
+// `score` has one entry per ball row (per vertex, or per centre). Ties are broken by the lower row,
+// so the result is deterministic. Returns the rows of the features, by decreasing score.
 std::vector<int> suppress(const Eigen::VectorXd& score, const geodesic::Balls& balls, const Options& options);
 
 }  // namespace isoring::nms

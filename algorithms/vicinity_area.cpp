@@ -76,10 +76,11 @@ Eigen::VectorXd vicinity_area_at(const Surface& s, std::span<const geodesic::Rea
 
 Eigen::MatrixXd vicinity_areas(const Surface& s, const geodesic::Balls& balls, const Options& options) {
   const int n = s.n_vertices();
-  Eigen::MatrixXd scores(n, static_cast<int>(options.radii.size()));
+  Eigen::MatrixXd scores(balls.rows(), static_cast<int>(options.radii.size()));
   tbb::enumerable_thread_specific<std::vector<double>> scratch(
       [n] { return std::vector<double>(n, std::numeric_limits<double>::infinity()); });
-  tbb::parallel_for(0, n, [&](int v) { scores.row(v) = vicinity_area_at(s, balls.row(v), options, scratch.local()); });
+  tbb::parallel_for(0, balls.rows(),
+                    [&](int r) { scores.row(r) = vicinity_area_at(s, balls.row(r), options, scratch.local()); });
   return scores;
 }
 

@@ -37,7 +37,7 @@ struct Options {
 // fraction of the triangle's area.
 double inside_fraction(double d0, double d1, double d2, double rho);
 
-// #V by R matrix of normalized vicinity areas, rows in vertex order.
+// One row of R normalized vicinity areas per ball (per vertex, or per centre when the balls have them).
 Eigen::MatrixXd vicinity_areas(const Surface& surface, const geodesic::Balls& balls, const Options& options);
 
 // One vertex's ring areas from its ball (distances within and just outside the largest radius);

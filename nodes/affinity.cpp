@@ -71,6 +71,8 @@ NodeType affinity_node_type() {
     a->candidates = std::move(result.candidates);
     a->matrix = std::move(result.matrix);
     a->order = order;
+    a->source_distances = std::move(sd);
+    a->target_distances = std::move(td);
     const double mib = affinity::matrix_bytes(a->matrix) / (1024.0 * 1024.0);
     ctx.info(fmt::format("{} x {} features, {} candidates, {} nonzeros ({:.1f} MiB)", src->vertices.size(),
                          tgt->vertices.size(), a->candidates.size(), a->matrix.nonZeros(), mib));

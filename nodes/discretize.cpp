@@ -1,9 +1,12 @@
 // discretize: Scores -> Correspondences, one-to-one assignments from the eigenvector (thesis 5.3),
 // optionally refined by integer projected fixed point (IPFP).
 #include "algorithms/assignment.h"
+#include "algorithms/consensus.h"
 #include "algorithms/spectral.h"
 #include "engine/context.h"
 #include "nodes/types.h"
+
+#include <cmath>
 
 namespace isoring::nodes {
 
@@ -19,7 +22,12 @@ NodeType discretize_node_type() {
   t.inputs = {port<Scores>("scores", "the eigenvector over the candidates")};
   t.outputs = {port<Correspondences>("correspondences", "matched source and target vertices")};
   t.params = {
-      choice_param("method", "hungarian", {"hungarian", "greedy"}, "how the eigenvector is made one-to-one"),
+      choice_param("method", "hungarian", {"hungarian", "greedy", "consensus"},
+                   "hungarian or greedy: every feature matched one-to-one (thesis); consensus: the largest group of "
+                   "candidates that agree geodesically, grown from the strongest eigenvector entries"),
+      real_param("tolerance", 0.1, "consensus: mean relative distortion against the group that still agrees", 0.0,
+                 std::nullopt, true),
+      int_param("seeds", 20, "consensus: strongest candidates tried as seeds", 1),
       choice_param("refine", "none", {"none", "ipfp"}, "ipfp: integer projected fixed point from the eigenvector"),
       int_param("ipfp_iterations", 50, "IPFP iteration cap", 1),
       real_param("min_score", 0.0, "drop matches whose eigenvector entry is below this fraction of the largest", 0.0,
@@ -36,7 +44,28 @@ NodeType discretize_node_type() {
       entries.push_back({a.candidates[k].source, a.candidates[k].target, s->vector[static_cast<int>(k)]});
 
     std::vector<int> row_to_col;
-    if (p.string("refine") == "ipfp") {
+    if (p.string("method") == "consensus") {
+      if (a.source_distances.size() == 0)
+        throw NodeError("method consensus needs geodesic distances among the features: use affinity order second or double");
+      consensus::Options o;
+      o.tolerance = p.real("tolerance");
+      o.seeds = static_cast<int>(p.integer("seeds"));
+      o.floor = 0.01 * std::sqrt(a.target->descriptor->geodesics->mesh->surface.area);
+      Eigen::VectorXd start = s->vector;
+      if (p.string("refine") == "ipfp") {
+        // Seeds from the refined discrete solution, strongest first.
+        spectral::IpfpOptions io;
+        io.max_iterations = static_cast<int>(p.integer("ipfp_iterations"));
+        auto r = spectral::ipfp(a.matrix, entries, rows, cols, s->vector, io);
+        for (size_t k = 0; k < entries.size(); ++k)
+          if (r.row_to_col[entries[k].row] == entries[k].col) start[static_cast<int>(k)] += 1.0;
+        ctx.metric("ipfp_iterations", r.iterations);
+      }
+      auto r = consensus::grow(a.candidates, start, a.source_distances, a.target_distances, o);
+      row_to_col.assign(rows, -1);
+      for (int k : r.chosen) row_to_col[a.candidates[k].source] = a.candidates[k].target;
+      ctx.metric("consensus_size", static_cast<int>(r.chosen.size()));
+    } else if (p.string("refine") == "ipfp") {
       spectral::IpfpOptions o;
       o.max_iterations = static_cast<int>(p.integer("ipfp_iterations"));
       auto r = spectral::ipfp(a.matrix, entries, rows, cols, s->vector, o);

@@ -2,6 +2,7 @@
 // (thesis 5.4; the field's protocol of BENCHMARK.md: errors over sqrt(target area), best of direct and
 // left-right flipped ground truth per map).
 #include "algorithms/ground_truth.h"
+#include "algorithms/sampling.h"
 #include "engine/context.h"
 #include "nodes/types.h"
 
@@ -31,7 +32,7 @@ std::vector<int> file_to_vertex(const Mesh& mesh) {
     vertex_of[mesh.original_index[v]] = v;
     kept[mesh.original_index[v]] = 1;
   }
-  std::vector<int> nearest = ground_truth::nearest_labelled(original, kept);
+  std::vector<int> nearest = sampling::nearest_labelled(original, kept);
   for (int f = 0; f < original.n_vertices(); ++f)
     if (vertex_of[f] < 0 && nearest[f] >= 0) vertex_of[f] = vertex_of[nearest[f]];
   return vertex_of;

@@ -1,5 +1,6 @@
 // export_features: Features -> files: features.csv (vertex, x, y, z, ring scores) and the mesh as PLY
 // coloured by the base-ring score.
+#include "algorithms/sampling.h"
 #include "engine/context.h"
 #include "nodes/types.h"
 
@@ -40,7 +41,22 @@ std::string features_csv(const Features& f) {
 
 std::string coloured_ply(const Descriptor& d) {
   const Surface& s = d.geodesics->mesh->surface;
-  const auto base = d.scores.col(d.scores.cols() - 1);
+  const geodesic::Balls& balls = d.geodesics->balls;
+  // Every vertex gets the score of its vicinity, or of the nearest centre when only some have one.
+  Eigen::VectorXd base(s.n_vertices());
+  if (balls.centres.empty()) {
+    base = d.scores.col(d.scores.cols() - 1);
+  } else {
+    std::vector<char> is_centre(s.n_vertices(), 0);
+    std::vector<int> row_of(s.n_vertices(), -1);
+    for (int r = 0; r < balls.rows(); ++r) {
+      is_centre[balls.centre(r)] = 1;
+      row_of[balls.centre(r)] = r;
+    }
+    std::vector<int> nearest = sampling::nearest_labelled(s, is_centre);
+    for (int v = 0; v < s.n_vertices(); ++v)
+      base[v] = nearest[v] >= 0 ? d.scores(row_of[nearest[v]], d.scores.cols() - 1) : 0.0;
+  }
   const double lo = base.minCoeff(), hi = base.maxCoeff();
   std::string out = fmt::format(
       "ply\nformat ascii 1.0\ncomment base-ring vicinity area score as colour, from {:.6g} (blue) to {:.6g} (red)\n"

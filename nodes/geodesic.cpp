@@ -1,5 +1,6 @@
 // geodesic: Mesh -> Geodesics, a distance oracle with every vertex's vicinity (local mode) or the
 // thesis's all-pairs distance map.
+#include "algorithms/sampling.h"
 #include "engine/context.h"
 #include "nodes/scale.h"
 #include "nodes/types.h"
@@ -41,6 +42,7 @@ geodesic::Balls balls_from_map(const Surface& s, const std::vector<float>& d, do
   const int n = s.n_vertices();
   geodesic::Balls balls;
   balls.radius = radius;
+  balls.n_vertices = n;
   std::vector<int> mark(n, -1);
   for (int v = 0; v < n; ++v) {
     const float* row = d.data() + static_cast<size_t>(v) * n;
@@ -78,6 +80,10 @@ NodeType geodesic_node_type() {
       choice_param("mode", "local", {"local", "all_pairs"},
                    "local: each vertex's vicinity up to radius; all_pairs: the n x n map of the thesis"),
       real_param("radius", 0.075, "vicinity radius for the descriptor and NMS (0: none), in `units`", 0.0),
+      choice_param("centres", "all", {"all", "sample"},
+                   "local mode: a vicinity around every vertex, or around an even sample (faster on big meshes)"),
+      real_param("spacing", 0.01, "centres sample: distance between centres along edges, in `units`", 0.0,
+                 std::nullopt, true),
       units_param(),
       real_param("memory_budget_mib", 4096, "all_pairs is refused when the n x n float map exceeds this", 1.0),
   };
@@ -105,12 +111,15 @@ NodeType geodesic_node_type() {
       if (radius > 0) result->balls = balls_from_map(s, result->all_pairs, radius);
       ctx.metric("map_mib", mib);
     } else if (radius > 0) {
-      result->balls = geodesic::compute_balls(*result->oracle, n, radius, [&] { ctx.check_stop(); });
+      std::vector<int> centres;
+      if (ctx.params().string("centres") == "sample")
+        centres = sampling::poisson_sample(s, to_absolute(ctx.params(), "spacing", s));
+      result->balls = geodesic::compute_balls(*result->oracle, n, std::move(centres), radius, [&] { ctx.check_stop(); });
     }
     if (!result->balls.empty()) {
-      const double mean = static_cast<double>(result->balls.items.size()) / n;
-      ctx.info(fmt::format("{} {}: radius {:.4g}, {:.0f} vertices per vicinity on average, {:.1f} MiB", mesh->name,
-                           method, radius, mean, result->balls.bytes() / (1024.0 * 1024.0)));
+      const double mean = static_cast<double>(result->balls.items.size()) / result->balls.rows();
+      ctx.info(fmt::format("{} {}: radius {:.4g}, {} vicinities of {:.0f} vertices on average, {:.1f} MiB", mesh->name,
+                           method, radius, result->balls.rows(), mean, result->balls.bytes() / (1024.0 * 1024.0)));
       ctx.metric("mean_vicinity", mean);
     }
     ctx.out<Geodesics>("geodesics", std::move(result));

@@ -32,9 +32,12 @@ NodeType nms_node_type() {
                                   options.radius, balls.radius));
     auto f = std::make_shared<Features>();
     f->descriptor = d;
-    f->vertices = nms::suppress(d->scores.col(d->scores.cols() - 1), balls, options);
-    f->scores.resize(static_cast<int>(f->vertices.size()), d->scores.cols());
-    for (size_t i = 0; i < f->vertices.size(); ++i) f->scores.row(static_cast<int>(i)) = d->scores.row(f->vertices[i]);
+    const std::vector<int> rows = nms::suppress(d->scores.col(d->scores.cols() - 1), balls, options);
+    f->scores.resize(static_cast<int>(rows.size()), d->scores.cols());
+    for (size_t i = 0; i < rows.size(); ++i) {
+      f->vertices.push_back(balls.centre(rows[i]));
+      f->scores.row(static_cast<int>(i)) = d->scores.row(rows[i]);
+    }
     ctx.info(fmt::format("{}: {} features", d->geodesics->mesh->name, f->vertices.size()));
     ctx.metric("n_features", static_cast<int>(f->vertices.size()));
     ctx.out<Features>("features", std::move(f));

@@ -50,7 +50,7 @@ struct Descriptor {
   std::vector<double> radii;  // absolute, ascending; the last is the base radius rho_B
   std::string spacing;        // exponential or linear
   std::string area;           // whole or partial
-  Eigen::MatrixXd scores;     // #V by R, column R-1 is the base ring
+  Eigen::MatrixXd scores;     // one row per vicinity (geodesics->balls rows: every vertex, or the centres); column R-1 is the base ring
 };
 
 struct Features {
@@ -68,6 +68,8 @@ struct Affinity {
   std::vector<Candidate> candidates;
   Eigen::SparseMatrix<double> matrix;  // candidates x candidates, symmetric, non-negative
   std::string order;                   // first, second or double
+  Eigen::MatrixXd source_distances;    // among the source features (empty for first order only)
+  Eigen::MatrixXd target_distances;    // among the target features
 };
 
 struct Scores {

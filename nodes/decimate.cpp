@@ -1,0 +1,94 @@
+// decimate: quadric edge collapse to a target vertex count, keeping the map to the file's vertices.
+#include "nodes/decimate.h"
+
+#include "algorithms/mesh_io.h"
+#include "engine/context.h"
+
+#include <algorithm>
+#include <chrono>
+#include <stdexcept>
+
+namespace isoring::nodes {
+
+using namespace engine;
+
+DecimatedMesh decimate_mesh(const std::shared_ptr<const Mesh>& mesh, const decimate::Options& options) {
+  decimate::Result r = decimate::decimate(mesh->surface, options);
+  // Nothing removed (small enough, or no legal collapse): the input is the better answer, unreoriented.
+  if (r.surface.n_vertices() == mesh->surface.n_vertices()) return {mesh, r.refused_faces};
+  auto out = std::make_shared<Mesh>();
+  out->name = mesh->name;
+  out->path = mesh->path;
+  out->original_index = std::move(r.original_index);
+  if (!mesh->original_index.empty())
+    for (int& i : out->original_index) i = mesh->original_index[i];
+  // Aliasing: shares the input Mesh's surface instead of copying it.
+  out->original_surface = mesh->original_surface ? mesh->original_surface
+                                                 : std::shared_ptr<const Surface>(mesh, &mesh->surface);
+  out->surface = std::move(r.surface);
+  const mesh_io::Topology topo = mesh_io::analyze(out->surface);
+  out->components = topo.components;
+  out->boundary_loops = topo.boundary_loops;
+  return {std::move(out), r.refused_faces};
+}
+
+namespace {
+
+NodeType decimate_node_type() {
+  NodeType t;
+  t.name = "decimate";
+  t.doc = "Quadric edge collapse (OpenMesh Decimater) to a vertex count; kept vertices stay where they were and map "
+          "back to the file's vertices (original_index), so ground truth still applies";
+  t.inputs = {port<Mesh>("mesh", "the mesh to simplify")};
+  t.outputs = {port<Mesh>("mesh", "the decimated mesh, consistently oriented; the input itself if small enough")};
+  t.params = {
+      int_param("vertices", 6000, "vertices to keep (6000 is the thesis's scale); a smaller mesh passes unchanged; "
+                "0: use ratio", 0.0),
+      real_param("ratio", 1.0, "fraction of the vertices to keep, used when vertices is 0 (1: unchanged)", 0.0, 1.0,
+                 /*min_exclusive=*/true),
+  };
+  t.run = [](NodeContext& ctx) {
+    auto mesh = ctx.in<Mesh>("mesh");
+    const std::int64_t vertices = ctx.params().integer("vertices");
+    if (vertices > 0 && vertices < 4)
+      throw NodeError(fmt::format("param vertices = {} is below 4, the smallest closed mesh; give 0 to use ratio",
+                                  vertices));
+    decimate::Options options;
+    options.target_vertices = static_cast<int>(std::min<std::int64_t>(vertices, mesh->surface.n_vertices()));
+    options.ratio = ctx.params().real("ratio");
+    const int before = mesh->surface.n_vertices();
+    const auto start = std::chrono::steady_clock::now();
+    DecimatedMesh d;
+    int target = 0;
+    try {
+      target = decimate::resolve_target(before, options);
+      d = decimate_mesh(mesh, options);
+    } catch (const std::invalid_argument& e) {
+      throw NodeError(fmt::format("{}: {}", mesh->name, e.what()));
+    } catch (const std::runtime_error& e) {  // more than 1% non-manifold faces
+      throw NodeError(fmt::format("{}: {}", mesh->name, e.what()));
+    }
+    const double seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
+    const int after = d.mesh->surface.n_vertices();
+    if (d.refused_faces > 0)
+      ctx.warn(fmt::format("{}: {} non-manifold faces left out before decimating", mesh->name, d.refused_faces));
+    if (after > target)
+      ctx.warn(fmt::format("{}: no legal collapse left at {} vertices (asked for {})", mesh->name, after, target));
+    if (d.mesh == mesh)
+      ctx.info(fmt::format("{}: {} vertices, nothing to decimate", mesh->name, before));
+    else
+      ctx.info(fmt::format("{}: {} -> {} vertices, {} faces, area {:.6g} -> {:.6g}, {:.2f} s", mesh->name, before,
+                           after, d.mesh->surface.n_faces(), mesh->surface.area, d.mesh->surface.area, seconds));
+    ctx.metric("vertices", after);
+    ctx.metric("faces", d.mesh->surface.n_faces());
+    ctx.metric("refused_faces", d.refused_faces);
+    ctx.out<Mesh>("mesh", std::move(d.mesh));
+  };
+  return t;
+}
+
+}  // namespace
+
+ISORING_REGISTER_NODE(decimate_node_type)
+
+}  // namespace isoring::nodes

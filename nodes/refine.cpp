@@ -1,0 +1,80 @@
+// refine: Correspondences (anchors) x source and target Geodesics -> Correspondences placed on any
+// target vertex by geodesic trilateration, after dropping inconsistent anchors.
+#include "algorithms/trilateration.h"
+#include "algorithms/sampling.h"
+#include "engine/context.h"
+#include "nodes/scale.h"
+#include "nodes/types.h"
+
+#include <cmath>
+
+namespace isoring::nodes {
+
+using namespace engine;
+
+namespace {
+
+NodeType refine_node_type() {
+  NodeType t;
+  t.name = "refine";
+  t.doc = "Drops matches that disagree with the others, then places source points on any target vertex by geodesic "
+          "trilateration from the kept matches (beyond the thesis)";
+  t.inputs = {port<Correspondences>("correspondences", "matches to use as anchors"),
+              port<Geodesics>("source", "source geodesics"), port<Geodesics>("target", "target geodesics")};
+  t.outputs = {port<Correspondences>("correspondences", "refined matches")};
+  t.params = {
+      choice_param("queries", "samples", {"anchors", "samples"},
+                   "what is placed: the anchors' source vertices, or an even sample of the source"),
+      real_param("spacing", 0.08, "samples: distance between sampled source vertices, in `units`", 0.0, std::nullopt,
+                 true),
+      units_param(),
+      real_param("alpha", 0.1, "relative distortion tolerated per unit of distance", 0.0, std::nullopt, true),
+      real_param("floor", 0.01, "smallest tolerance, in `units`", 0.0),
+      real_param("outlier_distortion", 0.15, "anchors whose median pairwise distortion exceeds this are dropped", 0.0),
+      int_param("min_anchors", 4, "never keep fewer anchors than this", 3),
+      int_param("iterations", 2, "leave-one-out re-placements of the anchors' images", 0, 20),
+  };
+  t.run = [](NodeContext& ctx) {
+    auto c = ctx.in<Correspondences>("correspondences");
+    auto src = ctx.in<Geodesics>("source");
+    auto tgt = ctx.in<Geodesics>("target");
+    if (src->mesh != c->source || tgt->mesh != c->target)
+      throw NodeError("the geodesics must be those of the correspondences' source and target meshes");
+    const auto& p = ctx.params();
+    trilateration::Options o;
+    o.alpha = p.real("alpha");
+    o.floor = to_absolute(p, "floor", tgt->mesh->surface);
+    o.outlier_distortion = p.real("outlier_distortion");
+    o.min_anchors = static_cast<int>(p.integer("min_anchors"));
+    o.iterations = static_cast<int>(p.integer("iterations"));
+    std::vector<trilateration::Anchor> anchors;
+    for (const auto& m : c->matches) anchors.push_back({m.source_vertex, m.target_vertex});
+    if (static_cast<int>(anchors.size()) < o.min_anchors)
+      throw NodeError(fmt::format("{} matches to refine from, fewer than min_anchors = {}", anchors.size(),
+                                  o.min_anchors));
+    std::vector<int> queries;
+    if (p.string("queries") == "anchors") {
+      for (const auto& a : anchors) queries.push_back(a.source);
+    } else {
+      queries = sampling::poisson_sample(src->mesh->surface, to_absolute(p, "spacing", src->mesh->surface));
+    }
+    auto r = trilateration::run(*src->oracle, *tgt->oracle, anchors, queries, o, [&] { ctx.check_stop(); });
+    auto out = std::make_shared<Correspondences>();
+    out->source = c->source;
+    out->target = c->target;
+    for (size_t q = 0; q < queries.size(); ++q)
+      if (r.placements[q].target >= 0)
+        out->matches.push_back({queries[q], r.placements[q].target, std::exp(-r.placements[q].cost)});
+    ctx.info(fmt::format("{} of {} anchors kept; {} points placed", r.anchors.size(), anchors.size(),
+                         out->matches.size()));
+    ctx.metric("anchors_kept", static_cast<int>(r.anchors.size()));
+    ctx.out<Correspondences>("correspondences", std::move(out));
+  };
+  return t;
+}
+
+}  // namespace
+
+ISORING_REGISTER_NODE(refine_node_type)
+
+}  // namespace isoring::nodes
