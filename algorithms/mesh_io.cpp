@@ -10,6 +10,7 @@
 #include <filesystem>
 #include <fstream>
 #include <map>
+#include <mutex>
 #include <numeric>
 #include <sstream>
 
@@ -312,6 +313,10 @@ RawMesh read_mesh(const std::string& path, const LoadOptions& options) {
   OpenMesh::IO::Options opt;
   bool ok = false;
   try {
+    // OpenMesh's readers are process-wide singletons that keep parse state in members (the PLY reader
+    // does): two loads at once, as the source and target branches do, would corrupt each other.
+    static std::mutex reader_mutex;
+    std::lock_guard lock(reader_mutex);
     ok = OpenMesh::IO::IOManager().read(path, importer, opt);
   } catch (const std::exception& e) {
     throw MeshError(path, std::string("the reader failed: ") + e.what());

@@ -6,7 +6,9 @@
 #include <doctest/doctest.h>
 
 #include <filesystem>
+#include <atomic>
 #include <fstream>
+#include <thread>
 
 using namespace isoring;
 namespace fs = std::filesystem;
@@ -138,4 +140,36 @@ TEST_CASE("every mesh in ../shared/data loads with the file's vertex count") {
     ++checked;
   }
   CHECK(checked >= 50);
+}
+
+TEST_CASE("loads from several threads at once agree (OpenMesh's readers keep state)") {
+  // The source and target branches load at the same time; a race in the reader once turned a PLY's
+  // faces into empty ones.
+  std::string ply = "ply\nformat ascii 1.0\nelement vertex 400\nproperty float x\nproperty float y\nproperty float z\n"
+                    "element face 722\nproperty list uchar int vertex_indices\nend_header\n";
+  for (int j = 0; j < 20; ++j)
+    for (int i = 0; i < 20; ++i) ply += std::to_string(i) + " " + std::to_string(j) + " " + std::to_string((i * j) % 3) + "\n";
+  for (int j = 0; j + 1 < 20; ++j)
+    for (int i = 0; i + 1 < 20; ++i) {
+      int a = j * 20 + i, b = a + 1, c = a + 20, d = c + 1;
+      ply += "3 " + std::to_string(a) + " " + std::to_string(b) + " " + std::to_string(d) + "\n";
+      ply += "3 " + std::to_string(a) + " " + std::to_string(d) + " " + std::to_string(c) + "\n";
+    }
+  const fs::path p = write("threads.ply", ply);
+  const auto reference = mesh_io::read_mesh(p.string());
+  std::vector<std::thread> threads;
+  std::atomic<int> mismatches{0};
+  for (int t = 0; t < 4; ++t)
+    threads.emplace_back([&] {
+      for (int k = 0; k < 10; ++k) {
+        try {
+          auto raw = mesh_io::read_mesh(p.string());
+          if (raw.faces != reference.faces || raw.positions != reference.positions) ++mismatches;
+        } catch (const std::exception&) {
+          ++mismatches;
+        }
+      }
+    });
+  for (auto& t : threads) t.join();
+  CHECK(mismatches == 0);
 }

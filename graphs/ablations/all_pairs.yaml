@@ -1,0 +1,23 @@
+graph: all_pairs
+description: graphs/paper.yaml with the thesis's all-pairs distance map (mode all_pairs, a vicinity around every vertex) instead of local vicinities around sampled centres, on both sides; the n x n map is for small meshes such as tosca5k (about 5000 vertices, 95 MiB a side)
+vars:
+  source: builtin:creature         # mesh files, or builtin:NAME (the default pair is procedural, identity ground truth)
+  target: builtin:creature-bent
+  truth: identity                  # identity, sym:FILE, vts:A.vts,B.vts, or empty
+  truth_sym: ""                    # the left-right flipped ground truth, same forms
+  radius: 0.05                     # rho_B / sqrt(area)
+nodes:
+  src:      {type: load, params: {path: "${source}"}}
+  tgt:      {type: load, params: {path: "${target}"}}
+  geo_src:  {type: geodesic, in: {mesh: src.mesh}, params: {method: fmm, radius: "${radius}", mode: all_pairs, centres: all}}
+  geo_tgt:  {type: geodesic, in: {mesh: tgt.mesh}, params: {method: fmm, radius: "${radius}", mode: all_pairs, centres: all}}
+  desc_src: {type: descriptor, in: {geodesics: geo_src.geodesics}, params: {radius: "${radius}", rings: 9, spacing: exponential}}
+  desc_tgt: {type: descriptor, in: {geodesics: geo_tgt.geodesics}, params: {radius: "${radius}", rings: 9, spacing: exponential}}
+  feat_src: {type: nms, in: {descriptor: desc_src.descriptor}, params: {max_features: 80}}
+  feat_tgt: {type: nms, in: {descriptor: desc_tgt.descriptor}, params: {max_features: 80}}
+  affinity: {type: affinity, in: {source: feat_src.features, target: feat_tgt.features}, params: {order: double, sd1: 0.1, tolerance: distortion, sd2: 0.1, cutoff: 0.1}}
+  spectral: {type: spectral, in: {affinity: affinity.affinity}}
+  match:    {type: discretize, in: {scores: spectral.scores}, params: {method: hungarian, refine: ipfp}}
+  refine:   {type: refine, in: {correspondences: match.correspondences, source: geo_src.geodesics, target: geo_tgt.geodesics}}
+  error:    {type: error, in: {correspondences: refine.correspondences, geodesics: geo_tgt.geodesics}, params: {truth: "${truth}", truth_sym: "${truth_sym}"}}
+  export:   {type: export_correspondences, in: {correspondences: refine.correspondences, metrics: error.metrics}}
