@@ -70,12 +70,14 @@ Result grow(const std::vector<affinity::Candidate>& c, const Eigen::VectorXd& sc
   std::vector<std::vector<int>> groups(seeds);
   tbb::parallel_for(0, seeds, [&](int s) { groups[s] = grow_from(order[s], c, scores, sd, td, o, ns, nt); });
   // The largest group wins; ties go to the stronger seed, so the result is deterministic.
-  int best = 0;
-  for (int s = 1; s < seeds; ++s)
-    if (groups[s].size() > groups[best].size()) best = s;
-  r.chosen = groups[best];
-  std::sort(r.chosen.begin(), r.chosen.end());
-  r.seed = order[best];
+  for (auto& g : groups) std::sort(g.begin(), g.end());
+  std::vector<int> by_size(seeds);
+  std::iota(by_size.begin(), by_size.end(), 0);
+  std::stable_sort(by_size.begin(), by_size.end(), [&](int a, int b) { return groups[a].size() > groups[b].size(); });
+  for (int s : by_size)
+    if (std::find(r.groups.begin(), r.groups.end(), groups[s]) == r.groups.end()) r.groups.push_back(groups[s]);
+  r.chosen = r.groups.front();
+  r.seed = order[by_size.front()];
   r.hypotheses = seeds;
   return r;
 }

@@ -19,9 +19,11 @@ struct Options {
 };
 
 struct Result {
-  std::vector<int> chosen;  // candidate indices, one-to-one
+  std::vector<int> chosen;  // candidate indices, one-to-one: the largest group
   int seed = -1;
   int hypotheses = 0;
+  // The distinct groups, largest first (ties: stronger seed); groups.front() == chosen.
+  std::vector<std::vector<int>> groups;
 };
 
 // `scores` has one entry per candidate (the eigenvector); distances are among the features of each side.

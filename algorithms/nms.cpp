@@ -3,11 +3,33 @@
 #include <oneapi/tbb/parallel_for.h>
 
 #include <algorithm>
+#include <limits>
 #include <numeric>
 
 namespace isoring::nms {
 
-std::vector<int> suppress(const Eigen::VectorXd& score, const geodesic::Balls& balls, const Options& options) {
+std::vector<int> spread(const std::vector<int>& features, const std::vector<Vec3>& positions, int count) {
+  const int n = static_cast<int>(features.size());
+  if (count >= n) return features;
+  std::vector<double> gap(n, std::numeric_limits<double>::infinity());
+  std::vector<char> kept(n, 0);
+  int next = 0;  // the best-scoring one
+  for (int k = 0; k < count; ++k) {
+    kept[next] = 1;
+    for (int i = 0; i < n; ++i) gap[i] = std::min(gap[i], (positions[i] - positions[next]).norm());
+    next = -1;
+    for (int i = 0; i < n; ++i)
+      if (!kept[i] && (next < 0 || gap[i] > gap[next])) next = i;
+    if (next < 0) break;
+  }
+  std::vector<int> out;
+  for (int i = 0; i < n; ++i)
+    if (kept[i]) out.push_back(features[i]);  // still by decreasing score
+  return out;
+}
+
+std::vector<int> suppress(const Eigen::VectorXd& score, const geodesic::Balls& balls, const Options& options,
+                          const std::vector<Vec3>& positions) {
   const int rows = static_cast<int>(score.size());
   // a beats b: a higher score, or an equal one and a lower row.
   auto beats = [&](int a, int b) { return score[a] > score[b] || (score[a] == score[b] && a < b); };
@@ -44,8 +66,15 @@ std::vector<int> suppress(const Eigen::VectorXd& score, const geodesic::Balls& b
     }
   }
   std::sort(features.begin(), features.end(), beats);
-  if (options.max_features > 0 && static_cast<int>(features.size()) > options.max_features)
-    features.resize(options.max_features);
+  if (options.max_features > 0 && static_cast<int>(features.size()) > options.max_features) {
+    if (positions.empty()) {
+      features.resize(options.max_features);
+    } else {
+      std::vector<Vec3> at;
+      for (int r : features) at.push_back(positions[balls.centre(r)]);
+      features = spread(features, at, options.max_features);
+    }
+  }
   return features;
 }
 

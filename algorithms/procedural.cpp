@@ -95,8 +95,8 @@ Surface builtin(const std::string& name) {
     o.around = 64;
   }
   if (name == "creature-bent" || name == "creature-fine-bent") {
-    o.bend = 1.0;
-    o.twist = 0.5;
+    o.bend = 0.6;
+    o.twist = 0.0;
   }
   if (name == "creature" || name == "creature-bent" || name == "creature-fine" || name == "creature-fine-bent")
     return creature(o);

@@ -22,80 +22,98 @@ std::vector<std::vector<double>> fields(const geodesic::DistanceOracle& oracle, 
   return out;
 }
 
-double median(std::vector<double> v) {
-  if (v.empty()) return 0.0;
-  auto mid = v.begin() + v.size() / 2;
-  std::nth_element(v.begin(), mid, v.end());
-  return *mid;
-}
-
 }  // namespace
 
-std::vector<double> anchor_distortion(const std::vector<std::vector<double>>& sf,
-                                      const std::vector<std::vector<double>>& tf, const std::vector<Anchor>& anchors,
-                                      double floor) {
-  const int k = static_cast<int>(anchors.size());
-  std::vector<double> out(k, 0.0);
-  for (int j = 0; j < k; ++j) {
-    std::vector<double> e;
-    for (int i = 0; i < k; ++i) {
-      if (i == j) continue;
-      const double ds = 0.5 * (sf[j][anchors[i].source] + sf[i][anchors[j].source]);
-      const double dt = 0.5 * (tf[j][anchors[i].target] + tf[i][anchors[j].target]);
-      if (!std::isfinite(ds) || !std::isfinite(dt)) continue;
-      e.push_back(std::abs(ds - dt) / (0.5 * (ds + dt) + floor + 1e-300));
-    }
-    out[j] = median(std::move(e));
-  }
-  return out;
-}
-
-std::vector<int> consistent_anchors(const std::vector<std::vector<double>>& sf,
+Eigen::MatrixXd pairwise_distortion(const std::vector<std::vector<double>>& sf,
                                     const std::vector<std::vector<double>>& tf, const std::vector<Anchor>& anchors,
-                                    const Options& o) {
+                                    double floor) {
   const int k = static_cast<int>(anchors.size());
-  // Pairwise distortion between anchors, and a consistency weight from it.
-  Eigen::MatrixXd e = Eigen::MatrixXd::Zero(k, k), w = Eigen::MatrixXd::Zero(k, k);
+  Eigen::MatrixXd e = Eigen::MatrixXd::Zero(k, k);
   for (int i = 0; i < k; ++i)
-    for (int j = 0; j < k; ++j) {
-      if (i == j) continue;
+    for (int j = i + 1; j < k; ++j) {
       const double ds = 0.5 * (sf[i][anchors[j].source] + sf[j][anchors[i].source]);
       const double dt = 0.5 * (tf[i][anchors[j].target] + tf[j][anchors[i].target]);
-      e(i, j) = (std::isfinite(ds) && std::isfinite(dt)) ? std::abs(ds - dt) / (0.5 * (ds + dt) + o.floor + 1e-300)
-                                                         : std::numeric_limits<double>::infinity();
-      const double x = e(i, j) / o.outlier_distortion;
-      w(i, j) = std::isfinite(x) ? std::exp(-0.5 * x * x) : 0.0;
+      const double d = (std::isfinite(ds) && std::isfinite(dt)) ? std::abs(ds - dt) / (0.5 * (ds + dt) + floor + 1e-300)
+                                                                : std::numeric_limits<double>::infinity();
+      e(i, j) = e(j, i) = d;
     }
-  // The dominant cluster of mutually consistent anchors (the principal eigenvector of w, as in
-  // spectral matching), grown greedily from its strongest member: an anchor joins when its mean
-  // distortion against the core is within tolerance. Wrong matches, even many, rarely agree with
-  // each other, so they stay out.
+  return e;
+}
+
+std::vector<int> grow_group(const Eigen::MatrixXd& e, int seed, double tolerance) {
+  const int k = static_cast<int>(e.rows());
+  std::vector<double> sum(k, 0.0);
+  std::vector<char> in(k, 0);
+  std::vector<int> group;
+  auto add = [&](int i) {
+    group.push_back(i);
+    in[i] = 1;
+    for (int q = 0; q < k; ++q) sum[q] += e(i, q);
+  };
+  add(seed);
+  while (true) {
+    int best = -1;
+    double best_mean = tolerance;
+    for (int q = 0; q < k; ++q) {
+      if (in[q]) continue;
+      const double mean = sum[q] / group.size();
+      if (mean <= best_mean && (best < 0 || mean < best_mean)) {
+        best_mean = mean;
+        best = q;
+      }
+    }
+    if (best < 0) break;
+    add(best);
+  }
+  std::sort(group.begin(), group.end());
+  return group;
+}
+
+std::vector<std::vector<int>> candidate_groups(const Eigen::MatrixXd& e, const Options& o) {
+  const int k = static_cast<int>(e.rows());
+  if (k == 0) return {};
+  // The anchor most consistent with all others seeds the first group, as in spectral matching.
+  Eigen::MatrixXd w(k, k);
+  for (int i = 0; i < k; ++i)
+    for (int j = 0; j < k; ++j) {
+      const double x = e(i, j) / o.outlier_distortion;
+      w(i, j) = (i != j && std::isfinite(x)) ? std::exp(-0.5 * x * x) : 0.0;
+    }
   Eigen::VectorXd v = Eigen::VectorXd::Ones(k);
   for (int it = 0; it < 200; ++it) {
     Eigen::VectorXd next = w * v + 1e-3 * v;
-    const double norm = next.norm();
-    if (norm == 0) break;
-    next /= norm;
+    if (next.norm() == 0) break;
+    next.normalize();
     const bool done = (next - v).norm() < 1e-10;
     v = next;
     if (done) break;
   }
-  std::vector<int> order(k);
-  for (int i = 0; i < k; ++i) order[i] = i;
-  std::stable_sort(order.begin(), order.end(), [&](int a, int b) { return v[a] > v[b]; });
+  // First hypothesis: anchors in the eigenvector's order, each joining when its mean distortion
+  // against those already in is within tolerance.
+  std::vector<int> ranked(k);
+  for (int i = 0; i < k; ++i) ranked[i] = i;
+  std::stable_sort(ranked.begin(), ranked.end(), [&](int a, int b) { return v[a] > v[b]; });
   std::vector<int> core;
-  for (int i : order) {
+  for (int i : ranked) {
     double sum = 0;
     for (int c : core) sum += e(i, c);
     if (core.empty() || sum / core.size() <= o.outlier_distortion) core.push_back(i);
   }
-  // Too few agree: keep the strongest ones rather than nothing, and let the caller report it.
-  for (int i : order) {
-    if (static_cast<int>(core.size()) >= std::min(k, o.min_anchors)) break;
-    if (std::find(core.begin(), core.end(), i) == core.end()) core.push_back(i);
-  }
   std::sort(core.begin(), core.end());
-  return core;
+
+  std::vector<std::vector<int>> groups(k);
+  tbb::parallel_for(0, k, [&](int seed) { groups[seed] = grow_group(e, seed, o.outlier_distortion); });
+  std::vector<std::vector<int>> out{core};
+  std::vector<int> order(k);
+  for (int i = 0; i < k; ++i) order[i] = i;
+  std::stable_sort(order.begin(), order.end(), [&](int a, int b) { return groups[a].size() > groups[b].size(); });
+  for (int seed : order) {
+    if (static_cast<int>(out.size()) >= std::max(1, o.hypotheses)) break;
+    if (static_cast<int>(groups[seed].size()) < std::min(k, o.min_anchors)) break;
+    if (std::find(out.begin(), out.end(), groups[seed]) == out.end()) out.push_back(groups[seed]);
+  }
+  // Too few agree for any group: the strongest group still stands, and the caller reports its size.
+  return out;
 }
 
 Placement place(const std::vector<double>& dq, const std::vector<std::vector<double>>& tf, const Options& o,
@@ -125,8 +143,8 @@ Placement place(const std::vector<double>& dq, const std::vector<std::vector<dou
 }
 
 Result run(const geodesic::DistanceOracle& source, const geodesic::DistanceOracle& target, std::vector<Anchor> anchors,
-           const std::vector<int>& queries, const Options& o,
-           const std::function<void()>& poll) {
+           const std::vector<int>& queries, const Options& o, const std::function<void()>& poll,
+           const std::vector<std::vector<int>>& given_groups) {
   Result result;
   std::vector<int> sv, tv;
   for (const auto& a : anchors) {
@@ -136,14 +154,43 @@ Result run(const geodesic::DistanceOracle& source, const geodesic::DistanceOracl
   auto sf = fields(source, sv, poll);
   auto tf = fields(target, tv, poll);
 
-  std::vector<int> kept = consistent_anchors(sf, tf, anchors, o);
+  // Each group is a hypothesis; the one whose placements of the queries fit best wins.
+  const auto groups =
+      given_groups.empty() ? candidate_groups(pairwise_distortion(sf, tf, anchors, o.floor), o) : given_groups;
+  auto mean_cost = [&](const std::vector<int>& group) {
+    std::vector<std::vector<double>> t;
+    for (int i : group) t.push_back(tf[i]);
+    std::vector<double> costs(queries.size());
+    tbb::parallel_for(0, static_cast<int>(queries.size()), [&](int q) {
+      std::vector<double> dq;
+      for (int i : group) dq.push_back(sf[i][queries[q]]);
+      costs[q] = place(dq, t, o).cost;
+    });
+    double sum = 0;
+    for (double c : costs) sum += c;
+    return costs.empty() ? 0.0 : sum / costs.size();
+  };
+  size_t best = 0;
+  double best_cost = std::numeric_limits<double>::infinity();
+  for (size_t g = 0; g < groups.size(); ++g) {
+    if (poll) poll();
+    const double c = mean_cost(groups[g]);
+    if (c < best_cost) {
+      best_cost = c;
+      best = g;
+    }
+  }
+  result.hypotheses = static_cast<int>(groups.size());
+  result.winning_cost = std::isfinite(best_cost) ? best_cost : 0.0;
+
   std::vector<Anchor> a;
   std::vector<std::vector<double>> s, t;
-  for (int i : kept) {
-    a.push_back(anchors[i]);
-    s.push_back(std::move(sf[i]));
-    t.push_back(std::move(tf[i]));
-  }
+  if (!groups.empty())
+    for (int i : groups[best]) {
+      a.push_back(anchors[i]);
+      s.push_back(std::move(sf[i]));
+      t.push_back(std::move(tf[i]));
+    }
 
   // Re-place each anchor's image from the others: the target feature a source feature was matched to
   // is near, not at, its true image.

@@ -28,6 +28,7 @@ NodeType discretize_node_type() {
       real_param("tolerance", 0.1, "consensus: mean relative distortion against the group that still agrees", 0.0,
                  std::nullopt, true),
       int_param("seeds", 20, "consensus: strongest candidates tried as seeds", 1),
+      int_param("groups", 1, "consensus: how many distinct groups to pass on as hypotheses (a refine node picks)", 1),
       choice_param("refine", "none", {"none", "ipfp"}, "ipfp: integer projected fixed point from the eigenvector"),
       int_param("ipfp_iterations", 50, "IPFP iteration cap", 1),
       real_param("min_score", 0.0, "drop matches whose eigenvector entry is below this fraction of the largest", 0.0,
@@ -62,9 +63,20 @@ NodeType discretize_node_type() {
         ctx.metric("ipfp_iterations", r.iterations);
       }
       auto r = consensus::grow(a.candidates, start, a.source_distances, a.target_distances, o);
-      row_to_col.assign(rows, -1);
-      for (int k : r.chosen) row_to_col[a.candidates[k].source] = a.candidates[k].target;
       ctx.metric("consensus_size", static_cast<int>(r.chosen.size()));
+      auto c = std::make_shared<Correspondences>();
+      c->source = a.source->descriptor->geodesics->mesh;
+      c->target = a.target->descriptor->geodesics->mesh;
+      const int groups = std::min<int>(static_cast<int>(p.integer("groups")), static_cast<int>(r.groups.size()));
+      for (int g = 0; g < groups; ++g)
+        for (int k : r.groups[g]) {
+          const auto& cand = a.candidates[k];
+          c->matches.push_back({a.source->vertices[cand.source], a.target->vertices[cand.target],
+                                s->vector[static_cast<int>(k)]});
+          if (groups > 1) c->group.push_back(g);
+        }
+      ctx.out<Correspondences>("correspondences", std::move(c));
+      return;
     } else if (p.string("refine") == "ipfp") {
       spectral::IpfpOptions o;
       o.max_iterations = static_cast<int>(p.integer("ipfp_iterations"));

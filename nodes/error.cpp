@@ -63,6 +63,7 @@ MapErrors errors_for(const Correspondences& c, const Geodesics& target, const gr
   MapErrors out;
   out.errors.assign(c.matches.size(), NAN);
   tbb::parallel_for(0, static_cast<int>(c.matches.size()), [&](int k) {
+    if (!c.preferred(k)) return;  // only the preferred hypothesis is a map
     const Match& m = c.matches[k];
     const int file_source = c.source->file_index(m.source_vertex);
     if (file_source >= static_cast<int>(map.target_of.size())) return;
@@ -112,7 +113,9 @@ NodeType error_node_type() {
     auto metrics = std::make_shared<Metrics>();
     auto& m = metrics->values;
     const double scale = std::sqrt(c->target->surface.area);
-    m["n_matches"] = static_cast<int>(c->matches.size());
+    int preferred = 0;
+    for (size_t k = 0; k < c->matches.size(); ++k) preferred += c->preferred(k);
+    m["n_matches"] = preferred;
     const double e_max = diameter(*g);
     m["e_max"] = e_max;
     if (direct.empty()) {

@@ -18,7 +18,8 @@ NodeType nms_node_type() {
   t.params = {
       real_param("radius_factor", 1.0, "suppression radius as a multiple of the descriptor's base radius", 0.0,
                  std::nullopt, true),
-      int_param("max_features", 0, "keep at most this many, the best scoring (0: all)", 0),
+      int_param("max_features", 0,
+                "keep at most this many, spread out: the best scoring, then the farthest from those kept (0: all)", 0),
   };
   t.run = [](NodeContext& ctx) {
     auto d = ctx.in<Descriptor>("descriptor");
@@ -32,7 +33,8 @@ NodeType nms_node_type() {
                                   options.radius, balls.radius));
     auto f = std::make_shared<Features>();
     f->descriptor = d;
-    const std::vector<int> rows = nms::suppress(d->scores.col(d->scores.cols() - 1), balls, options);
+    const std::vector<int> rows =
+        nms::suppress(d->scores.col(d->scores.cols() - 1), balls, options, d->geodesics->mesh->surface.positions);
     f->scores.resize(static_cast<int>(rows.size()), d->scores.cols());
     for (size_t i = 0; i < rows.size(); ++i) {
       f->vertices.push_back(balls.centre(rows[i]));

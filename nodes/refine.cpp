@@ -17,7 +17,7 @@ namespace {
 NodeType refine_node_type() {
   NodeType t;
   t.name = "refine";
-  t.doc = "Drops matches that disagree with the others, then places source points on any target vertex by geodesic "
+  t.doc = "Keeps the best-fitting group of mutually consistent matches, then places source points on any target vertex by geodesic "
           "trilateration from the kept matches (beyond the thesis)";
   t.inputs = {port<Correspondences>("correspondences", "matches to use as anchors"),
               port<Geodesics>("source", "source geodesics"), port<Geodesics>("target", "target geodesics")};
@@ -30,8 +30,13 @@ NodeType refine_node_type() {
       units_param(),
       real_param("alpha", 0.1, "relative distortion tolerated per unit of distance", 0.0, std::nullopt, true),
       real_param("floor", 0.01, "smallest tolerance, in `units`", 0.0),
-      real_param("outlier_distortion", 0.15, "anchors whose median pairwise distortion exceeds this are dropped", 0.0),
-      int_param("min_anchors", 4, "never keep fewer anchors than this", 3),
+      real_param("outlier_distortion", 0.15,
+                 "mean relative distortion against a group of anchors that still counts as agreement", 0.0),
+      int_param("min_anchors", 4, "groups of consistent anchors smaller than this are not tried", 3),
+      int_param("hypotheses", 1,
+                "how many consistent groups are tried, the best-fitting one winning (more than 1 favours small groups, "
+                "which fit more easily: measured worse on tosca5k)",
+                1),
       int_param("iterations", 2, "leave-one-out re-placements of the anchors' images", 0, 20),
   };
   t.run = [](NodeContext& ctx) {
@@ -46,6 +51,7 @@ NodeType refine_node_type() {
     o.floor = to_absolute(p, "floor", tgt->mesh->surface);
     o.outlier_distortion = p.real("outlier_distortion");
     o.min_anchors = static_cast<int>(p.integer("min_anchors"));
+    o.hypotheses = static_cast<int>(p.integer("hypotheses"));
     o.iterations = static_cast<int>(p.integer("iterations"));
     std::vector<trilateration::Anchor> anchors;
     for (const auto& m : c->matches) anchors.push_back({m.source_vertex, m.target_vertex});
@@ -54,20 +60,31 @@ NodeType refine_node_type() {
                                   o.min_anchors));
     std::vector<int> queries;
     if (p.string("queries") == "anchors") {
-      for (const auto& a : anchors) queries.push_back(a.source);
+      for (size_t k = 0; k < anchors.size(); ++k)
+        if (c->group.empty() || c->group[k] == 0) queries.push_back(anchors[k].source);
     } else {
       queries = sampling::poisson_sample(src->mesh->surface, to_absolute(p, "spacing", src->mesh->surface));
     }
-    auto r = trilateration::run(*src->oracle, *tgt->oracle, anchors, queries, o, [&] { ctx.check_stop(); });
+    // Hypotheses given by the matcher (consensus groups) replace the refine node's own grouping.
+    std::vector<std::vector<int>> groups;
+    for (size_t k = 0; k < c->group.size(); ++k) {
+      if (c->group[k] >= static_cast<int>(groups.size())) groups.resize(c->group[k] + 1);
+      groups[c->group[k]].push_back(static_cast<int>(k));
+    }
+    auto r = trilateration::run(*src->oracle, *tgt->oracle, anchors, queries, o, [&] { ctx.check_stop(); }, groups);
     auto out = std::make_shared<Correspondences>();
     out->source = c->source;
     out->target = c->target;
     for (size_t q = 0; q < queries.size(); ++q)
       if (r.placements[q].target >= 0)
         out->matches.push_back({queries[q], r.placements[q].target, std::exp(-r.placements[q].cost)});
-    ctx.info(fmt::format("{} of {} anchors kept; {} points placed", r.anchors.size(), anchors.size(),
-                         out->matches.size()));
+    ctx.info(fmt::format("{} of {} anchors kept (best of {} groups, fit {:.3f}); {} points placed", r.anchors.size(),
+                         anchors.size(), r.hypotheses, r.winning_cost, out->matches.size()));
     ctx.metric("anchors_kept", static_cast<int>(r.anchors.size()));
+    double cost = 0;
+    for (const auto& pl : r.placements) cost += pl.cost;
+    ctx.metric("refine_cost", r.placements.empty() ? 0.0 : cost / r.placements.size());
+    ctx.metric("refine_hypotheses", r.hypotheses);
     ctx.out<Correspondences>("correspondences", std::move(out));
   };
   return t;

@@ -90,6 +90,10 @@ struct Correspondences {
   std::shared_ptr<const Mesh> source;
   std::shared_ptr<const Mesh> target;
   std::vector<Match> matches;
+  // Alternative hypotheses: group[k] says which one match k belongs to (0 = the preferred one). Empty
+  // when there is a single map. A hypothesis is one-to-one; the union need not be.
+  std::vector<int> group;
+  bool preferred(size_t k) const { return group.empty() || group[k] == 0; }
 };
 
 struct Metrics {

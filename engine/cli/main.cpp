@@ -1,5 +1,6 @@
 // The isoring command line: run, validate, nodes, describe.
 // Exit codes: 0 success, 1 a user error (bad file, bad graph, a failed node), 2 bad usage.
+#include "engine/cli/bench_geodesic.h"
 #include "engine/describe.h"
 #include "engine/executor.h"
 #include "engine/graph_loader.h"
@@ -100,6 +101,15 @@ int main(int argc, char** argv) {
   auto* describe = app.add_subcommand("describe", "Show a node type's ports and params");
   describe->add_option("type", type_name, "the node type")->required();
 
+  std::string mesh_path;
+  int sources = 5;
+  double bench_radius = 0.05;
+  auto* bench = app.add_subcommand("bench-geodesic", "Time the geodesic methods on a mesh and compare them to exact");
+  bench->add_option("mesh", mesh_path, "the mesh file")->required();
+  bench->add_option("--sources", sources, "how many single-source propagations to time")->check(CLI::Range(1, 1000));
+  bench->add_option("--radius", bench_radius, "vicinity radius over sqrt(area) for the all-vertices timing")
+      ->check(CLI::PositiveNumber);
+
   try {
     app.parse(argc, argv);
   } catch (const CLI::ParseError& e) {
@@ -109,6 +119,7 @@ int main(int argc, char** argv) {
 
   try {
     if (*run) return run_graph(graph_file, overrides, out_dir, threads, quiet, join_command_line(argc, argv));
+    if (*bench) return isoring::cli::bench_geodesic(mesh_path, sources, bench_radius);
     if (*validate) {
       Graph graph = load_graph_file(graph_file, overrides);
       std::cout << fmt::format("{}: ok, {} nodes\n", graph_file, graph.nodes.size());

@@ -1,0 +1,242 @@
+// The docs cannot rot: every graph file under graphs/ and every ```yaml block in docs/*.md loads (types,
+// params and ports validated), and docs/nodes.md is what the registry renders.
+//
+// After changing a node type, regenerate docs/nodes.md with
+//   ISORING_WRITE_NODES_MD=1 build/isoring_tests -tc="docs/nodes.md*"
+#include "node_runner.h"
+
+#include "engine/describe.h"
+#include "engine/graph_loader.h"
+#include "nodes/types.h"
+
+#include <doctest/doctest.h>
+
+#include <algorithm>
+#include <cstdlib>
+#include <filesystem>
+#include <fstream>
+#include <sstream>
+#include <string>
+#include <vector>
+
+namespace fs = std::filesystem;
+using namespace isoring;
+
+namespace {
+
+std::string read_text(const fs::path& path) {
+  std::ifstream in(path, std::ios::binary);
+  std::ostringstream text;
+  text << in.rdbuf();
+  return text.str();
+}
+
+std::vector<std::string> split_lines(const std::string& text) {
+  std::vector<std::string> lines;
+  std::istringstream in(text);
+  for (std::string line; std::getline(in, line);) {
+    if (!line.empty() && line.back() == '\r') line.pop_back();
+    lines.push_back(line);
+  }
+  return lines;
+}
+
+// The files with extension `ext` under `dir`, sorted so that failures come in a stable order.
+std::vector<fs::path> files_under(const fs::path& dir, const std::string& ext, bool recursive) {
+  std::vector<fs::path> out;
+  if (!fs::is_directory(dir)) return out;
+  auto take = [&](const fs::directory_entry& e) {
+    if (e.is_regular_file() && e.path().extension() == ext) out.push_back(e.path());
+  };
+  if (recursive)
+    for (const auto& e : fs::recursive_directory_iterator(dir)) take(e);
+  else
+    for (const auto& e : fs::directory_iterator(dir)) take(e);
+  std::sort(out.begin(), out.end());
+  return out;
+}
+
+struct FencedBlock {
+  std::string language;  // the info string after the opening fence, e.g. "yaml"
+  int fence_line = 0;    // 1-based line of the opening fence
+  std::string text;      // the lines between the fences, with the fence's indentation removed
+  bool closed = true;
+};
+
+// The ``` fenced code blocks of a Markdown text.
+std::vector<FencedBlock> fenced_blocks(const std::string& markdown) {
+  std::vector<FencedBlock> blocks;
+  const std::vector<std::string> lines = split_lines(markdown);
+  for (size_t i = 0; i < lines.size(); ++i) {
+    const size_t indent = lines[i].find_first_not_of(' ');
+    if (indent == std::string::npos || lines[i].compare(indent, 3, "```") != 0) continue;
+    FencedBlock block;
+    block.fence_line = static_cast<int>(i) + 1;
+    block.language = lines[i].substr(indent + 3);
+    block.language.erase(block.language.find_last_not_of(' ') + 1);
+    block.closed = false;
+    for (++i; i < lines.size(); ++i) {
+      const size_t k = lines[i].find_first_not_of(' ');
+      if (k != std::string::npos && lines[i].compare(k, 3, "```") == 0 &&
+          lines[i].find_first_not_of("` ", k) == std::string::npos) {
+        block.closed = true;
+        break;
+      }
+      const size_t strip = std::min(indent, k == std::string::npos ? lines[i].size() : k);
+      block.text += lines[i].substr(strip) + "\n";
+    }
+    blocks.push_back(std::move(block));
+  }
+  return blocks;
+}
+
+// Whether `isoring` itself has this node type. The test binary also has the test-only types of tests/
+// (named test_*) and the example node of examples/scale_node.cpp, which is compiled into the tests only.
+bool in_isoring_binary(const std::string& type_name) {
+  return type_name.rfind("test_", 0) != 0 && type_name != "scale";
+}
+
+// What `isoring nodes --markdown` prints: the reference of the registry without the test-only types.
+std::string isoring_reference_markdown() {
+  const engine::Registry& global = engine::Registry::global();
+  engine::Registry registry;
+  for (const auto& name : global.names())
+    if (in_isoring_binary(name)) registry.add(*global.find(name));
+  return engine::node_reference_markdown(registry);
+}
+
+}  // namespace
+
+TEST_CASE("graph files: every *.yaml under graphs/ loads, and is named after its file") {
+  const fs::path root = testing::source_dir();
+  const std::vector<fs::path> files = files_under(root / "graphs", ".yaml", /*recursive=*/true);
+  CHECK_MESSAGE(files.size() >= 2, "expected graphs/paper.yaml and graphs/features.yaml at least");
+  for (const auto& file : files) {
+    const std::string relative = fs::relative(file, root).string();
+    CAPTURE(relative);
+    try {
+      const engine::Graph graph = engine::load_graph_file(file.string());
+      CHECK_MESSAGE(graph.name == file.stem().string(),
+                    (relative + ": `graph: " + graph.name + "` should be the file's stem, " + file.stem().string()));
+    } catch (const engine::GraphError& e) {
+      FAIL_CHECK(e.what());
+    }
+  }
+}
+
+// Each ablation is graphs/paper.yaml with one change, so that a change to the paper graph cannot leave
+// the ablations behind: it loads to the same nodes, params and inputs as the paper graph with these
+// overrides. (thesis.yaml differs in many places on purpose; no_refine.yaml is checked below.)
+TEST_CASE("graph files: each ablation is graphs/paper.yaml with one change") {
+  const fs::path root = testing::source_dir();
+  const std::vector<std::pair<std::string, std::vector<std::string>>> ablations = {
+      {"linear", {"desc_src.spacing=linear", "desc_tgt.spacing=linear"}},
+      {"first_order", {"affinity.order=first"}},
+      {"second_order", {"affinity.order=second"}},
+      {"greedy", {"match.method=greedy", "match.refine=none"}},
+      {"exact", {"geo_src.method=exact", "geo_tgt.method=exact"}},
+      {"dijkstra", {"geo_src.method=dijkstra", "geo_tgt.method=dijkstra"}},
+      {"partial", {"desc_src.area=partial", "desc_tgt.area=partial"}},
+      {"all_pairs", {"geo_src.mode=all_pairs", "geo_tgt.mode=all_pairs", "geo_src.centres=all", "geo_tgt.centres=all"}},
+      {"no_refine", {}},
+  };
+  auto inputs_of = [](const engine::Graph& g, const engine::GraphNode& node) {
+    std::vector<std::string> out;
+    for (const auto& in : node.inputs) out.push_back(in.port + "=" + g.nodes[in.producer].id + "." + in.producer_port);
+    return out;
+  };
+  for (const auto& [stem, overrides] : ablations) {
+    const std::string relative = "graphs/ablations/" + stem + ".yaml";
+    CAPTURE(relative);
+    const engine::Graph paper = engine::load_graph_file((root / "graphs" / "paper.yaml").string(), overrides);
+    const engine::Graph ablation = engine::load_graph_file((root / relative).string());
+    CHECK_MESSAGE(ablation.vars == paper.vars, (relative + ": the vars differ from graphs/paper.yaml's"));
+    for (const auto& node : paper.nodes) {
+      const int k = ablation.index_of(node.id);
+      if (stem == "no_refine" && node.id == "refine") {
+        CHECK_MESSAGE(k < 0, (relative + ": still has the refine node"));
+        continue;
+      }
+      if (k < 0) {
+        FAIL_CHECK((relative + ": has no node " + node.id + ", unlike graphs/paper.yaml"));
+        continue;
+      }
+      const engine::GraphNode& other = ablation.nodes[k];
+      const std::string where = relative + ": node " + node.id;
+      CHECK_MESSAGE(other.type == node.type, (where + " has another type than in graphs/paper.yaml"));
+      for (const auto& [name, value] : node.params.all()) {
+        const bool same = other.params.has(name) && other.params.all().at(name) == value;
+        CHECK_MESSAGE(same, (where + ": param " + name + " is not graphs/paper.yaml's " + engine::to_string(value) +
+                             " (with " + std::to_string(overrides.size()) + " overrides for this ablation)"));
+      }
+      std::vector<std::string> want = inputs_of(paper, node);
+      if (stem == "no_refine")
+        for (auto& in : want)
+          if (in == "correspondences=refine.correspondences") in = "correspondences=match.correspondences";
+      CHECK_MESSAGE(inputs_of(ablation, other) == want, (where + ": its inputs differ from graphs/paper.yaml's"));
+    }
+    const size_t expected_nodes = paper.nodes.size() - (stem == "no_refine" ? 1 : 0);
+    CHECK_MESSAGE(ablation.nodes.size() == expected_nodes, (relative + ": has nodes that graphs/paper.yaml lacks"));
+  }
+}
+
+TEST_CASE("docs: every ```yaml block in docs/*.md is a complete graph file") {
+  const fs::path root = testing::source_dir();
+  int yaml_blocks = 0;
+  for (const auto& file : files_under(root / "docs", ".md", /*recursive=*/false)) {
+    const std::string relative = fs::relative(file, root).string();
+    for (const auto& block : fenced_blocks(read_text(file))) {
+      const std::string where = relative + ":" + std::to_string(block.fence_line);
+      CHECK_MESSAGE(block.closed, (where + ": this ``` block is never closed"));
+      if (block.language != "yaml") continue;
+      ++yaml_blocks;
+      // Blank lines in front, so that the loader's line numbers are the Markdown file's.
+      const std::string text = std::string(static_cast<size_t>(block.fence_line), '\n') + block.text;
+      try {
+        engine::load_graph_text(text, relative);
+      } catch (const engine::GraphError& e) {
+        FAIL_CHECK((where + ": the ```yaml block is not a valid graph (use ```text for fragments): " + e.what()));
+      }
+    }
+  }
+  CHECK_MESSAGE(yaml_blocks > 0, "no ```yaml block found in docs/*.md");
+}
+
+TEST_CASE("docs/nodes.md is what `isoring nodes --markdown` prints") {
+  const fs::path path = testing::source_dir() / "docs" / "nodes.md";
+  const std::string expected = isoring_reference_markdown();
+  if (const char* write = std::getenv("ISORING_WRITE_NODES_MD"); write && std::string(write) != "0") {
+    std::ofstream(path, std::ios::binary) << expected;
+    MESSAGE(("wrote " + path.string()));
+  }
+  const std::string actual = fs::exists(path) ? read_text(path) : std::string();
+  if (actual == expected) return;
+  const std::vector<std::string> want = split_lines(expected), have = split_lines(actual);
+  size_t line = 0;
+  while (line < want.size() && line < have.size() && want[line] == have[line]) ++line;
+  const std::string message = "docs/nodes.md:" + std::to_string(line + 1) + ": differs from the registry; expected \"" +
+                              (line < want.size() ? want[line] : "<end of file>") + "\", found \"" +
+                              (line < have.size() ? have[line] : "<end of file>") +
+                              "\". Regenerate it: ISORING_WRITE_NODES_MD=1 isoring_tests -tc=\"docs/nodes.md*\"";
+  FAIL_CHECK(message);
+}
+
+// The node test shown in docs/adding-a-node.md, so that the example there compiles and passes.
+TEST_CASE("docs/adding-a-node.md: the scale node multiplies coordinates and keeps the faces") {
+  auto run = isoring::testing::run_snippet(R"(
+  src:    {type: load, params: {path: "builtin:creature"}}
+  scaled: {type: scale, in: {mesh: src.mesh}, params: {factor: 2}}
+)");
+  REQUIRE_MESSAGE(run.result.ok, run.result.error);
+  auto src = run.output<isoring::Mesh>("src", "mesh");
+  auto out = run.output<isoring::Mesh>("scaled", "mesh");
+  REQUIRE(out);
+  CHECK(out->surface.faces == src->surface.faces);
+  CHECK(out->surface.positions[7].x() == doctest::Approx(2 * src->surface.positions[7].x()));
+  CHECK(out->surface.area == doctest::Approx(4 * src->surface.area));  // areas grow by factor^2
+
+  // factor must be > 0: the graph is refused before anything runs.
+  CHECK_THROWS_AS(isoring::testing::run_snippet("  src: {type: load}\n"
+                                                "  s: {type: scale, in: {mesh: src.mesh}, params: {factor: 0}}\n"),
+                  isoring::engine::GraphError);
+}
