@@ -43,7 +43,7 @@ class Propagator {
     int unsplit = 0;   // no vertex found: the corner gets edge updates only
   };
 
-  // The surface must outlive the propagator. Method::exact is not handled here (see geodesic_exact.h)
+  // The surface must outlive the propagator. Method::exact is not handled here (see make_exact_oracle in distance_oracle.h)
   // and throws std::invalid_argument.
   Propagator(const Surface& surface, Method method);
   Propagator(const Surface& surface, Method method, const Options& options);

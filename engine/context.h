@@ -50,7 +50,7 @@ class NodeContext {
   // A number or object that goes to metrics.json (and to a sweep's results table).
   void metric(const std::string& key, nlohmann::json value) { metrics_[key] = std::move(value); }
 
-  // Files go to the run folder; without one (tests, validate) they are skipped.
+  // Files go to the run folder; without one (tests that pass no run folder) they are skipped.
   bool has_run_folder() const { return !run_dir_.empty(); }
   const std::filesystem::path& run_folder() const { return run_dir_; }
   void write_file(const std::string& name, const std::string& contents);

@@ -52,8 +52,9 @@ std::string node_reference_markdown(const Registry& registry) {
     if (!t.params.empty()) {
       out += "\n| param | kind | default | range | doc |\n|---|---|---|---|---|\n";
       for (const auto& p : t.params)
-        out += fmt::format("| `{}` | {} | `{}` | {} | {} |\n", p.name, kind_name(p.kind), to_string(p.default_value),
-                           p.range_text(), p.doc);
+        out += fmt::format("| `{}` | {} | `{}` | {} | {} |\n", p.name, kind_name(p.kind),
+                           to_string(p.default_value).empty() ? "\"\"" : to_string(p.default_value), p.range_text(),
+                           p.doc);
     }
   }
   return out;

@@ -84,6 +84,7 @@ class Loader {
 
   std::string file_;
   const Registry& registry_;
+  mutable std::string used_override_;  // the last var from the command line that substitute() used
   std::map<std::string, Located> vars_;
   // node id -> param -> overriding text
   std::map<std::string, std::map<std::string, std::string>> param_overrides_;
@@ -113,6 +114,7 @@ std::string Loader::substitute(const Located& value, const std::string& path) co
                        vars_.empty() ? "; the graph declares no vars" : ""));
     }
     out += it->second.text;
+    if (!it->second.origin.empty()) used_override_ = name;
     i = close + 1;
   }
   return out;
@@ -140,6 +142,8 @@ void Loader::parse_overrides(const std::vector<std::string>& overrides) {
     } else {
       std::string node = key.substr(0, dot);
       std::string param = key.substr(dot + 1);
+      // The key path that error messages print (nodes.ID.params.NAME) works as an override too.
+      if (param.rfind("params.", 0) == 0) param = param.substr(7);
       param_overrides_[node][param] = value;
       node_overrides_.emplace_back(node, param);
     }
@@ -245,12 +249,14 @@ Graph Loader::load(const std::string& text, const std::vector<std::string>& over
         continue;
       }
       const std::string key_path = path + ".params." + spec.name;
+      used_override_.clear();
       std::string text = substitute(g->second, key_path);
       auto parsed = parse_param(spec, text);
       if (auto* err = std::get_if<std::string>(&parsed)) {
         std::string hint;
         if (spec.kind == ParamKind::choice) hint = did_you_mean(text, spec.choices);
         std::string via = text != g->second.text ? fmt::format(" (from \"{}\")", g->second.text) : "";
+        if (!used_override_.empty()) via += fmt::format(" (var {} was set on the command line)", used_override_);
         fail(g->second.where, key_path, *err + via + hint);
       }
       node.params.set(spec.name, std::get<ParamValue>(parsed));

@@ -5,7 +5,7 @@
 // Overrides (from the command line) are `name=value`:
 //   radius=0.06            a var declared under `vars:`
 //   desc_src.rings=5       a node param, as NODE.PARAM
-//   nodes.desc_src.rings=5 the same, spelled as its key path in the file
+//   nodes.desc_src.rings=5 the same; nodes.desc_src.params.rings=5, the key path errors print, too
 #pragma once
 
 #include "engine/graph.h"

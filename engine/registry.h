@@ -47,7 +47,7 @@ PortSpec port(std::string name, std::string doc) {
 struct NodeType {
   std::string name;
   std::string doc;
-  // Bump when the algorithm's results change, so cached outputs are not reused.
+  // Bump when the algorithm's results change; shown by `describe`, so outputs can be told apart.
   int version = 1;
   std::vector<PortSpec> inputs;
   std::vector<PortSpec> outputs;

@@ -1,5 +1,5 @@
 // A complete node type in one file: `scale` multiplies a mesh's coordinates by a factor.
-// It is the example of docs/adding-a-node.md, and the tests use it to check scale invariance.
+// It is the example of docs/adding-a-node.md; tests/test_pipeline.cpp uses it to check scale invariance.
 #include "engine/context.h"  // NodeContext, NodeType, port<T>, params, ISORING_REGISTER_NODE
 #include "nodes/types.h"     // the port types: Mesh, Geodesics, ...
 

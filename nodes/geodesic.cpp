@@ -72,7 +72,8 @@ NodeType geodesic_node_type() {
   NodeType t;
   t.name = "geodesic";
   t.doc = "Geodesic distance oracle: fast marching (Kimmel-Sethian with obtuse unfolding), exact (CGAL) or Dijkstra; "
-          "local vicinities up to a radius, or the all-pairs map";
+          "local vicinities up to a radius, or the all-pairs map. Exact computes each vicinity with a full exact "
+          "propagation (about 3 s per centre on 28k vertices): use it on small meshes";
   t.inputs = {port<Mesh>("mesh", "the mesh")};
   t.outputs = {port<Geodesics>("geodesics", "distance oracle, with vicinities in local mode")};
   t.params = {
@@ -85,7 +86,10 @@ NodeType geodesic_node_type() {
       real_param("spacing", 0.01, "centres sample: distance between centres along edges, in `units`", 0.0,
                  std::nullopt, true),
       units_param(),
-      real_param("memory_budget_mib", 4096, "all_pairs is refused when the n x n float map exceeds this", 1.0),
+      real_param("memory_budget_mib", 4096,
+                 "all_pairs is refused when this node's n x n float map exceeds this (per node: a graph with two "
+                 "geodesic nodes may use twice as much)",
+                 1.0),
   };
   t.run = [](NodeContext& ctx) {
     auto mesh = ctx.in<Mesh>("mesh");

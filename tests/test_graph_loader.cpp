@@ -167,3 +167,10 @@ TEST_CASE("the resolved graph reloads to the same graph") {
     CHECK(again.nodes[i].params.all() == g.nodes[i].params.all());
   }
 }
+
+TEST_CASE("the key path an error prints works as an override, and command-line vars are named in errors") {
+  Graph g = load_graph_text(kGood, "g.yaml", {"nodes.desc.params.rings=4"});
+  CHECK(g.nodes[2].params.integer("rings") == 4);
+  std::string e = error_of(kGood, {"radius=abc"});
+  CHECK(e.find("(from \"${radius}\") (var radius was set on the command line)") != std::string::npos);
+}

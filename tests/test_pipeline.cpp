@@ -147,3 +147,19 @@ TEST_CASE("the paper graph recovers the planted correspondence of the procedural
   CHECK_MESSAGE(m["best_error"].get<double>() < 0.03, "best_error " << m["best_error"].get<double>());
   CHECK(m["hit_0.10"].get<double>() >= 0.95);
 }
+
+TEST_CASE("through the engine, the relative-radius descriptor does not change when the mesh is scaled") {
+  // The example `scale` node scales the creature by 3.5; relative radii scale with sqrt(area).
+  auto run = run_snippet(R"(
+  src:    {type: load, params: {path: "builtin:creature"}}
+  big:    {type: scale, in: {mesh: src.mesh}, params: {factor: 3.5}}
+  geo:    {type: geodesic, in: {mesh: src.mesh}, params: {radius: 0.06}}
+  geo_b:  {type: geodesic, in: {mesh: big.mesh}, params: {radius: 0.06}}
+  desc:   {type: descriptor, in: {geodesics: geo.geodesics}, params: {radius: 0.06, rings: 4}}
+  desc_b: {type: descriptor, in: {geodesics: geo_b.geodesics}, params: {radius: 0.06, rings: 4}}
+)");
+  REQUIRE(run.result.ok);
+  auto a = run.output<Descriptor>("desc", "descriptor"), b = run.output<Descriptor>("desc_b", "descriptor");
+  CHECK(b->radii.back() == doctest::Approx(3.5 * a->radii.back()));
+  CHECK((a->scores - b->scores).cwiseAbs().maxCoeff() < 1e-6);
+}

@@ -9,12 +9,12 @@ vars:
 nodes:
   src:      {type: load, params: {path: "${source}"}}
   tgt:      {type: load, params: {path: "${target}"}}
-  geo_src:  {type: geodesic, in: {mesh: src.mesh}, params: {method: fmm, radius: "${radius}", mode: all_pairs, centres: all}}
-  geo_tgt:  {type: geodesic, in: {mesh: tgt.mesh}, params: {method: fmm, radius: "${radius}", mode: all_pairs, centres: all}}
+  geo_src:  {type: geodesic, in: {mesh: src.mesh}, params: {method: fmm, radius: "${radius}", mode: all_pairs, centres: all, spacing: 0.02}}
+  geo_tgt:  {type: geodesic, in: {mesh: tgt.mesh}, params: {method: fmm, radius: "${radius}", mode: all_pairs, centres: all, spacing: 0.02}}
   desc_src: {type: descriptor, in: {geodesics: geo_src.geodesics}, params: {radius: "${radius}", rings: 9, spacing: exponential}}
   desc_tgt: {type: descriptor, in: {geodesics: geo_tgt.geodesics}, params: {radius: "${radius}", rings: 9, spacing: exponential}}
-  feat_src: {type: nms, in: {descriptor: desc_src.descriptor}, params: {max_features: 80}}
-  feat_tgt: {type: nms, in: {descriptor: desc_tgt.descriptor}, params: {max_features: 80}}
+  feat_src: {type: nms, in: {descriptor: desc_src.descriptor}, params: {max_features: 60}}
+  feat_tgt: {type: nms, in: {descriptor: desc_tgt.descriptor}, params: {max_features: 60}}
   affinity: {type: affinity, in: {source: feat_src.features, target: feat_tgt.features}, params: {order: double, sd1: 0.1, tolerance: distortion, sd2: 0.1, cutoff: 0.1}}
   spectral: {type: spectral, in: {affinity: affinity.affinity}}
   match:    {type: discretize, in: {scores: spectral.scores}, params: {method: hungarian, refine: ipfp}}

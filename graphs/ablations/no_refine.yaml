@@ -1,5 +1,5 @@
 graph: no_refine
-description: graphs/paper.yaml without the refine node: error and export take the discretized matches directly
+description: graphs/paper.yaml without the refine node; error and export take the discretized matches (match.correspondences) directly
 vars:
   source: builtin:creature         # mesh files, or builtin:NAME (the default pair is procedural, identity ground truth)
   target: builtin:creature-bent
@@ -13,8 +13,8 @@ nodes:
   geo_tgt:  {type: geodesic, in: {mesh: tgt.mesh}, params: {method: fmm, radius: "${radius}", centres: sample, spacing: 0.02}}
   desc_src: {type: descriptor, in: {geodesics: geo_src.geodesics}, params: {radius: "${radius}", rings: 9, spacing: exponential}}
   desc_tgt: {type: descriptor, in: {geodesics: geo_tgt.geodesics}, params: {radius: "${radius}", rings: 9, spacing: exponential}}
-  feat_src: {type: nms, in: {descriptor: desc_src.descriptor}, params: {max_features: 80}}
-  feat_tgt: {type: nms, in: {descriptor: desc_tgt.descriptor}, params: {max_features: 80}}
+  feat_src: {type: nms, in: {descriptor: desc_src.descriptor}, params: {max_features: 60}}
+  feat_tgt: {type: nms, in: {descriptor: desc_tgt.descriptor}, params: {max_features: 60}}
   affinity: {type: affinity, in: {source: feat_src.features, target: feat_tgt.features}, params: {order: double, sd1: 0.1, tolerance: distortion, sd2: 0.1, cutoff: 0.1}}
   spectral: {type: spectral, in: {affinity: affinity.affinity}}
   match:    {type: discretize, in: {scores: spectral.scores}, params: {method: hungarian, refine: ipfp}}
