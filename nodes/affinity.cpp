@@ -30,6 +30,8 @@ NodeType affinity_node_type() {
       int_param("candidates", 0, "0: all source x target pairs (thesis); k: the k most alike per feature, both ways",
                 0),
       real_param("cutoff", 1e-3, "second-order terms below this are left out (sparsity)", 0.0, 1.0),
+      real_param("memory_budget_mib", 4096,
+                 "refused when the matrix could exceed this (candidates^2 x 12 bytes / 2, the worst case)", 1.0),
       choice_param("conflicts", "zero", {"zero", "literal"},
                    "pairs sharing a feature: 0 as in Leordeanu-Hebert, or the thesis's literal formula"),
   };
@@ -57,6 +59,16 @@ NodeType affinity_node_type() {
     o.cutoff = p.real("cutoff");
     o.literal_conflicts = p.string("conflicts") == "literal";
 
+    // Refuse before allocating: all pairs of hundreds of features is billions of entries.
+    const double n_candidates = o.candidates_per_feature > 0
+                                    ? 2.0 * o.candidates_per_feature * std::max(src->vertices.size(), tgt->vertices.size())
+                                    : static_cast<double>(src->vertices.size()) * tgt->vertices.size();
+    const double worst_mib = n_candidates * n_candidates * 6.0 / (1024.0 * 1024.0);
+    if (o.order != affinity::Order::first && worst_mib > p.real("memory_budget_mib"))
+      throw NodeError(fmt::format("{} x {} features give up to {:.0f} candidates, a matrix of up to {:.0f} MiB, over "
+                                  "memory_budget_mib = {:.0f}; cap the features (nms max_features) or use candidates: k",
+                                  src->vertices.size(), tgt->vertices.size(), n_candidates, worst_mib,
+                                  p.real("memory_budget_mib")));
     Eigen::MatrixXd sd, td;
     if (o.order != affinity::Order::first) {
       sd = src->descriptor->geodesics->among(src->vertices);

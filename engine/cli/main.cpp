@@ -1,5 +1,6 @@
 // The isoring command line: run, validate, nodes, describe.
 // Exit codes: 0 success, 1 a user error (bad file, bad graph, a failed node), 2 bad usage.
+#include "engine/cli/bench_descriptor.h"
 #include "engine/cli/bench_geodesic.h"
 #include "engine/describe.h"
 #include "engine/executor.h"
@@ -110,6 +111,16 @@ int main(int argc, char** argv) {
   bench->add_option("--radius", bench_radius, "vicinity radius over sqrt(area) for the all-vertices timing")
       ->check(CLI::PositiveNumber);
 
+  std::string target_path, truth_spec;
+  int bench_rings = 3;
+  auto* bench_desc =
+      app.add_subcommand("bench-descriptor", "How well the descriptor repeats across a pair: whole vs partial triangles");
+  bench_desc->add_option("source", mesh_path, "source mesh file")->required();
+  bench_desc->add_option("target", target_path, "target mesh file")->required();
+  bench_desc->add_option("truth", truth_spec, "ground truth: identity, sym:FILE or vts:A.vts,B.vts")->required();
+  bench_desc->add_option("--radius", bench_radius, "base radius over sqrt(area)")->check(CLI::PositiveNumber);
+  bench_desc->add_option("--rings", bench_rings, "number of rings")->check(CLI::Range(1, 64));
+
   try {
     app.parse(argc, argv);
   } catch (const CLI::ParseError& e) {
@@ -119,6 +130,7 @@ int main(int argc, char** argv) {
 
   try {
     if (*run) return run_graph(graph_file, overrides, out_dir, threads, quiet, join_command_line(argc, argv));
+    if (*bench_desc) return isoring::cli::bench_descriptor(mesh_path, target_path, truth_spec, bench_radius, bench_rings);
     if (*bench) return isoring::cli::bench_geodesic(mesh_path, sources, bench_radius);
     if (*validate) {
       Graph graph = load_graph_file(graph_file, overrides);
