@@ -50,6 +50,32 @@ struct Balls {
   size_t bytes() const { return items.size() * sizeof(Reached) + offsets.size() * sizeof(std::int64_t); }
 };
 
+// A ball read off a full distance field `d` (d[v] for every vertex): the vertices within `radius`, then
+// their neighbours beyond it, as a bounded propagation would give them. `seen` is scratch of #V
+// entries, all zero, returned so.
+template <class Field>
+void ball_from_field(const Surface& s, const Field& d, double radius, std::vector<Reached>& out,
+                     std::vector<char>& seen) {
+  const size_t first = out.size();
+  for (int v = 0; v < s.n_vertices(); ++v)
+    if (d[v] <= radius) {
+      out.push_back({v, static_cast<float>(d[v])});
+      seen[v] = 1;
+    }
+  const size_t inside = out.size();
+  for (size_t k = first; k < inside; ++k) {
+    const int u = out[k].vertex;
+    for (int e = s.vertex_neighbors.begin(u); e < s.vertex_neighbors.end(u); ++e) {
+      const int w = s.vertex_neighbors.items[e];
+      if (!seen[w]) {
+        seen[w] = 1;
+        out.push_back({w, static_cast<float>(d[w])});
+      }
+    }
+  }
+  for (size_t k = first; k < out.size(); ++k) seen[out[k].vertex] = 0;
+}
+
 // One ball per vertex, in parallel; rows come out in vertex order whatever the thread count.
 // `poll` (may be empty) runs between blocks; it throws to interrupt a long computation.
 Balls compute_balls(const DistanceOracle& oracle, int n_vertices, double radius, const std::function<void()>& poll = {});

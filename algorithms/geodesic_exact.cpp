@@ -49,23 +49,8 @@ class ExactOracle : public DistanceOracle {
   void ball(int center, double radius, std::vector<Reached>& out) const override {
     const int src[1] = {center};
     std::vector<double> d = from(src);
-    // The vertices within the radius, then their neighbours beyond it: the front of a propagation.
-    const size_t first = out.size();
-    for (int v = 0; v < static_cast<int>(d.size()); ++v)
-      if (d[v] <= radius) out.push_back({v, static_cast<float>(d[v])});
-    const size_t inside = out.size();
     std::vector<char> seen(d.size(), 0);
-    for (size_t k = first; k < inside; ++k) seen[out[k].vertex] = 1;
-    for (size_t k = first; k < inside; ++k) {
-      const int u = out[k].vertex;
-      for (int e = surface_.vertex_neighbors.begin(u); e < surface_.vertex_neighbors.end(u); ++e) {
-        const int w = surface_.vertex_neighbors.items[e];
-        if (!seen[w]) {
-          seen[w] = 1;
-          out.push_back({w, static_cast<float>(d[w])});
-        }
-      }
-    }
+    ball_from_field(surface_, d, radius, out, seen);
   }
 
   Method method() const override { return Method::exact; }

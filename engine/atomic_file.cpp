@@ -9,8 +9,11 @@ namespace isoring::engine {
 namespace {
 std::filesystem::path temporary_name(const std::filesystem::path& target) {
   static std::atomic<unsigned> counter{0};
-  return target.parent_path() /
-         ("." + target.filename().string() + ".part-" + std::to_string(::getpid()) + "-" + std::to_string(counter++));
+  // Built by appending: GCC 12 warns (-Wrestrict, falsely) on `"." + std::string&&`.
+  std::string name = ".";
+  name += target.filename().string();
+  name += ".part-" + std::to_string(::getpid()) + "-" + std::to_string(counter++);
+  return target.parent_path() / name;
 }
 }  // namespace
 

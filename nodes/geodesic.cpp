@@ -43,26 +43,9 @@ geodesic::Balls balls_from_map(const Surface& s, const std::vector<float>& d, do
   geodesic::Balls balls;
   balls.radius = radius;
   balls.n_vertices = n;
-  std::vector<int> mark(n, -1);
+  std::vector<char> seen(n, 0);
   for (int v = 0; v < n; ++v) {
-    const float* row = d.data() + static_cast<size_t>(v) * n;
-    size_t start = balls.items.size();
-    for (int u = 0; u < n; ++u)
-      if (row[u] <= radius) {
-        balls.items.push_back({u, row[u]});
-        mark[u] = v;
-      }
-    size_t inside_end = balls.items.size();
-    for (size_t k = start; k < inside_end; ++k) {
-      int u = balls.items[k].vertex;
-      for (int e = s.vertex_neighbors.begin(u); e < s.vertex_neighbors.end(u); ++e) {
-        int w = s.vertex_neighbors.items[e];
-        if (mark[w] != v) {
-          mark[w] = v;
-          balls.items.push_back({w, row[w]});
-        }
-      }
-    }
+    geodesic::ball_from_field(s, d.data() + static_cast<size_t>(v) * n, radius, balls.items, seen);
     balls.offsets.push_back(static_cast<std::int64_t>(balls.items.size()));
   }
   return balls;
