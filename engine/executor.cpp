@@ -1,5 +1,8 @@
 #include "engine/executor.h"
 
+#include "engine/disk_cache.h"
+#include "engine/node_key.h"
+#include "engine/node_run.h"
 #include "engine/run_folder.h"
 
 #include <oneapi/tbb/flow_graph.h>
@@ -51,39 +54,36 @@ RunResult execute(const Graph& graph, const RunOptions& options) {
   std::mutex mutex;  // guards result.nodes, result.error and the folder's status file
   const auto t0 = Clock::now();
 
-  auto run_node = [&](size_t i) {
+  const std::vector<std::string> keys = options.cache ? node_keys(graph) : std::vector<std::string>();
+  auto run_one = [&](size_t i) {
     const GraphNode& node = graph.nodes[i];
     std::vector<Value> inputs;
     for (const auto& in : node.inputs) inputs.push_back(result.outputs[in.producer][in.producer_port_index]);
-    NodeContext ctx(node, std::move(inputs), log, options.run_dir, options.stop);
-    const auto start = Clock::now();
-    try {
-      ctx.check_stop();
-      node.type->run(ctx);
-      for (size_t k = 0; k < ctx.outputs().size(); ++k)
-        if (!ctx.outputs()[k].data)
-          throw std::logic_error("node produced no value on output '" + node.type->outputs[k].name + "'");
-    } catch (const std::exception& e) {
-      std::lock_guard lock(mutex);
-      NodeRecord& r = result.nodes[i];
+    NodeOutcome outcome = run_node_cached(node, options.cache ? keys[i] : std::string(), std::move(inputs), log,
+                                          options.run_dir, options.stop, options.cache);
+    std::lock_guard lock(mutex);
+    NodeRecord& r = result.nodes[i];
+    r.seconds = outcome.seconds;
+    r.files = outcome.files;
+    if (!outcome.ok) {
       r.status = "failed";
-      r.seconds = seconds_since(start);
-      r.error = e.what();
+      r.error = outcome.error;
       if (result.failed_node.empty()) {
         result.failed_node = node.id;
-        result.error = "node '" + node.id + "' (" + node.type->name + "): " + e.what();
+        result.error = "node '" + node.id + "' (" + node.type->name + "): " + outcome.error;
       }
       if (folder) folder->update(result.nodes);
-      throw;  // cancels the flow graph; caught at wait_for_all
+      throw NodeError(outcome.error);  // cancels the flow graph; caught at wait_for_all
     }
-    std::lock_guard lock(mutex);
-    result.outputs[i] = std::move(ctx.outputs());
-    NodeRecord& r = result.nodes[i];
+    result.outputs[i] = std::move(outcome.outputs);
     r.status = "ok";
-    r.seconds = seconds_since(start);
-    r.metrics = std::move(ctx.metrics());
-    r.files = ctx.files();
-    log.info("[{}] {} done in {:.3f} s", node.id, node.type->name, r.seconds);
+    r.reused = outcome.reused;
+    r.metrics = std::move(outcome.metrics);
+    if (outcome.reused.empty())
+      log.info("[{}] {} done in {:.3f} s", node.id, node.type->name, r.seconds);
+    else
+      log.info("[{}] {} reused from the {} cache (same key) in {:.3f} s", node.id, node.type->name, outcome.reused,
+               r.seconds);
     if (folder) folder->update(result.nodes);
   };
 
@@ -93,7 +93,7 @@ RunResult execute(const Graph& graph, const RunOptions& options) {
     flow_nodes.reserve(n);
     for (size_t i = 0; i < n; ++i)
       flow_nodes.push_back(std::make_unique<tbb::flow::continue_node<tbb::flow::continue_msg>>(
-          g, [&run_node, i](const tbb::flow::continue_msg&) { run_node(i); }));
+          g, [&run_one, i](const tbb::flow::continue_msg&) { run_one(i); }));
     for (size_t i = 0; i < n; ++i)
       for (const auto& in : graph.nodes[i].inputs) tbb::flow::make_edge(*flow_nodes[in.producer], *flow_nodes[i]);
     for (size_t i = 0; i < n; ++i)

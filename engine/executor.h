@@ -22,12 +22,14 @@ struct RunOptions {
   std::string command_line;           // recorded in the run folder
   Log* log = nullptr;                 // nullptr: a quiet log
   const std::atomic<bool>* stop = nullptr;  // set by a signal handler to stop early
+  const class DiskCache* cache = nullptr;   // nodes that persist are read from / kept in it
 };
 
 struct NodeRecord {
   std::string id;
   std::string type;
   std::string status = "pending";  // pending, ok, failed, cancelled
+  std::string reused;              // "" when computed here, else where it came from ("disk", "memory")
   double seconds = 0.0;
   std::string error;
   nlohmann::json metrics = nlohmann::json::object();

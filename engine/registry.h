@@ -5,6 +5,8 @@
 #include "engine/param.h"
 
 #include <functional>
+#include <iosfwd>
+#include <optional>
 #include <map>
 #include <memory>
 #include <string>
@@ -44,6 +46,14 @@ PortSpec port(std::string name, std::string doc) {
   return PortSpec{std::move(name), typeid(T), PortTypeName<T>::value, std::move(doc)};
 }
 
+// Lets the on-disk cache keep a node's outputs between runs. `save` writes the outputs; `load` reads
+// them back given the node's inputs and params (to re-link what the outputs share with the inputs,
+// such as the mesh) and throws on a malformed stream.
+struct Persistence {
+  std::function<void(const std::vector<Value>& outputs, std::ostream& out)> save;
+  std::function<std::vector<Value>(std::istream& in, const std::vector<Value>& inputs, const Params& params)> load;
+};
+
 struct NodeType {
   std::string name;
   std::string doc;
@@ -53,6 +63,8 @@ struct NodeType {
   std::vector<PortSpec> outputs;
   std::vector<ParamSpec> params;
   std::function<void(NodeContext&)> run;
+  // Set for nodes worth keeping on disk (the expensive ones); others are recomputed.
+  std::optional<Persistence> persistence;
 
   const PortSpec* input(const std::string& port) const;
   const PortSpec* output(const std::string& port) const;

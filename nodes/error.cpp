@@ -38,21 +38,6 @@ std::vector<int> file_to_vertex(const Mesh& mesh) {
   return vertex_of;
 }
 
-// Longest geodesic, by two sweeps (farthest from a vertex, then farthest from that): a lower bound
-// that is tight on elongated shapes, as the thesis's e_max is used.
-double diameter(const Geodesics& g) {
-  int start[1] = {0};
-  for (int sweep = 0; sweep < 2; ++sweep) {
-    std::vector<double> d = g.distances_from(start);
-    int far = 0;
-    for (int v = 0; v < static_cast<int>(d.size()); ++v)
-      if (std::isfinite(d[v]) && d[v] > d[far]) far = v;
-    if (sweep == 1) return d[far];
-    start[0] = far;
-  }
-  return 0;
-}
-
 struct MapErrors {
   std::vector<double> errors;  // mesh units; NaN where the source vertex has no ground truth
   double mean = NAN;
@@ -71,7 +56,7 @@ MapErrors errors_for(const Correspondences& c, const Geodesics& target, const gr
     if (file_target < 0 || file_target >= static_cast<int>(target_vertex_of_file.size())) return;
     const int truth = target_vertex_of_file[file_target];
     if (truth < 0) return;
-    out.errors[k] = target.oracle->between(m.target_vertex, truth);
+    out.errors[k] = target.between(m.target_vertex, truth);
   });
   double sum = 0;
   int n = 0;
@@ -116,7 +101,7 @@ NodeType error_node_type() {
     int preferred = 0;
     for (size_t k = 0; k < c->matches.size(); ++k) preferred += c->preferred(k);
     m["n_matches"] = preferred;
-    const double e_max = diameter(*g);
+    const double e_max = g->diameter();
     m["e_max"] = e_max;
     if (direct.empty()) {
       ctx.info("no ground truth: only the matches are reported");

@@ -1,6 +1,7 @@
 // geodesic: Mesh -> Geodesics, a distance oracle with every vertex's vicinity (local mode) or the
 // thesis's all-pairs distance map.
 #include "algorithms/sampling.h"
+#include "engine/binary_io.h"
 #include "engine/context.h"
 #include "nodes/scale.h"
 #include "nodes/types.h"
@@ -17,6 +18,51 @@ geodesic::Method parse_method(const std::string& m) {
   if (m == "fmm") return geodesic::Method::fmm;
   if (m == "dijkstra") return geodesic::Method::dijkstra;
   return geodesic::Method::exact;
+}
+
+std::shared_ptr<const geodesic::DistanceOracle> make_oracle(const Surface& s, const std::string& method) {
+  try {
+    return geodesic::make_propagation_oracle(s, parse_method(method));
+  } catch (const std::runtime_error& e) {
+    throw NodeError(e.what());
+  }
+}
+
+// The on-disk cache keeps the vicinities and the map; the oracle is rebuilt from the mesh (cheap).
+void save_geodesics(const std::vector<Value>& outputs, std::ostream& out) {
+  const auto& g = *std::static_pointer_cast<const Geodesics>(outputs.at(0).data);
+  binary::write(out, g.balls.radius);
+  binary::write(out, g.balls.n_vertices);
+  binary::write_vector(out, g.balls.centres);
+  binary::write_vector(out, g.balls.offsets);
+  binary::write_vector(out, g.balls.items);
+  binary::write_vector(out, g.all_pairs);
+}
+
+std::vector<Value> load_geodesics(std::istream& in, const std::vector<Value>& inputs, const Params& params) {
+  auto mesh = std::static_pointer_cast<const Mesh>(inputs.at(0).data);
+  const auto n = static_cast<std::uint64_t>(mesh->surface.n_vertices());
+  auto g = std::make_shared<Geodesics>();
+  g->mesh = mesh;
+  g->balls.radius = binary::read<double>(in);
+  g->balls.n_vertices = binary::read<int>(in);
+  if (static_cast<std::uint64_t>(g->balls.n_vertices) != n) throw std::runtime_error("the mesh has changed");
+  g->balls.centres = binary::read_vector<int>(in, n);
+  g->balls.offsets = binary::read_vector<std::int64_t>(in, n + 1);
+  g->balls.items = binary::read_vector<geodesic::Reached>(in, n * n);
+  g->all_pairs = binary::read_vector<float>(in, n * n);
+  if (g->balls.offsets.empty() || g->balls.offsets.back() != static_cast<std::int64_t>(g->balls.items.size()))
+    throw std::runtime_error("inconsistent vicinities");
+  for (size_t k = 1; k < g->balls.offsets.size(); ++k)
+    if (g->balls.offsets[k] < g->balls.offsets[k - 1]) throw std::runtime_error("inconsistent vicinities");
+  if (g->balls.offsets.front() != 0 || (!g->balls.centres.empty() && g->balls.centres.size() + 1 != g->balls.offsets.size()))
+    throw std::runtime_error("inconsistent vicinities");
+  for (int c : g->balls.centres)
+    if (c < 0 || static_cast<std::uint64_t>(c) >= n) throw std::runtime_error("a centre out of range");
+  for (const auto& r : g->balls.items)
+    if (r.vertex < 0 || static_cast<std::uint64_t>(r.vertex) >= n) throw std::runtime_error("a vertex out of range");
+  g->oracle = make_oracle(mesh->surface, params.string("method"));
+  return {Value{std::move(g), typeid(Geodesics)}};
 }
 
 // The thesis's distance map: one propagation per vertex, then (D_ij + D_ji) / 2.
@@ -80,11 +126,7 @@ NodeType geodesic_node_type() {
     const std::string method = ctx.params().string("method");
     auto result = std::make_shared<Geodesics>();
     result->mesh = mesh;
-    try {
-      result->oracle = geodesic::make_propagation_oracle(s, parse_method(method));
-    } catch (const std::runtime_error& e) {
-      throw NodeError(e.what());
-    }
+    result->oracle = make_oracle(s, method);
     const double radius = to_absolute(ctx.params(), "radius", s);
     const int n = s.n_vertices();
     if (ctx.params().string("mode") == "all_pairs") {
@@ -111,6 +153,7 @@ NodeType geodesic_node_type() {
     }
     ctx.out<Geodesics>("geodesics", std::move(result));
   };
+  t.persistence = Persistence{save_geodesics, load_geodesics};
   return t;
 }
 

@@ -2,6 +2,8 @@
 
 #include <oneapi/tbb/parallel_for.h>
 
+#include <cmath>
+
 namespace isoring {
 
 std::vector<double> Geodesics::distances_from(std::span<const int> sources) const {
@@ -14,6 +16,10 @@ std::vector<double> Geodesics::distances_from(std::span<const int> sources) cons
 }
 
 Eigen::MatrixXd Geodesics::among(const std::vector<int>& vertices) const {
+  {
+    std::lock_guard lock(memo->mutex);
+    if (auto it = memo->among.find(vertices); it != memo->among.end()) return it->second;
+  }
   const int k = static_cast<int>(vertices.size());
   Eigen::MatrixXd d(k, k);
   // One propagation per vertex, independent rows: parallel and still deterministic.
@@ -22,7 +28,39 @@ Eigen::MatrixXd Geodesics::among(const std::vector<int>& vertices) const {
     std::vector<double> row = distances_from(src);
     for (int j = 0; j < k; ++j) d(i, j) = row[vertices[j]];
   });
-  return 0.5 * (d + d.transpose());
+  Eigen::MatrixXd symmetric = 0.5 * (d + d.transpose());
+  std::lock_guard lock(memo->mutex);
+  if (memo->among.size() >= GeodesicsMemo::kAmongEntries) memo->among.clear();
+  memo->among.emplace(vertices, symmetric);
+  return symmetric;
+}
+
+double Geodesics::between(int a, int b) const {
+  const std::uint64_t key = (static_cast<std::uint64_t>(static_cast<std::uint32_t>(a)) << 32) | static_cast<std::uint32_t>(b);
+  {
+    std::lock_guard lock(memo->mutex);
+    if (auto it = memo->between.find(key); it != memo->between.end()) return it->second;
+  }
+  const double d = oracle->between(a, b);
+  std::lock_guard lock(memo->mutex);
+  if (memo->between.size() >= GeodesicsMemo::kBetweenEntries) memo->between.clear();
+  memo->between.emplace(key, d);
+  return d;
+}
+
+double Geodesics::diameter() const {
+  std::call_once(memo->diameter_once, [this] {
+    int start[1] = {0};
+    for (int sweep = 0; sweep < 2; ++sweep) {
+      std::vector<double> d = distances_from(start);
+      int far = 0;
+      for (int v = 0; v < static_cast<int>(d.size()); ++v)
+        if (std::isfinite(d[v]) && d[v] > d[far]) far = v;
+      if (sweep == 1) memo->diameter = d[far];
+      start[0] = far;
+    }
+  });
+  return memo->diameter;
 }
 
 }  // namespace isoring

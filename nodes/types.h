@@ -11,7 +11,10 @@
 #include <Eigen/SparseCore>
 #include <nlohmann/json.hpp>
 
+#include <map>
 #include <memory>
+#include <mutex>
+#include <unordered_map>
 #include <string>
 #include <vector>
 
@@ -31,6 +34,19 @@ struct Mesh {
   int file_index(int v) const { return original_index.empty() ? v : original_index[v]; }
 };
 
+// What the nodes of a sweep ask of the same geodesics again and again (feature-to-feature distances,
+// error distances, the diameter), remembered beside them. Each entry is computed exactly as without
+// the memo, so results do not depend on it. Thread-safe.
+struct GeodesicsMemo {
+  std::mutex mutex;
+  std::map<std::vector<int>, Eigen::MatrixXd> among;    // cleared past kAmongEntries
+  std::unordered_map<std::uint64_t, double> between;    // cleared past kBetweenEntries
+  std::once_flag diameter_once;
+  double diameter = 0;
+  static constexpr size_t kAmongEntries = 64;
+  static constexpr size_t kBetweenEntries = 1 << 22;
+};
+
 struct Geodesics {
   std::shared_ptr<const Mesh> mesh;
   std::shared_ptr<const geodesic::DistanceOracle> oracle;
@@ -43,6 +59,13 @@ struct Geodesics {
   std::vector<double> distances_from(std::span<const int> sources) const;
   // Symmetric matrix of distances among `vertices`, each entry the mean of both directions.
   Eigen::MatrixXd among(const std::vector<int>& vertices) const;
+  // The distance from a to b as the oracle measures it (early-stopping where it can).
+  double between(int a, int b) const;
+  // The longest geodesic, by two sweeps (farthest from vertex 0, then farthest from that): a lower
+  // bound that is tight on elongated shapes, as the thesis's e_max is used.
+  double diameter() const;
+
+  std::shared_ptr<GeodesicsMemo> memo = std::make_shared<GeodesicsMemo>();
 };
 
 struct Descriptor {

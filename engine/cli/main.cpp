@@ -1,12 +1,14 @@
-// The isoring command line: run, validate, nodes, describe.
+// The isoring command line: run, sweep, validate, nodes, describe and the benchmarks.
 // Exit codes: 0 success, 1 a user error (bad file, bad graph, a failed node), 2 bad usage.
 #include "engine/cli/bench_descriptor.h"
 #include "engine/cli/bench_geodesic.h"
 #include "engine/describe.h"
+#include "engine/disk_cache.h"
 #include "engine/executor.h"
 #include "engine/graph_loader.h"
 #include "engine/run_folder.h"
 #include "engine/suggest.h"
+#include "engine/sweep.h"
 
 #include <CLI/CLI.hpp>
 #include <fmt/format.h>
@@ -14,6 +16,8 @@
 #include <atomic>
 #include <csignal>
 #include <iostream>
+#include <memory>
+#include <unistd.h>
 
 namespace {
 
@@ -43,10 +47,16 @@ void print_metrics(const nlohmann::json& metrics) {
   }
 }
 
+std::unique_ptr<DiskCache> open_cache(const std::string& dir) {
+  return dir.empty() ? nullptr : std::make_unique<DiskCache>(dir);
+}
+
 int run_graph(const std::string& file, const std::vector<std::string>& overrides, std::string out_dir, int threads,
-              bool quiet, const std::string& command_line) {
+              bool quiet, const std::string& cache_dir, const std::string& command_line) {
   Graph graph = load_graph_file(file, overrides);
+  auto cache = open_cache(cache_dir);
   RunOptions options;
+  options.cache = cache.get();
   options.threads = threads;
   options.run_dir = out_dir.empty() ? default_run_dir(graph.name) : std::filesystem::path(out_dir);
   options.command_line = command_line;
@@ -64,6 +74,45 @@ int run_graph(const std::string& file, const std::vector<std::string>& overrides
                            options.run_dir.string());
   print_metrics(result.metrics);
   return 0;
+}
+
+struct SweepArgs {
+  std::vector<std::string> arguments;
+  std::string out_dir, resume_dir, cache_dir;
+  int threads = 0;
+  bool fail_fast = false, no_cache = false, quiet = false, verbose = false;
+};
+
+int run_sweep_command(const std::string& file, const SweepArgs& args, const std::string& command_line) {
+  SweepPlan plan = plan_sweep(file, args.arguments);
+  auto cache = open_cache(args.cache_dir);
+  SweepOptions options;
+  options.resume = !args.resume_dir.empty();
+  options.out_dir = options.resume ? std::filesystem::path(args.resume_dir)
+                    : args.out_dir.empty() ? default_run_dir("sweep-" + (plan.points.empty() ? "" : plan.points[0].graph.name))
+                                           : std::filesystem::path(args.out_dir);
+  options.threads = args.threads;
+  options.fail_fast = args.fail_fast;
+  options.cache = !args.no_cache;
+  options.disk = cache.get();
+  options.command_line = command_line;
+  options.stop = &g_stop;
+  options.progress = !args.quiet && ::isatty(STDERR_FILENO);
+  Log log(args.verbose);
+  options.log = &log;
+  if (!args.quiet)
+    std::cerr << fmt::format("isoring: sweeping {} over {} points into {}\n", file, plan.points.size(),
+                             options.out_dir.string());
+  SweepSummary s = run_sweep(plan, options);
+  std::cout << fmt::format("{}: {} points: {} ok, {} failed, {} finished before, {} unfinished in {:.2f} s "
+                           "({} node computations, {} shared); results in {}\n",
+                           file, s.points, s.ok, s.failed, s.resumed, s.unfinished, s.seconds, s.computed, s.reused,
+                           (options.out_dir / "results.csv").string());
+  if (!s.first_error.empty()) std::cerr << "isoring: first failure: " << s.first_error << "\n";
+  if (s.unfinished > 0)
+    std::cerr << fmt::format("isoring: stopped; finish it with: isoring sweep {} --resume {}\n", file,
+                             options.out_dir.string());
+  return s.failed == 0 && s.unfinished == 0 ? 0 : 1;
 }
 
 }  // namespace
@@ -89,6 +138,24 @@ int main(int argc, char** argv) {
   run->add_option("--threads", threads, "cap the worker threads (0: all cores); results do not depend on it")
       ->check(CLI::Range(0, 1024));
   run->add_flag("--quiet,-q", quiet, "no progress log on stderr");
+  std::string cache_dir;
+  run->add_option("--cache", cache_dir, "keep expensive node outputs (geodesics) in this folder and reuse them");
+
+  SweepArgs sweep_args;
+  auto* sweep = app.add_subcommand("sweep", "Run a graph over the cartesian product of its sweep block and the "
+                                            "command line's axes; one row per point in results.csv");
+  sweep->add_option("graph", graph_file, "the graph file (YAML)")->required();
+  sweep->add_option("arguments", sweep_args.arguments,
+                    "NAME=VALUE pins a value; NAME=[a,b,...] or NAME={linspace: [a,b,n]} adds an axis; pairs=FILE "
+                    "sweeps over a pairs list");
+  sweep->add_option("--out", sweep_args.out_dir, "the sweep folder (default runs/sweep-GRAPH-DATE-TIME)");
+  sweep->add_option("--resume", sweep_args.resume_dir, "continue the sweep in this folder, skipping finished points");
+  sweep->add_option("--threads", sweep_args.threads, "cap the worker threads (0: all cores)")->check(CLI::Range(0, 1024));
+  sweep->add_flag("--fail-fast", sweep_args.fail_fast, "stop at the first failing point");
+  sweep->add_flag("--no-cache", sweep_args.no_cache, "compute every node for every point");
+  sweep->add_option("--cache", sweep_args.cache_dir, "also keep expensive node outputs in this folder across runs");
+  sweep->add_flag("--quiet,-q", sweep_args.quiet, "no progress line");
+  sweep->add_flag("--verbose,-v", sweep_args.verbose, "print each computation and why it ran (always in sweep.log)");
 
   auto* validate = app.add_subcommand("validate", "Check a graph file without running it");
   validate->add_option("graph", graph_file, "the graph file (YAML)")->required();
@@ -129,7 +196,8 @@ int main(int argc, char** argv) {
   }
 
   try {
-    if (*run) return run_graph(graph_file, overrides, out_dir, threads, quiet, join_command_line(argc, argv));
+    if (*run) return run_graph(graph_file, overrides, out_dir, threads, quiet, cache_dir, join_command_line(argc, argv));
+    if (*sweep) return run_sweep_command(graph_file, sweep_args, join_command_line(argc, argv));
     if (*bench_desc) return isoring::cli::bench_descriptor(mesh_path, target_path, truth_spec, bench_radius, bench_rings);
     if (*bench) return isoring::cli::bench_geodesic(mesh_path, sources, bench_radius);
     if (*validate) {

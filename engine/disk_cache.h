@@ -1,0 +1,36 @@
+// The on-disk cache: outputs of node types that declare Persistence (the geodesic node), one file per
+// key in a folder, written atomically, so a later run or sweep with the same key reads them instead
+// of recomputing. An unreadable or stale entry is a miss with a warning, never an error.
+#pragma once
+
+#include "engine/log.h"
+#include "engine/node_run.h"
+
+#include <filesystem>
+#include <optional>
+#include <string>
+
+namespace isoring::engine {
+
+class DiskCache {
+ public:
+  explicit DiskCache(std::filesystem::path dir);  // creates the folder; throws naming it on failure
+  const std::filesystem::path& dir() const { return dir_; }
+
+  // The cached outcome of `node` under `key`, or nothing.
+  std::optional<NodeOutcome> load(const GraphNode& node, const std::string& key, const std::vector<Value>& inputs,
+                                  Log& log) const;
+  // Keeps a successful outcome; a failure to write is a warning.
+  void save(const GraphNode& node, const std::string& key, const NodeOutcome& outcome, Log& log) const;
+
+ private:
+  std::filesystem::path path_of(const std::string& key) const { return dir_ / (key + ".bin"); }
+  std::filesystem::path dir_;
+};
+
+// Runs `node`, or reads it from `disk` (may be null) when its type persists and the key is there;
+// saves what it computed. outcome.reused says "disk" when it was read.
+NodeOutcome run_node_cached(const GraphNode& node, const std::string& key, std::vector<Value> inputs, Log& log,
+                            const std::filesystem::path& run_dir, const std::atomic<bool>* stop, const DiskCache* disk);
+
+}  // namespace isoring::engine

@@ -1,0 +1,30 @@
+#include "engine/node_run.h"
+
+#include <chrono>
+
+namespace isoring::engine {
+
+NodeOutcome run_node(const GraphNode& node, std::vector<Value> inputs, Log& log, const std::filesystem::path& run_dir,
+                     const std::atomic<bool>* stop) {
+  NodeOutcome outcome;
+  NodeContext ctx(node, std::move(inputs), log, run_dir, stop);
+  const auto start = std::chrono::steady_clock::now();
+  try {
+    ctx.check_stop();
+    node.type->run(ctx);
+    for (size_t k = 0; k < ctx.outputs().size(); ++k)
+      if (!ctx.outputs()[k].data)
+        throw std::logic_error("node produced no value on output '" + node.type->outputs[k].name + "'");
+    outcome.ok = true;
+    outcome.outputs = std::move(ctx.outputs());
+    outcome.metrics = std::move(ctx.metrics());
+  } catch (const std::exception& e) {
+    outcome.error = e.what();
+    outcome.stopped = stop && stop->load();
+  }
+  outcome.files = ctx.files();
+  outcome.seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
+  return outcome;
+}
+
+}  // namespace isoring::engine

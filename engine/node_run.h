@@ -1,0 +1,31 @@
+// Running one node: its type's run function on given inputs, with the checks every caller needs (a
+// stop request, every output produced). The single-graph executor and the sweep runner both use it.
+#pragma once
+
+#include "engine/context.h"
+
+#include <nlohmann/json.hpp>
+
+#include <atomic>
+#include <filesystem>
+#include <string>
+#include <vector>
+
+namespace isoring::engine {
+
+struct NodeOutcome {
+  bool ok = false;
+  bool stopped = false;  // failed because a stop was requested, not because of the node
+  std::string error;
+  double seconds = 0.0;
+  std::vector<Value> outputs;
+  nlohmann::json metrics = nlohmann::json::object();
+  std::vector<std::string> files;
+  std::string reused;  // "" when computed; "disk" or "memory" when it came from a cache
+};
+
+// Never throws: a node's exception becomes outcome.error.
+NodeOutcome run_node(const GraphNode& node, std::vector<Value> inputs, Log& log, const std::filesystem::path& run_dir,
+                     const std::atomic<bool>* stop);
+
+}  // namespace isoring::engine

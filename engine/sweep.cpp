@@ -1,0 +1,351 @@
+#include "engine/sweep.h"
+
+#include "engine/atomic_file.h"
+#include "engine/executor.h"
+#include "engine/node_key.h"
+#include "engine/node_run.h"
+
+#include <fmt/format.h>
+#include <oneapi/tbb/flow_graph.h>
+#include <oneapi/tbb/task_arena.h>
+
+#include <chrono>
+#include <fstream>
+#include <map>
+#include <memory>
+#include <mutex>
+#include <set>
+#include <thread>
+
+namespace isoring::engine {
+
+namespace {
+
+using Clock = std::chrono::steady_clock;
+
+enum class State { pending, ok, failed, skipped, cancelled };
+
+// One distinct computation: the node instances of every point that share a key.
+struct UnionNode {
+  const GraphNode* node = nullptr;  // the first point's instance
+  std::string key;
+  std::vector<int> producers;       // per input, the union index of its producer
+  std::vector<int> producer_ports;  // per input, the producer's output port
+  std::atomic<int> consumers{0};    // input edges that still have to read this node's outputs
+  std::vector<int> points;          // the points that include it
+  std::string reason;               // why it is computed rather than shared
+  State state = State::pending;
+  std::string error;                // "node 'id' (type): message", also for skipped nodes (their cause)
+  double seconds = 0;
+  std::string reused;               // "disk" when read from the disk cache
+  nlohmann::json metrics = nlohmann::json::object();
+  std::vector<Value> outputs;
+};
+
+// The metrics BENCHMARK.md names come first in results.csv, in this order.
+const std::vector<std::string> kLeadingMetrics = {"n_matches",  "best_error", "mean_error", "mean_error_sym",
+                                                  "hit_0.05",   "hit_0.10",   "hit_0.25",   "mean_error_units",
+                                                  "e_max",      "best_is_sym"};
+
+std::string csv_field(const std::string& s) {
+  if (s.find_first_of(",\"\n") == std::string::npos) return s;
+  std::string q = "\"";
+  for (char c : s) q += c == '"' ? std::string("\"\"") : std::string(1, c);
+  return q + "\"";
+}
+
+std::string json_text(const nlohmann::json& v) {
+  if (v.is_string()) return v.get<std::string>();
+  if (v.is_number_float()) return fmt::format("{:.6g}", v.get<double>());
+  return v.dump();
+}
+
+std::string csv_of(const std::vector<nlohmann::json>& rows, const std::vector<SweepAxis>& axes) {
+  std::set<std::string> seen;
+  std::vector<std::string> metrics;
+  for (const auto& m : kLeadingMetrics)
+    for (const auto& r : rows)
+      if (r["metrics"].contains(m)) {
+        metrics.push_back(m), seen.insert(m);
+        break;
+      }
+  std::set<std::string> rest;
+  for (const auto& r : rows)
+    for (const auto& [k, v] : r["metrics"].items())
+      if (!seen.count(k) && !v.is_structured()) rest.insert(k);
+  metrics.insert(metrics.end(), rest.begin(), rest.end());
+
+  // Appended piece by piece: GCC 12 warns (-Wrestrict, falsely) on `"," + std::string&&`.
+  std::string out = "point";
+  auto cell = [&out](const std::string& s) {
+    out += ',';
+    out += csv_field(s);
+  };
+  for (const auto& a : axes) cell(a.name);
+  out += ",status";
+  for (const auto& m : metrics) cell(m);
+  out += ",seconds,error\n";
+  for (const auto& r : rows) {
+    out += std::to_string(r["point"].get<int>());
+    for (const auto& a : axes) cell(r["values"].contains(a.name) ? json_text(r["values"][a.name]) : "");
+    cell(r["status"].get<std::string>());
+    for (const auto& m : metrics) cell(r["metrics"].contains(m) ? json_text(r["metrics"][m]) : "");
+    out += fmt::format(",{:.4f},{}\n", r["seconds"].get<double>(), csv_field(r["error"].get<std::string>()));
+  }
+  return out;
+}
+
+// Rows of an earlier run of this sweep; a torn last line (a run killed mid-write) is dropped.
+std::vector<nlohmann::json> read_rows(const std::filesystem::path& path) {
+  std::vector<nlohmann::json> rows;
+  std::ifstream in(path);
+  std::string line;
+  while (std::getline(in, line)) {
+    if (line.empty()) continue;
+    try {
+      auto j = nlohmann::json::parse(line);
+      if (j.contains("id") && j.contains("status")) rows.push_back(std::move(j));
+    } catch (const nlohmann::json::exception&) {
+    }
+  }
+  return rows;
+}
+
+}  // namespace
+
+SweepSummary run_sweep(const SweepPlan& plan, const SweepOptions& options) {
+  Log quiet(false);
+  Log& log = options.log ? *options.log : quiet;
+  const auto t0 = Clock::now();
+  SweepSummary summary;
+  summary.points = static_cast<int>(plan.points.size());
+
+  // The sweep folder; results of an earlier run are kept and their points skipped only on --resume.
+  const auto& dir = options.out_dir;
+  std::error_code ec;
+  std::filesystem::create_directories(dir, ec);
+  if (ec || !std::filesystem::is_directory(dir)) throw std::runtime_error("cannot create the sweep folder " + dir.string());
+  const auto jsonl_path = dir / "results.jsonl", csv_path = dir / "results.csv";
+  std::vector<nlohmann::json> rows;
+  std::set<std::string> finished;
+  if (std::filesystem::exists(jsonl_path)) {
+    if (!options.resume)
+      throw std::runtime_error(dir.string() + " holds a sweep's results already; resume it with --resume " +
+                               dir.string() + " or give another --out");
+    for (auto& r : read_rows(jsonl_path))
+      if (finished.insert(r["id"].get<std::string>()).second) rows.push_back(std::move(r));
+    std::string kept;
+    for (const auto& r : rows) kept += r.dump() + "\n";
+    write_file_atomically(jsonl_path, kept);
+  }
+  write_file_atomically(dir / "command.txt", options.command_line + "\n");
+  log.open_file(dir / "sweep.log");
+
+  // Merge the points' graphs by node key.
+  std::vector<std::unique_ptr<UnionNode>> nodes;
+  std::map<std::string, int> by_key;
+  struct Previous {
+    int index;
+    std::vector<std::string> input_keys;
+  };
+  std::map<std::string, Previous> last_of_id;
+  std::vector<std::vector<int>> point_nodes(plan.points.size());
+  std::vector<char> todo(plan.points.size(), 0);
+  for (size_t p = 0; p < plan.points.size(); ++p) {
+    const SweepPoint& point = plan.points[p];
+    if (finished.count(point.id)) {
+      ++summary.resumed;
+      continue;
+    }
+    todo[p] = 1;
+    std::vector<std::string> keys = node_keys(point.graph);
+    if (!options.cache)
+      for (auto& k : keys) k += "#" + std::to_string(p);
+    for (size_t i = 0; i < point.graph.nodes.size(); ++i) {
+      const GraphNode& gn = point.graph.nodes[i];
+      std::vector<std::string> input_keys;
+      for (const auto& in : gn.inputs) input_keys.push_back(keys[in.producer]);
+      auto [it, fresh] = by_key.emplace(keys[i], static_cast<int>(nodes.size()));
+      if (fresh) {
+        auto u = std::make_unique<UnionNode>();
+        u->node = &gn;
+        u->key = keys[i];
+        for (const auto& in : gn.inputs) {
+          u->producers.push_back(point_nodes[p][in.producer]);
+          u->producer_ports.push_back(in.producer_port_index);
+        }
+        auto prev = last_of_id.find(gn.id);
+        if (prev == last_of_id.end())
+          u->reason = "first use";
+        else if (!options.cache)
+          u->reason = "cache off";
+        else
+          u->reason = key_difference(gn, *nodes[prev->second.index]->node, input_keys, prev->second.input_keys);
+        last_of_id[gn.id] = Previous{it->second, input_keys};
+        nodes.push_back(std::move(u));
+      } else {
+        ++summary.reused;
+      }
+      nodes[it->second]->points.push_back(static_cast<int>(p));
+      point_nodes[p].push_back(it->second);
+    }
+  }
+  for (auto& u : nodes)
+    for (int prod : u->producers) nodes[prod]->consumers.fetch_add(1);
+
+  const int to_run = static_cast<int>(std::count(todo.begin(), todo.end(), 1));
+  log.info("sweep: {} points ({} finished before), {} node instances share {} computations", plan.points.size(),
+           summary.resumed, summary.reused + static_cast<int>(nodes.size()), nodes.size());
+
+  std::vector<std::atomic<int>> remaining(plan.points.size());
+  for (size_t p = 0; p < plan.points.size(); ++p) remaining[p] = static_cast<int>(point_nodes[p].size());
+
+  // Nodes poll one flag; it is raised by a stop request from outside or by --fail-fast.
+  std::atomic<bool> halt{false}, done{false};
+  std::thread watcher([&] {
+    while (!done.load()) {
+      if (options.stop && options.stop->load()) halt.store(true);
+      std::this_thread::sleep_for(std::chrono::milliseconds(20));
+    }
+  });
+
+  std::mutex mutex;  // guards rows, summary, the result files and the progress line
+  auto last_csv = Clock::now();
+  int done_now = 0;
+  auto write_csv = [&] { write_file_atomically(csv_path, csv_of(rows, plan.axes)); };
+  std::ofstream jsonl(jsonl_path, std::ios::app);
+  if (!jsonl) throw std::runtime_error("cannot write " + jsonl_path.string());
+
+  auto finish_point = [&](size_t p) {
+    const SweepPoint& point = plan.points[p];
+    std::vector<NodeRecord> records;
+    std::string status = "ok", error;
+    double seconds = 0;
+    for (size_t i = 0; i < point_nodes[p].size(); ++i) {
+      const UnionNode& u = *nodes[point_nodes[p][i]];
+      if (u.state == State::cancelled) return;  // unfinished: no row, so --resume runs it again
+      if (u.state != State::ok && status == "ok") status = "failed", error = u.error;
+      NodeRecord r;
+      r.id = point.graph.nodes[i].id;
+      r.type = u.node->type->name;
+      r.metrics = u.metrics;
+      records.push_back(std::move(r));
+      seconds += u.seconds;
+    }
+    nlohmann::json row{{"point", point.index}, {"id", point.id},       {"values", nlohmann::json::object()},
+                       {"overrides", point.overrides}, {"status", status}, {"error", error},
+                       {"seconds", seconds},     {"metrics", status == "ok" ? merge_metrics(records) : nlohmann::json::object()}};
+    for (const auto& [name, label] : point.values) row["values"][name] = label;
+    std::lock_guard lock(mutex);
+    jsonl << row.dump() << "\n" << std::flush;
+    rows.push_back(std::move(row));
+    ++done_now;
+    if (status == "ok") {
+      ++summary.ok;
+    } else {
+      ++summary.failed;
+      if (summary.first_error.empty()) summary.first_error = "point " + point.id + ": " + error;
+      log.line(fmt::format("sweep: point {} failed: {}", point.id, error));
+      if (options.fail_fast) halt.store(true);
+    }
+    if (Clock::now() - last_csv > std::chrono::seconds(1)) {
+      write_csv();
+      last_csv = Clock::now();
+    }
+    if (options.progress) {
+      const double elapsed = std::chrono::duration<double>(Clock::now() - t0).count();
+      const double rate = done_now / std::max(elapsed, 1e-9);
+      std::fprintf(stderr, "\r  %d/%d points, %.1f/s, %.0f s left   ", done_now, to_run, rate, (to_run - done_now) / rate);
+      std::fflush(stderr);
+    }
+  };
+
+  auto run_union = [&](int index) {
+    UnionNode& u = *nodes[index];
+    const UnionNode* cause = nullptr;
+    for (int prod : u.producers)
+      if (nodes[prod]->state != State::ok && (!cause || nodes[prod]->state == State::cancelled)) cause = nodes[prod].get();
+    if (halt.load() || (cause && cause->state == State::cancelled)) {
+      u.state = State::cancelled;
+    } else if (cause) {
+      u.state = State::skipped;
+      u.error = cause->error;
+    } else {
+      std::vector<Value> inputs;
+      for (size_t k = 0; k < u.producers.size(); ++k) inputs.push_back(nodes[u.producers[k]]->outputs[u.producer_ports[k]]);
+      NodeOutcome outcome = run_node_cached(*u.node, u.key, std::move(inputs), log, {}, &halt, options.disk);
+      u.seconds = outcome.seconds;
+      u.reused = outcome.reused;
+      if (outcome.ok) {
+        u.state = State::ok;
+        u.metrics = std::move(outcome.metrics);
+        u.outputs = std::move(outcome.outputs);
+        if (u.reused.empty())
+          log.info("[{}] {} computed in {:.3f} s ({})", u.node->id, u.node->type->name, u.seconds, u.reason);
+        else
+          log.info("[{}] {} read from the {} cache in {:.3f} s", u.node->id, u.node->type->name, u.reused, u.seconds);
+      } else if (outcome.stopped) {
+        u.state = State::cancelled;
+      } else {
+        u.state = State::failed;
+        u.error = "node '" + u.node->id + "' (" + u.node->type->name + "): " + outcome.error;
+      }
+    }
+    // Outputs nobody else will read are dropped now, so memory follows the points still running.
+    for (int prod : u.producers)
+      if (nodes[prod]->consumers.fetch_sub(1) == 1) nodes[prod]->outputs.clear();
+    if (u.consumers.load() == 0) u.outputs.clear();
+    for (int p : u.points)
+      if (remaining[p].fetch_sub(1) == 1) finish_point(static_cast<size_t>(p));
+  };
+
+  auto body = [&] {
+    tbb::flow::graph g;
+    std::vector<std::unique_ptr<tbb::flow::continue_node<tbb::flow::continue_msg>>> flow;
+    flow.reserve(nodes.size());
+    for (size_t i = 0; i < nodes.size(); ++i)
+      flow.push_back(std::make_unique<tbb::flow::continue_node<tbb::flow::continue_msg>>(
+          g, [&run_union, i](const tbb::flow::continue_msg&) { run_union(static_cast<int>(i)); }));
+    for (size_t i = 0; i < nodes.size(); ++i)
+      for (int prod : nodes[i]->producers) tbb::flow::make_edge(*flow[prod], *flow[i]);
+    for (size_t i = 0; i < nodes.size(); ++i)
+      if (nodes[i]->producers.empty()) flow[i]->try_put(tbb::flow::continue_msg());
+    g.wait_for_all();
+  };
+  try {
+    if (options.threads > 0) {
+      tbb::task_arena arena(options.threads);
+      arena.execute(body);
+    } else {
+      body();
+    }
+  } catch (...) {
+    done.store(true);
+    watcher.join();
+    throw;
+  }
+  done.store(true);
+  watcher.join();
+  if (options.progress && to_run > 0) std::fprintf(stderr, "\n");
+
+  for (const auto& u : nodes)
+    if (u->state == State::ok && u->reused.empty()) ++summary.computed;
+    else if (u->state == State::ok) ++summary.reused;
+  // Per node id: how often it was computed and how often shared, for the log.
+  std::map<std::string, std::pair<int, int>> per_id;
+  for (size_t p = 0; p < plan.points.size(); ++p)
+    for (size_t i = 0; i < point_nodes[p].size(); ++i) ++per_id[plan.points[p].graph.nodes[i].id].second;
+  for (const auto& u : nodes)
+    if (u->state == State::ok && u->reused.empty()) ++per_id[u->node->id].first;
+  for (const auto& [id, counts] : per_id)
+    log.info("sweep: {} computed {} time{} for {} point{}", id, counts.first, counts.first == 1 ? "" : "s",
+             counts.second, counts.second == 1 ? "" : "s");
+
+  summary.unfinished = summary.points - summary.resumed - summary.ok - summary.failed;
+  summary.seconds = std::chrono::duration<double>(Clock::now() - t0).count();
+  std::sort(rows.begin(), rows.end(), [](const auto& a, const auto& b) { return a["point"] < b["point"]; });
+  write_csv();
+  return summary;
+}
+
+}  // namespace isoring::engine
