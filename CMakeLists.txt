@@ -95,7 +95,10 @@ if(ISORING_BUILD_TESTS)
   file(GLOB ISORING_TEST_SOURCES CONFIGURE_DEPENDS tests/*.cpp)
   add_executable(isoring_tests ${ISORING_TEST_SOURCES} examples/scale_node.cpp)
   target_link_libraries(isoring_tests PRIVATE isoring_nodes isoring_engine doctest::doctest isoring_warnings)
-  target_compile_definitions(isoring_tests PRIVATE ISORING_SOURCE_DIR="${CMAKE_CURRENT_SOURCE_DIR}")
+  # The command-line tests (signals, kills) run the isoring binary as a child process.
+  add_dependencies(isoring_tests isoring)
+  target_compile_definitions(isoring_tests PRIVATE ISORING_SOURCE_DIR="${CMAKE_CURRENT_SOURCE_DIR}"
+                                                   ISORING_BINARY="$<TARGET_FILE:isoring>")
   include(doctest)
   doctest_discover_tests(isoring_tests WORKING_DIRECTORY ${CMAKE_CURRENT_SOURCE_DIR})
 endif()

@@ -138,6 +138,24 @@ SweepSummary run_sweep(const SweepPlan& plan, const SweepOptions& options) {
     for (const auto& r : rows) kept += r.dump() + "\n";
     write_file_atomically(jsonl_path, kept);
   }
+  // What the sweep is: a resume must be the same sweep, or the folder would mix two.
+  nlohmann::json identity{{"file", plan.file}, {"base_overrides", plan.base_overrides}, {"axes", nlohmann::json::array()}};
+  for (const auto& a : plan.axes) identity["axes"].push_back({{"name", a.name}, {"values", a.labels}});
+  const auto identity_path = dir / "sweep.json";
+  if (options.resume && std::filesystem::exists(identity_path)) {
+    nlohmann::json before;
+    try {
+      before = nlohmann::json::parse(std::ifstream(identity_path));
+    } catch (const nlohmann::json::exception&) {
+    }
+    before.erase("arguments");
+    if (before != identity)
+      throw std::runtime_error(dir.string() + " holds another sweep (other graph, axes or values); resume it with the "
+                               "arguments recorded in " + (dir / "command.txt").string());
+  }
+  nlohmann::json recorded = identity;
+  recorded["arguments"] = options.arguments;
+  write_file_atomically(identity_path, recorded.dump(2) + "\n");
   write_file_atomically(dir / "command.txt", options.command_line + "\n");
   log.open_file(dir / "sweep.log");
 
@@ -221,6 +239,7 @@ SweepSummary run_sweep(const SweepPlan& plan, const SweepOptions& options) {
     std::vector<NodeRecord> records;
     std::string status = "ok", error;
     double seconds = 0;
+    nlohmann::json node_seconds = nlohmann::json::object();
     for (size_t i = 0; i < point_nodes[p].size(); ++i) {
       const UnionNode& u = *nodes[point_nodes[p][i]];
       if (u.state == State::cancelled) return;  // unfinished: no row, so --resume runs it again
@@ -229,12 +248,13 @@ SweepSummary run_sweep(const SweepPlan& plan, const SweepOptions& options) {
       r.id = point.graph.nodes[i].id;
       r.type = u.node->type->name;
       r.metrics = u.metrics;
+      node_seconds[r.id] = u.seconds;
       records.push_back(std::move(r));
       seconds += u.seconds;
     }
     nlohmann::json row{{"point", point.index}, {"id", point.id},       {"values", nlohmann::json::object()},
                        {"overrides", point.overrides}, {"status", status}, {"error", error},
-                       {"seconds", seconds},     {"metrics", status == "ok" ? merge_metrics(records) : nlohmann::json::object()}};
+                       {"seconds", seconds}, {"node_seconds", node_seconds}, {"metrics", status == "ok" ? merge_metrics(records) : nlohmann::json::object()}};
     for (const auto& [name, label] : point.values) row["values"][name] = label;
     std::lock_guard lock(mutex);
     jsonl << row.dump() << "\n" << std::flush;

@@ -25,6 +25,7 @@ struct SweepOptions {
   const DiskCache* disk = nullptr;
   bool progress = false;          // a progress line on stderr
   std::string command_line;
+  std::vector<std::string> arguments;  // as given, kept in sweep.json so --resume can reuse them
   Log* log = nullptr;             // node-level lines; sweep.log gets them too
   const std::atomic<bool>* stop = nullptr;
 };

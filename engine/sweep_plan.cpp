@@ -74,14 +74,26 @@ SweepAxis value_axis(const std::string& name, const YAML::Node& n, const std::st
   SweepAxis axis;
   axis.name = name;
   axis.where = at(n, file);
+  // "a,b" sets a and b to the same value: both halves of the graph, say.
+  std::vector<std::string> keys;
+  for (size_t start = 0;;) {
+    const size_t comma = name.find(',', start);
+    keys.push_back(name.substr(start, comma - start));
+    if (comma == std::string::npos) break;
+    start = comma + 1;
+  }
+  for (const auto& k : keys)
+    if (k.empty()) throw GraphError(axis.where, "sweep." + name, "an empty name in a comma-separated axis");
   for (const auto& v : values_of(n, file, "sweep." + name)) {
     axis.labels.push_back(v);
-    axis.settings.push_back({name + "=" + v});
+    std::vector<std::string> settings;
+    for (const auto& k : keys) settings.push_back(k + "=" + v);
+    axis.settings.push_back(std::move(settings));
   }
   return axis;
 }
 
-// {a} and {b} are the pair's names, {dir} the pairs file's folder.
+// {a} and {b} are the pair's names, {dir} the pairs file's folder (or the `dir` given).
 std::string fill(std::string t, const std::string& a, const std::string& b, const std::string& dir) {
   for (const auto& [k, v] : {std::pair{"{a}", a}, {"{b}", b}, {"{dir}", dir}})
     for (size_t p = t.find(k); p != std::string::npos; p = t.find(k, p + v.size())) t.replace(p, std::strlen(k), v);
@@ -100,7 +112,7 @@ SweepAxis pairs_axis(const YAML::Node& n, const std::string& file) {
   SweepAxis axis;
   axis.name = "pairs";
   axis.where = at(n, file);
-  std::string list;
+  std::string list, dir;
   auto templates = kPairTemplates;
   if (n.IsScalar()) {
     list = n.Scalar();
@@ -108,8 +120,8 @@ SweepAxis pairs_axis(const YAML::Node& n, const std::string& file) {
     for (auto it = n.begin(); it != n.end(); ++it) {
       const std::string key = it->first.Scalar();
       if (!it->second.IsScalar()) throw GraphError(at(it->second, file), "sweep.pairs." + key, "expected a string");
-      if (key == "file") {
-        list = it->second.Scalar();
+      if (key == "file" || key == "dir") {
+        (key == "file" ? list : dir) = it->second.Scalar();
         continue;
       }
       bool replaced = false;
@@ -125,7 +137,7 @@ SweepAxis pairs_axis(const YAML::Node& n, const std::string& file) {
   std::error_code ec;
   if (!in || std::filesystem::is_directory(list, ec))
     throw GraphError(axis.where, "sweep.pairs", fmt::format("cannot read the pairs file \"{}\"", list));
-  const std::string dir = std::filesystem::path(list).parent_path().string();
+  if (dir.empty()) dir = std::filesystem::path(list).parent_path().string();
   std::string line;
   for (int line_no = 1; std::getline(in, line); ++line_no) {
     if (auto hash = line.find('#'); hash != std::string::npos) line.resize(hash);
@@ -192,12 +204,18 @@ SweepPlan plan_sweep_text(const std::string& text, const std::string& file, cons
     std::erase_if(plan.axes, same);
     const bool is_axis = name == "pairs" || (!value.empty() && (value[0] == '[' || value[0] == '{'));
     if (!is_axis) {
-      plan.base_overrides.push_back(arg);
+      // A pinned value; "a,b=v" pins both.
+      for (size_t start = 0;;) {
+        const size_t comma = name.find(',', start);
+        plan.base_overrides.push_back(name.substr(start, comma - start) + "=" + value);
+        if (comma == std::string::npos) break;
+        start = comma + 1;
+      }
       continue;
     }
     YAML::Node n;
     try {
-      n = name == "pairs" ? YAML::Node(value) : YAML::Load(value);
+      n = name == "pairs" && value[0] != '{' ? YAML::Node(value) : YAML::Load(value);
     } catch (const YAML::Exception& e) {
       throw GraphError(SourceLocation{kCommandLine, 0, 0}, name, "invalid YAML value: " + e.msg);
     }

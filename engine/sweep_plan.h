@@ -6,7 +6,8 @@
 //     radius: {linspace: [0.04, 0.08, 9]}     # a var
 //     affinity.sd1: [0.05, 0.1, 0.2]          # a node param, as NODE.PARAM (or nodes.NODE.PARAM)
 //     spectral.method: [power, lanczos]
-//     pairs: ../shared/data/tosca5k/pairs.txt # or {file: F, source: "{dir}/{a}.off", ...}
+//     desc_src.rings,desc_tgt.rings: [1, 5, 9] # several keys set to the same value
+//     pairs: ../shared/data/tosca5k/pairs.txt # or {file: F, dir: D, source: "{dir}/{a}.off", ...}
 //
 // On the command line, NAME=[a, b] or NAME={linspace: [a, b, n]} (YAML flow) adds or replaces an axis,
 // pairs=FILE sweeps over a pairs file, and NAME=VALUE pins a value for every point (and drops an axis

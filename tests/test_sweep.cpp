@@ -119,6 +119,17 @@ TEST_CASE("sweep plan: the command line adds, replaces and pins axes") {
   // nodes.X.params.P names the same axis as X.P.
   SweepPlan replaced = plan_sweep_text(kSweepGraph, "sweep.yaml", {"nodes.affinity.params.sd1={linspace: [0.1, 0.3, 5]}"});
   CHECK(replaced.points.size() == 10);
+  // One axis may set several keys together, such as both halves of the graph.
+  SweepPlan both = plan_sweep_text(kSweepGraph, "sweep.yaml", {"desc_src.rings,desc_tgt.rings=[1, 5]"});
+  REQUIRE(both.points.size() == 12);
+  const auto& g = both.points[1].graph;
+  CHECK(g.nodes[g.index_of("desc_src")].params.integer("rings") == 5);
+  CHECK(g.nodes[g.index_of("desc_tgt")].params.integer("rings") == 5);
+  CHECK(both.points[1].id == "radius=0.05;affinity.sd1=0.05;desc_src.rings,desc_tgt.rings=5");
+  SweepPlan pinned = plan_sweep_text(kSweepGraph, "sweep.yaml", {"desc_src.rings,desc_tgt.rings=4"});
+  const auto& p = pinned.points[0].graph;
+  CHECK(p.nodes[p.index_of("desc_src")].params.integer("rings") == 4);
+  CHECK(p.nodes[p.index_of("desc_tgt")].params.integer("rings") == 4);
 }
 
 TEST_CASE("sweep plan: a bad axis is refused where it is written") {
@@ -285,6 +296,9 @@ TEST_CASE("a stopped sweep keeps its rows and resumes where it stopped") {
   CHECK(rows_by_id(stopped).empty());
   SweepSummary again = sweep(plan, stopped, resume);
   CHECK(again.ok == 6);
+  // Resuming with other axes would mix two sweeps in one folder.
+  SweepPlan other = plan_sweep_text(kSweepGraph, "sweep.yaml", {"radius=[0.05, 0.06]"});
+  CHECK_THROWS_WITH_AS(sweep(other, stopped, resume), doctest::Contains("holds another sweep"), std::runtime_error);
 }
 
 TEST_CASE("the disk cache keeps geodesics between runs and shrugs off a corrupt entry") {

@@ -15,6 +15,7 @@
 
 #include <atomic>
 #include <csignal>
+#include <fstream>
 #include <iostream>
 #include <memory>
 #include <unistd.h>
@@ -83,7 +84,17 @@ struct SweepArgs {
   bool fail_fast = false, no_cache = false, quiet = false, verbose = false;
 };
 
-int run_sweep_command(const std::string& file, const SweepArgs& args, const std::string& command_line) {
+int run_sweep_command(const std::string& file, SweepArgs args, const std::string& command_line) {
+  // `--resume DIR` alone takes the arguments the sweep was started with.
+  if (!args.resume_dir.empty() && args.arguments.empty()) {
+    std::ifstream in(std::filesystem::path(args.resume_dir) / "sweep.json");
+    if (in) {
+      try {
+        args.arguments = nlohmann::json::parse(in).value("arguments", std::vector<std::string>());
+      } catch (const nlohmann::json::exception&) {
+      }
+    }
+  }
   SweepPlan plan = plan_sweep(file, args.arguments);
   auto cache = open_cache(args.cache_dir);
   SweepOptions options;
@@ -96,6 +107,7 @@ int run_sweep_command(const std::string& file, const SweepArgs& args, const std:
   options.cache = !args.no_cache;
   options.disk = cache.get();
   options.command_line = command_line;
+  options.arguments = args.arguments;
   options.stop = &g_stop;
   options.progress = !args.quiet && ::isatty(STDERR_FILENO);
   Log log(args.verbose);

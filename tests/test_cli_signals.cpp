@@ -1,0 +1,123 @@
+// The isoring binary as a child process: a sweep stopped by SIGINT exits cleanly with its finished
+// rows, and one killed outright (SIGKILL) loses no finished row; both resume to the full table.
+#include "tests/node_runner.h"
+
+#include <doctest/doctest.h>
+#include <nlohmann/json.hpp>
+
+#include <chrono>
+#include <csignal>
+#include <fstream>
+#include <set>
+#include <spawn.h>
+#include <sys/wait.h>
+#include <thread>
+
+extern char** environ;
+
+namespace {
+
+namespace fs = std::filesystem;
+
+// 2 radii x 40 sd1 = 80 points on the procedural pair, one thread: a few seconds, long enough to stop.
+const char* kGraph = R"(vars:
+  radius: 0.05
+nodes:
+  src:      {type: load, params: {path: builtin:creature}}
+  tgt:      {type: load, params: {path: builtin:creature-bent}}
+  geo_src:  {type: geodesic, in: {mesh: src.mesh}, params: {radius: 0.08, centres: sample, spacing: 0.03}}
+  geo_tgt:  {type: geodesic, in: {mesh: tgt.mesh}, params: {radius: 0.08, centres: sample, spacing: 0.03}}
+  desc_src: {type: descriptor, in: {geodesics: geo_src.geodesics}, params: {radius: "${radius}", rings: 3}}
+  desc_tgt: {type: descriptor, in: {geodesics: geo_tgt.geodesics}, params: {radius: "${radius}", rings: 3}}
+  feat_src: {type: nms, in: {descriptor: desc_src.descriptor}, params: {max_features: 30}}
+  feat_tgt: {type: nms, in: {descriptor: desc_tgt.descriptor}, params: {max_features: 30}}
+  affinity: {type: affinity, in: {source: feat_src.features, target: feat_tgt.features}}
+  spectral: {type: spectral, in: {affinity: affinity.affinity}}
+  match:    {type: discretize, in: {scores: spectral.scores}}
+  error:    {type: error, in: {correspondences: match.correspondences, geodesics: geo_tgt.geodesics}, params: {truth: identity}}
+sweep:
+  radius: [0.05, 0.06]
+  affinity.sd1: {linspace: [0.05, 0.5, 40]}
+)";
+constexpr int kPoints = 80;
+
+pid_t spawn(const std::vector<std::string>& args) {
+  std::vector<char*> argv;
+  for (const auto& a : args) argv.push_back(const_cast<char*>(a.c_str()));
+  argv.push_back(nullptr);
+  pid_t pid = 0;
+  REQUIRE(posix_spawn(&pid, argv[0], nullptr, nullptr, argv.data(), environ) == 0);
+  return pid;
+}
+
+int lines_in(const fs::path& p) {
+  std::ifstream in(p);
+  int n = 0;
+  for (std::string l; std::getline(in, l);) n += !l.empty();
+  return n;
+}
+
+// Waits until the sweep has finished `rows` points (or exited); false on a 120 s timeout.
+bool wait_for_rows(pid_t pid, const fs::path& jsonl, int rows) {
+  const auto deadline = std::chrono::steady_clock::now() + std::chrono::seconds(120);
+  while (std::chrono::steady_clock::now() < deadline) {
+    if (lines_in(jsonl) >= rows) return true;
+    int status = 0;
+    if (waitpid(pid, &status, WNOHANG) == pid) return false;
+    std::this_thread::sleep_for(std::chrono::milliseconds(5));
+  }
+  return false;
+}
+
+int wait_exit(pid_t pid) {
+  int status = 0;
+  waitpid(pid, &status, 0);
+  return WIFEXITED(status) ? WEXITSTATUS(status) : 128 + WTERMSIG(status);
+}
+
+// No point twice; at most `torn` lines cut short by a kill (resume drops them).
+std::set<std::string> ids_in(const fs::path& jsonl, int torn) {
+  std::set<std::string> ids;
+  std::ifstream in(jsonl);
+  int bad = 0;
+  for (std::string l; std::getline(in, l);) {
+    try {
+      auto j = nlohmann::json::parse(l);
+      CHECK(ids.insert(j["id"].get<std::string>()).second);
+    } catch (const nlohmann::json::exception&) {
+      ++bad;
+    }
+  }
+  CHECK(bad <= torn);
+  return ids;
+}
+
+void stop_and_resume(int signal, const std::string& name) {
+  fs::path dir = fs::temp_directory_path() / ("isoring-test-signal-" + name);
+  fs::remove_all(dir);
+  fs::create_directories(dir);
+  const fs::path graph = dir / "sweep.yaml", out = dir / "out";
+  std::ofstream(graph) << kGraph;
+  pid_t pid = spawn({ISORING_BINARY, "sweep", graph.string(), "--out", out.string(), "--threads", "1", "-q"});
+  REQUIRE_MESSAGE(wait_for_rows(pid, out / "results.jsonl", 3), "the sweep ended before it could be stopped");
+  kill(pid, signal);
+  const int code = wait_exit(pid);
+  if (signal == SIGINT) CHECK(code == 1);  // stopped cleanly: exit code 1, not a signal
+  if (signal == SIGKILL) CHECK(code == 128 + SIGKILL);
+  const auto before = ids_in(out / "results.jsonl", signal == SIGKILL ? 1 : 0);
+  CHECK(before.size() >= 3);
+  CHECK(before.size() < kPoints);
+
+  pid = spawn({ISORING_BINARY, "sweep", graph.string(), "--resume", out.string(), "-q"});
+  CHECK(wait_exit(pid) == 0);
+  const auto after = ids_in(out / "results.jsonl", 0);
+  CHECK(after.size() == kPoints);
+  for (const auto& id : before) CHECK(after.count(id) == 1);
+  CHECK(lines_in(out / "results.csv") == kPoints + 1);
+}
+
+}  // namespace
+
+TEST_CASE("a sweep stopped by SIGINT keeps its rows, exits 1, and resumes") { stop_and_resume(SIGINT, "int"); }
+
+TEST_CASE("a sweep killed by SIGKILL loses no finished row and resumes") { stop_and_resume(SIGKILL, "kill"); }
