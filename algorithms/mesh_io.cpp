@@ -18,6 +18,19 @@ namespace isoring::mesh_io {
 
 namespace {
 
+// A piece of the file for an error message: at most `n` bytes, anything not printable ASCII as \xNN,
+// so a binary file's bytes neither garble the terminal nor break the JSON the run folder holds.
+std::string quoted(const std::string& text, size_t n) {
+  std::string out;
+  for (unsigned char c : text.substr(0, n)) {
+    if (c >= 32 && c < 127)
+      out += static_cast<char>(c);
+    else
+      out += fmt::format("\\x{:02x}", c);
+  }
+  return out;
+}
+
 // Collects what OpenMesh's readers parse into plain arrays; no halfedge structure is built, so
 // nothing is split or dropped. Problems are remembered and reported after the read.
 class ArrayImporter : public OpenMesh::IO::BaseImporter {
@@ -159,7 +172,7 @@ Counts announced_counts(const std::string& path, const std::string& ext, long lo
     std::string magic;
     fl >> magic;
     if (magic.size() < 3 || magic.substr(magic.size() - 3) != "OFF")
-      throw MeshError(path, fmt::format("not an OFF file: the first line is \"{}\", expected \"OFF\"", first.substr(0, 40)));
+      throw MeshError(path, fmt::format("not an OFF file: the first line is \"{}\", expected \"OFF\"", quoted(first, 40)));
     std::string rest;
     std::getline(fl, rest);
     c.binary = rest.find("BINARY") != std::string::npos;
@@ -279,9 +292,9 @@ RawMesh read_mesh(const std::string& path, const LoadOptions& options) {
       int k = 0;
       while (ls >> t) {
         if (!is_number_token(t))
-          throw MeshError(path, fmt::format("vertex {}: \"{}\" is not a number", i, t.substr(0, 20)));
+          throw MeshError(path, fmt::format("vertex {}: \"{}\" is not a number", i, quoted(t, 20)));
         if (k < 3 && !std::isfinite(std::strtod(t.c_str(), nullptr)))
-          throw MeshError(path, fmt::format("vertex {} has a coordinate that is not finite (\"{}\")", i, t.substr(0, 20)));
+          throw MeshError(path, fmt::format("vertex {} has a coordinate that is not finite (\"{}\")", i, quoted(t, 20)));
         ++k;
       }
       if (k < 3) throw MeshError(path, fmt::format("vertex {} has {} coordinates, expected 3", i, k));
@@ -292,7 +305,7 @@ RawMesh read_mesh(const std::string& path, const LoadOptions& options) {
       std::string w;
       while (ls >> w) t.push_back(w);
       for (const auto& x : t)
-        if (!is_number_token(x)) throw MeshError(path, fmt::format("face {}: \"{}\" is not a number", i, x.substr(0, 20)));
+        if (!is_number_token(x)) throw MeshError(path, fmt::format("face {}: \"{}\" is not a number", i, quoted(x, 20)));
       long long n = t.empty() ? 0 : std::atoll(t[0].c_str());
       if (n < 3 || static_cast<long long>(t.size()) < n + 1)
         throw MeshError(path, fmt::format("face {} should list its vertex count and that many indices", i));

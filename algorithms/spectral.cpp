@@ -193,14 +193,22 @@ IpfpResult ipfp(const SpMat& M, const std::vector<assignment::Candidate>& candid
   result.row_to_col.assign(rows, -1);
   std::vector<int> best, chosen;
   double best_score = -std::numeric_limits<double>::infinity();
-  std::vector<assignment::Candidate> entries = candidates;
+  std::vector<assignment::Candidate> entries = candidates, positive;
   Eigen::VectorXd x = start, b(n), d(n), Mx, Mb, Md;
   multiply(M, x, Mx);
   while (result.iterations < options.max_iterations) {
     ++result.iterations;
     // Discrete maximizer of the linear approximation (M x)^T b.
     for (Eigen::Index k = 0; k < n; ++k) entries[k].weight = Mx[k];
-    const assignment::Result projected = assignment::solve_max_sparse(rows, cols, entries);
+    assignment::Result projected;
+    if (options.greedy_projection) {
+      positive.clear();
+      for (const auto& e : entries)
+        if (e.weight > 0) positive.push_back(e);
+      projected = assignment::greedy(rows, cols, positive);
+    } else {
+      projected = assignment::solve_max_sparse(rows, cols, entries);
+    }
     b.setZero();
     chosen.clear();
     for (int r = 0; r < rows; ++r) {

@@ -47,6 +47,9 @@ EigenResult lanczos(const Eigen::SparseMatrix<double>& M, const EigenOptions& op
 
 struct IpfpOptions {
   int max_iterations = 50;
+  // How each step projects onto the discrete set: the optimal assignment, or the greedy one (the
+  // thesis's second matcher), so the matcher choice still matters with IPFP on.
+  bool greedy_projection = false;
 };
 
 struct IpfpResult {
@@ -57,7 +60,8 @@ struct IpfpResult {
 
 // Integer projected fixed point for max x^T M x over one-to-one binary x. Index k of M and of start stands
 // for candidates[k] (source row candidates[k].row to target column candidates[k].col; .weight is ignored).
-// Each step projects M x on the discrete set with assignment::solve_max_sparse, so candidates with
+// Each step projects M x on the discrete set with assignment::solve_max_sparse (or assignment::greedy
+// with greedy_projection), so candidates with
 // (M x)_k <= 0 are never chosen and rows may stay unassigned; then it line-searches x towards that binary
 // point, clamping the step to [0, 1]. Stops when x no longer changes or after max_iterations; returns the
 // best binary point by score. Throws std::invalid_argument on mismatched sizes, out-of-range candidates,

@@ -1,5 +1,7 @@
 #include "engine/disk_cache.h"
 
+#include "engine/json_dump.h"
+
 #include "engine/atomic_file.h"
 
 #include <fmt/format.h>
@@ -54,7 +56,7 @@ void DiskCache::save(const GraphNode& node, const std::string& key, const NodeOu
   if (!node.type->persistence || !outcome.ok) return;
   try {
     AtomicFile file(path_of(key));
-    file.stream() << header(node, key) << "\n" << outcome.metrics.dump() << "\n";
+    file.stream() << header(node, key) << "\n" << dump_json(outcome.metrics) << "\n";
     node.type->persistence->save(outcome.outputs, file.stream());
     file.commit();
   } catch (const std::exception& e) {

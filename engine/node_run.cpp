@@ -1,5 +1,7 @@
 #include "engine/node_run.h"
 
+#include <oneapi/tbb/task_arena.h>
+
 #include <chrono>
 
 namespace isoring::engine {
@@ -11,7 +13,9 @@ NodeOutcome run_node(const GraphNode& node, std::vector<Value> inputs, Log& log,
   const auto start = std::chrono::steady_clock::now();
   try {
     ctx.check_stop();
-    node.type->run(ctx);
+    // Isolated: while this node waits inside its own parallel loops, its thread runs only this node's
+    // tasks, not another node's, so the time measured is this node's and nodes never nest on a stack.
+    tbb::this_task_arena::isolate([&] { node.type->run(ctx); });
     for (size_t k = 0; k < ctx.outputs().size(); ++k)
       if (!ctx.outputs()[k].data)
         throw std::logic_error("node produced no value on output '" + node.type->outputs[k].name + "'");

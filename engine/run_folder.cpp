@@ -1,5 +1,7 @@
 #include "engine/run_folder.h"
 
+#include "engine/json_dump.h"
+
 #include "engine/atomic_file.h"
 #include "engine/executor.h"
 
@@ -38,7 +40,7 @@ void RunFolder::start(const Graph& graph, const std::string& command_line) {
 }
 
 void RunFolder::update(const std::vector<NodeRecord>& nodes) {
-  write_file_atomically(dir_ / "nodes.json", nodes_json(nodes).dump(2) + "\n");
+  write_file_atomically(dir_ / "nodes.json", dump_json(nodes_json(nodes), 2) + "\n");
 }
 
 void RunFolder::finish(const RunResult& result) {
@@ -50,7 +52,7 @@ void RunFolder::finish(const RunResult& result) {
   for (const auto& r : result.nodes) timings[r.id] = r.seconds;
   metrics["timings"] = timings;
   metrics["total_seconds"] = result.seconds;
-  write_file_atomically(dir_ / "metrics.json", metrics.dump(2) + "\n");
+  write_file_atomically(dir_ / "metrics.json", dump_json(metrics, 2) + "\n");
 }
 
 std::filesystem::path default_run_dir(const std::string& graph_name) {

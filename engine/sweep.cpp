@@ -1,5 +1,7 @@
 #include "engine/sweep.h"
 
+#include "engine/json_dump.h"
+
 #include "engine/atomic_file.h"
 #include "engine/executor.h"
 #include "engine/node_key.h"
@@ -57,7 +59,7 @@ std::string csv_field(const std::string& s) {
 std::string json_text(const nlohmann::json& v) {
   if (v.is_string()) return v.get<std::string>();
   if (v.is_number_float()) return fmt::format("{:.6g}", v.get<double>());
-  return v.dump();
+  return dump_json(v);
 }
 
 std::string csv_of(const std::vector<nlohmann::json>& rows, const std::vector<SweepAxis>& axes) {
@@ -135,7 +137,7 @@ SweepSummary run_sweep(const SweepPlan& plan, const SweepOptions& options) {
     for (auto& r : read_rows(jsonl_path))
       if (finished.insert(r["id"].get<std::string>()).second) rows.push_back(std::move(r));
     std::string kept;
-    for (const auto& r : rows) kept += r.dump() + "\n";
+    for (const auto& r : rows) kept += dump_json(r) + "\n";
     write_file_atomically(jsonl_path, kept);
   }
   // What the sweep is: a resume must be the same sweep, or the folder would mix two.
@@ -155,7 +157,7 @@ SweepSummary run_sweep(const SweepPlan& plan, const SweepOptions& options) {
   }
   nlohmann::json recorded = identity;
   recorded["arguments"] = options.arguments;
-  write_file_atomically(identity_path, recorded.dump(2) + "\n");
+  write_file_atomically(identity_path, dump_json(recorded, 2) + "\n");
   write_file_atomically(dir / "command.txt", options.command_line + "\n");
   log.open_file(dir / "sweep.log");
 
@@ -257,7 +259,7 @@ SweepSummary run_sweep(const SweepPlan& plan, const SweepOptions& options) {
                        {"seconds", seconds}, {"node_seconds", node_seconds}, {"metrics", status == "ok" ? merge_metrics(records) : nlohmann::json::object()}};
     for (const auto& [name, label] : point.values) row["values"][name] = label;
     std::lock_guard lock(mutex);
-    jsonl << row.dump() << "\n" << std::flush;
+    jsonl << dump_json(row) << "\n" << std::flush;
     rows.push_back(std::move(row));
     ++done_now;
     if (status == "ok") {

@@ -16,7 +16,7 @@ namespace isoring::engine {
 namespace {
 
 const char* kCommandLine = "command line";
-constexpr size_t kMaxPoints = 1000000;
+constexpr std::uintmax_t kMaxPairsFileBytes = 64 << 20;
 
 SourceLocation at(const YAML::Node& n, const std::string& file) {
   const YAML::Mark m = n.Mark();
@@ -133,10 +133,13 @@ SweepAxis pairs_axis(const YAML::Node& n, const std::string& file) {
   } else {
     throw GraphError(axis.where, "sweep.pairs", "expected a pairs file, or {file: F, VAR: TEMPLATE, ...}");
   }
-  std::ifstream in(list);
   std::error_code ec;
-  if (!in || std::filesystem::is_directory(list, ec))
-    throw GraphError(axis.where, "sweep.pairs", fmt::format("cannot read the pairs file \"{}\"", list));
+  if (!std::filesystem::is_regular_file(list, ec))
+    throw GraphError(axis.where, "sweep.pairs", fmt::format("cannot read the pairs file \"{}\": not a file", list));
+  if (std::filesystem::file_size(list, ec) > kMaxPairsFileBytes)
+    throw GraphError(axis.where, "sweep.pairs", fmt::format("the pairs file \"{}\" is over 64 MiB", list));
+  std::ifstream in(list);
+  if (!in) throw GraphError(axis.where, "sweep.pairs", fmt::format("cannot read the pairs file \"{}\"", list));
   if (dir.empty()) dir = std::filesystem::path(list).parent_path().string();
   std::string line;
   for (int line_no = 1; std::getline(in, line); ++line_no) {
@@ -178,12 +181,13 @@ std::vector<std::string> expand_values(const std::string& yaml_text, const std::
   return values_of(n, kCommandLine, axis);
 }
 
-SweepPlan plan_sweep(const std::string& file, const std::vector<std::string>& arguments, const Registry& registry) {
-  return plan_sweep_text(read_graph_file(file), file, arguments, registry);
+SweepPlan plan_sweep(const std::string& file, const std::vector<std::string>& arguments, const Registry& registry,
+                     size_t max_points) {
+  return plan_sweep_text(read_graph_file(file), file, arguments, registry, max_points);
 }
 
 SweepPlan plan_sweep_text(const std::string& text, const std::string& file, const std::vector<std::string>& arguments,
-                          const Registry& registry) {
+                          const Registry& registry, size_t max_points) {
   // The whole file is checked first (keys, duplicates, types) by loading its base graph.
   load_graph_text(text, file, {}, registry);
   SweepPlan plan;
@@ -238,8 +242,9 @@ SweepPlan plan_sweep_text(const std::string& text, const std::string& file, cons
   size_t total = 1;
   for (const auto& a : plan.axes) {
     total *= a.settings.size();
-    if (total > kMaxPoints)
-      throw GraphError(a.where, "sweep." + a.name, fmt::format("the sweep has over {} points", kMaxPoints));
+    if (total > max_points)
+      throw GraphError(a.where, "sweep." + a.name,
+                       fmt::format("the sweep has over {} points; split it into several sweeps", max_points));
   }
 
   // The cartesian product, the last axis varying fastest.

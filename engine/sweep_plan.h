@@ -45,10 +45,12 @@ struct SweepPlan {
 
 // Loads the graph file, its sweep block and the command-line arguments into validated points.
 // Throws GraphError naming the file and place of a bad axis or of the first point that fails to load.
+// More points than `max_points` are refused (each point's graph is held in memory).
+constexpr size_t kMaxSweepPoints = 100000;
 SweepPlan plan_sweep(const std::string& file, const std::vector<std::string>& arguments,
-                     const Registry& registry = Registry::global());
+                     const Registry& registry = Registry::global(), size_t max_points = kMaxSweepPoints);
 SweepPlan plan_sweep_text(const std::string& text, const std::string& file, const std::vector<std::string>& arguments,
-                          const Registry& registry = Registry::global());
+                          const Registry& registry = Registry::global(), size_t max_points = kMaxSweepPoints);
 
 // The values of a range or list node, formatted as override text: [a, b], {linspace: [a, b, n]},
 // {logspace: [a, b, n]} (10^a .. 10^b). Exposed for tests.

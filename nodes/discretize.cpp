@@ -17,6 +17,7 @@ namespace {
 NodeType discretize_node_type() {
   NodeType t;
   t.name = "discretize";
+  t.version = 2;  // 2: with refine ipfp, method greedy projects greedily (it was ignored)
   t.doc = "One-to-one correspondences from the eigenvector: Hungarian (max sum of entries) or greedy "
           "(Leordeanu-Hebert); optional IPFP refinement of x^T M x";
   t.inputs = {port<Scores>("scores", "the eigenvector over the candidates")};
@@ -29,7 +30,8 @@ NodeType discretize_node_type() {
                  std::nullopt, true),
       int_param("seeds", 20, "consensus: strongest candidates tried as seeds", 1),
       int_param("groups", 1, "consensus: how many distinct groups to pass on as hypotheses (a refine node picks)", 1),
-      choice_param("refine", "none", {"none", "ipfp"}, "ipfp: integer projected fixed point from the eigenvector"),
+      choice_param("refine", "none", {"none", "ipfp"}, "ipfp: integer projected fixed point from the eigenvector, each step projected by `method` "
+                   "(hungarian or greedy)"),
       int_param("ipfp_iterations", 50, "IPFP iteration cap", 1),
       real_param("min_score", 0.0, "drop matches whose eigenvector entry is below this fraction of the largest", 0.0,
                  1.0),
@@ -80,6 +82,7 @@ NodeType discretize_node_type() {
     } else if (p.string("refine") == "ipfp") {
       spectral::IpfpOptions o;
       o.max_iterations = static_cast<int>(p.integer("ipfp_iterations"));
+      o.greedy_projection = p.string("method") == "greedy";
       auto r = spectral::ipfp(a.matrix, entries, rows, cols, s->vector, o);
       row_to_col = std::move(r.row_to_col);
       ctx.metric("ipfp_iterations", r.iterations);

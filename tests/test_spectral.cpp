@@ -227,6 +227,14 @@ TEST_CASE("spectral::ipfp recovers a planted matching from the eigenvector") {
     CHECK(result.iterations <= 50);
     CHECK(result.score == doctest::Approx(isoring::spectral::score(p.M, chosen_indices(result.row_to_col, p.n))));
     CHECK(result.score >= hungarian_score - 1e-12);
+
+    // With greedy projections: never below the greedy discretization it starts from, planted map found.
+    const isoring::assignment::Result greedy = isoring::assignment::greedy(p.n, p.n, weighted);
+    isoring::spectral::IpfpOptions greedy_options;
+    greedy_options.greedy_projection = true;
+    const auto g = isoring::spectral::ipfp(p.M, p.candidates, p.n, p.n, eig.vector, greedy_options);
+    CHECK(g.row_to_col == p.truth);
+    CHECK(g.score >= isoring::spectral::score(p.M, chosen_indices(greedy.row_to_col, p.n)) - 1e-12);
   }
 }
 

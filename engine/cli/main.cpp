@@ -6,6 +6,7 @@
 #include "engine/disk_cache.h"
 #include "engine/executor.h"
 #include "engine/graph_loader.h"
+#include "engine/json_dump.h"
 #include "engine/run_folder.h"
 #include "engine/suggest.h"
 #include "engine/sweep.h"
@@ -44,7 +45,7 @@ void print_metrics(const nlohmann::json& metrics) {
     if (value.is_number_float())
       std::cout << fmt::format("  {:<22} {:.6g}\n", key, value.get<double>());
     else
-      std::cout << fmt::format("  {:<22} {}\n", key, value.dump());
+      std::cout << fmt::format("  {:<22} {}\n", key, dump_json(value));
   }
 }
 

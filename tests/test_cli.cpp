@@ -1,5 +1,6 @@
-// The isoring binary as a child process: a sweep stopped by SIGINT exits cleanly with its finished
-// rows, and one killed outright (SIGKILL) loses no finished row; both resume to the full table.
+// The isoring binary as a child process: broken meshes and graphs exit 1 quickly with an error naming
+// the file; a sweep stopped by SIGINT exits cleanly with its finished rows, and one killed outright
+// (SIGKILL) loses no finished row; both resume to the full table.
 #include "tests/node_runner.h"
 
 #include <doctest/doctest.h>
@@ -7,6 +8,8 @@
 
 #include <chrono>
 #include <csignal>
+#include <fcntl.h>
+#include <sstream>
 #include <fstream>
 #include <set>
 #include <spawn.h>
@@ -41,13 +44,29 @@ sweep:
 )";
 constexpr int kPoints = 80;
 
-pid_t spawn(const std::vector<std::string>& args) {
+// `output` (optional) receives the child's stdout and stderr.
+pid_t spawn(const std::vector<std::string>& args, const fs::path& output = {}) {
   std::vector<char*> argv;
   for (const auto& a : args) argv.push_back(const_cast<char*>(a.c_str()));
   argv.push_back(nullptr);
+  posix_spawn_file_actions_t actions;
+  posix_spawn_file_actions_init(&actions);
+  if (!output.empty()) {
+    posix_spawn_file_actions_addopen(&actions, 1, output.c_str(), O_WRONLY | O_CREAT | O_TRUNC, 0644);
+    posix_spawn_file_actions_adddup2(&actions, 1, 2);
+  }
   pid_t pid = 0;
-  REQUIRE(posix_spawn(&pid, argv[0], nullptr, nullptr, argv.data(), environ) == 0);
+  const int rc = posix_spawn(&pid, argv[0], &actions, nullptr, argv.data(), environ);
+  posix_spawn_file_actions_destroy(&actions);
+  REQUIRE(rc == 0);
   return pid;
+}
+
+std::string read_text(const fs::path& p) {
+  std::ifstream in(p);
+  std::stringstream s;
+  s << in.rdbuf();
+  return s.str();
 }
 
 int lines_in(const fs::path& p) {
@@ -121,3 +140,49 @@ void stop_and_resume(int signal, const std::string& name) {
 TEST_CASE("a sweep stopped by SIGINT keeps its rows, exits 1, and resumes") { stop_and_resume(SIGINT, "int"); }
 
 TEST_CASE("a sweep killed by SIGKILL loses no finished row and resumes") { stop_and_resume(SIGKILL, "kill"); }
+
+TEST_CASE("the binary refuses broken meshes and graphs within a second, with exit code 1 and the file named") {
+  fs::path dir = fs::temp_directory_path() / "isoring-test-cli-broken";
+  fs::remove_all(dir);
+  fs::create_directories(dir / "a_directory.off");
+  struct Case {
+    std::string name, contents, expected;
+  };
+  const std::vector<Case> meshes = {
+      {"empty.off", "", "the file is empty"},
+      {"header_only.ply", "ply\nformat ascii 1.0\nend_header\n", ""},
+      {"lying_counts.off", "OFF\n5 1 0\n0 0 0\n1 0 0\n0 1 0\n3 0 1 2\n", "counts are wrong"},
+      {"nan.off", "OFF\n3 1 0\n0 0 0\nnan 0 0\n0 1 0\n3 0 1 2\n", "not finite"},
+      {"huge.off", "OFF\n2000000000 2000000000 0\n", "more than the limit"},
+      {"random.off", std::string("\x13\x37\xfe\x00\x81garbage\x02", 14), ""},
+      {"bad_index.obj", "v 0 0 0\nv 1 0 0\nv 0 1 0\nf 1 2 -9\n", "vertex index"},
+      {"degenerate.off", "OFF\n3 1 0\n0 0 0\n1 0 0\n2 0 0\n3 0 1 2\n", "zero area"},
+      {"mesh.xyz", "1 2 3\n", "unknown mesh format"},
+      {"a_directory.off", "", "is a directory"},
+      {"missing.off", "", "no such file"},
+  };
+  for (const auto& m : meshes) {
+    const fs::path mesh = dir / m.name;
+    if (m.name != "a_directory.off" && m.name != "missing.off") std::ofstream(mesh, std::ios::binary) << m.contents;
+    const fs::path graph = dir / (m.name + ".yaml"), out = dir / (m.name + ".txt");
+    std::ofstream(graph) << "nodes:\n  src: {type: load, params: {path: \"" << mesh.string() << "\"}}\n";
+    const auto start = std::chrono::steady_clock::now();
+    const int code = wait_exit(spawn({ISORING_BINARY, "run", graph.string(), "--out", (dir / "runs").string() + m.name, "-q"}, out));
+    const double seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
+    const std::string said = read_text(out);
+    CAPTURE(m.name);
+    CAPTURE(said);
+    CHECK(code == 1);
+    CHECK(seconds < 1.0);
+    CHECK(said.find(mesh.string()) != std::string::npos);
+    CHECK(said.find(m.expected) != std::string::npos);
+  }
+  // A bad graph: exit 1, the file, line and column named.
+  const fs::path graph = dir / "bad.yaml", out = dir / "bad.txt";
+  std::ofstream(graph) << "nodes:\n  src: {type: laod}\n";
+  CHECK(wait_exit(spawn({ISORING_BINARY, "validate", graph.string()}, out)) == 1);
+  CHECK(read_text(out).find(graph.string() + ":2:") == 0);
+  CHECK(read_text(out).find("did you mean \"load\"") != std::string::npos);
+  // Bad usage: exit 2.
+  CHECK(wait_exit(spawn({ISORING_BINARY, "run"}, dir / "usage.txt")) == 2);
+}
