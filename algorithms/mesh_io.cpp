@@ -159,6 +159,58 @@ struct Counts {
   long long min_bytes = 0;         // smallest file that could hold the announced elements
 };
 
+// OBJ has no header: every line is checked here, since OpenMesh's OBJ reader aborts the process on
+// some malformed faces (found by fuzzing). Vertices are "v x y z [w]"; faces "f" with 3 or more
+// corners "i", "i/t", "i//n" or "i/t/n", positive (1-based) or negative (relative) indices in range.
+void check_obj(const std::string& path, std::istream& in, Counts& c) {
+  auto is_int = [](const std::string& t) {
+    size_t i = (!t.empty() && t[0] == '-') ? 1 : 0;
+    return i < t.size() && t.find_first_not_of("0123456789", i) == std::string::npos && t.size() - i <= 12;
+  };
+  long long vertices = 0, faces = 0;
+  std::string line;
+  for (long long line_no = 1; std::getline(in, line); ++line_no) {
+    std::istringstream ls(line);
+    std::string key;
+    if (!(ls >> key) || key[0] == '#') continue;
+    std::vector<std::string> words;
+    for (std::string w; ls >> w;) words.push_back(w);
+    auto fail = [&](const std::string& why) {
+      return MeshError(path, fmt::format("line {} (\"{}\"): {}", line_no, quoted(line, 60), why));
+    };
+    if (key == "v") {
+      if (words.size() < 3 || words.size() > 4) throw fail("a vertex is \"v x y z\"");
+      for (const auto& w : words)
+        if (!is_number_token(w)) throw fail(fmt::format("\"{}\" is not a number", quoted(w, 20)));
+      ++vertices;
+    } else if (key == "f") {
+      if (words.size() < 3) throw fail("a face needs at least 3 corners");
+      for (const auto& w : words) {
+        const std::string index = w.substr(0, w.find('/'));
+        bool ok = is_int(index);
+        // The texture and normal parts: "i/t", "i//n", "i/t/n".
+        if (ok && index.size() < w.size()) {
+          const std::string rest = w.substr(index.size() + 1);
+          const size_t slash = rest.find('/');
+          const std::string t = rest.substr(0, slash), n = slash == std::string::npos ? "" : rest.substr(slash + 1);
+          ok = (t.empty() ? slash != std::string::npos : is_int(t)) && (slash == std::string::npos || is_int(n));
+        }
+        if (!ok) throw fail(fmt::format("\"{}\" is not a face corner (i, i/t, i//n or i/t/n)", quoted(w, 20)));
+        const long long i = std::atoll(index.c_str());
+        if (i == 0 || i > vertices || -i > vertices)
+          throw fail(fmt::format("vertex index {} is out of range: {} vertices come before this face", i, vertices));
+      }
+      ++faces;
+    } else if (key != "vn" && key != "vt" && key != "vp" && key != "g" && key != "o" && key != "s" &&
+               key != "usemtl" && key != "mtllib" && key != "l" && key != "p") {
+      throw fail(fmt::format("\"{}\" is not an OBJ statement this reader takes (v, f, vn, vt, g, o, s, usemtl, "
+                             "mtllib)", quoted(key, 20)));
+    }
+  }
+  c.vertices = vertices;
+  c.faces = faces;
+}
+
 // Reads the element counts a header announces, so that lies and absurd sizes are caught before
 // OpenMesh's readers loop over them.
 Counts announced_counts(const std::string& path, const std::string& ext, long long file_size) {
@@ -204,35 +256,56 @@ Counts announced_counts(const std::string& path, const std::string& ext, long lo
     std::string element;
     long long vertex_bytes = 0;
     bool saw_end = false;
-    for (int guard = 0; guard < 10000 && std::getline(in, line); ++guard) {
+    // The header is checked strictly here: OpenMesh's PLY reader loops forever on some malformed
+    // headers (found by fuzzing), so nothing it could stumble on reaches it.
+    static const std::map<std::string, int> sizes{{"char", 1},   {"uchar", 1},  {"int8", 1},    {"uint8", 1},
+                                                  {"short", 2},  {"ushort", 2}, {"int16", 2},   {"uint16", 2},
+                                                  {"int", 4},    {"uint", 4},   {"int32", 4},   {"uint32", 4},
+                                                  {"float", 4},  {"float32", 4}, {"double", 8}, {"float64", 8}};
+    auto header_error = [&](int line_no, const std::string& why) {
+      return MeshError(path, fmt::format("PLY header line {} (\"{}\"): {}", line_no, quoted(line, 60), why));
+    };
+    bool saw_format = false;
+    for (int line_no = 2; line_no < 10000 && std::getline(in, line); ++line_no) {
       if (!line.empty() && line.back() == '\r') line.pop_back();
       std::istringstream ls(line);
-      std::string word;
-      ls >> word;
+      std::vector<std::string> words;
+      for (std::string w; ls >> w;) words.push_back(w);
+      if (words.empty()) throw header_error(line_no, "an empty line");
+      const std::string& word = words[0];
+      if (word == "comment" || word == "obj_info") continue;
       if (word == "format") {
-        std::string f;
-        ls >> f;
-        c.binary = f.rfind("binary", 0) == 0;
+        if (words.size() != 3 || (words[1] != "ascii" && words[1] != "binary_little_endian" &&
+                                  words[1] != "binary_big_endian"))
+          throw header_error(line_no, "expected \"format ascii|binary_little_endian|binary_big_endian VERSION\"");
+        c.binary = words[1] != "ascii";
+        saw_format = true;
       } else if (word == "element") {
         long long n = -1;
-        ls >> element >> n;
-        if (n < 0) throw MeshError(path, fmt::format("the PLY header's element line \"{}\" has no valid count", line));
+        if (words.size() != 3 || !is_number_token(words[2]) || (n = std::atoll(words[2].c_str())) < 0)
+          throw header_error(line_no, "expected \"element NAME COUNT\" with a count of zero or more");
+        element = words[1];
         if (element == "vertex") c.vertices = n;
         if (element == "face") c.faces = n;
-      } else if (word == "property" && element == "vertex") {
-        std::string type;
-        ls >> type;
-        static const std::map<std::string, int> sizes{{"char", 1},   {"uchar", 1},  {"int8", 1},    {"uint8", 1},
-                                                      {"short", 2},  {"ushort", 2}, {"int16", 2},   {"uint16", 2},
-                                                      {"int", 4},    {"uint", 4},   {"int32", 4},   {"uint32", 4},
-                                                      {"float", 4},  {"float32", 4}, {"double", 8}, {"float64", 8}};
-        auto it = sizes.find(type);
-        vertex_bytes += it == sizes.end() ? 0 : it->second;
+      } else if (word == "property") {
+        if (element.empty()) throw header_error(line_no, "a property before any element");
+        const bool list = words.size() > 1 && words[1] == "list";
+        if (list ? (words.size() != 5 || !sizes.count(words[2]) || !sizes.count(words[3]))
+                 : (words.size() != 3 || !sizes.count(words[1])))
+          throw header_error(line_no, "expected \"property TYPE NAME\" or \"property list COUNT_TYPE ITEM_TYPE NAME\" "
+                                      "with PLY types (char, uchar, short, ushort, int, uint, float, double, ...)");
+        if (element == "vertex") {
+          if (list) throw header_error(line_no, "a list property on vertices is not supported");
+          vertex_bytes += sizes.at(words[1]);
+        }
       } else if (word == "end_header") {
         saw_end = true;
         break;
+      } else {
+        throw header_error(line_no, "not a PLY header keyword (format, comment, element, property, end_header)");
       }
     }
+    if (saw_end && !saw_format) throw MeshError(path, "the PLY header has no format line");
     if (!saw_end) throw MeshError(path, "the PLY header has no end_header line (truncated or not a PLY file)");
     if (c.vertices < 0) throw MeshError(path, "the PLY header declares no vertex element");
     if (c.faces < 0) c.faces = 0;
@@ -243,6 +316,8 @@ Counts announced_counts(const std::string& path, const std::string& ext, long lo
         if (line.find_first_not_of(" \t\r") != std::string::npos) ++n;
       c.data_lines = n;
     }
+  } else if (ext == ".obj") {
+    check_obj(path, in, c);
   }
   (void)file_size;
   return c;

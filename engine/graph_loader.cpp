@@ -161,7 +161,7 @@ Graph Loader::load(const std::string& text, const std::vector<std::string>& over
   const YAML::Node& doc = root;
   if (!doc.IsDefined() || doc.IsNull())
     fail(SourceLocation{file_, 1, 1}, "", "the graph file is empty; expected a mapping with a \"nodes\" key");
-  if (!doc.IsMap()) fail(doc, "", "expected a mapping at the top level (graph, description, vars, nodes), got " + node_kind(doc));
+  if (!doc.IsMap()) fail(doc, "", "expected a mapping at the top level (graph, description, vars, nodes, sweep), got " + node_kind(doc));
   // `sweep` is read by plan_sweep (sweep_plan.h); a plain run ignores it.
   check_keys(doc, "", {"graph", "description", "vars", "nodes", "sweep"});
 

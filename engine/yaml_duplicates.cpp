@@ -81,9 +81,10 @@ void check_duplicate_keys(const std::string& text, const std::string& file_name)
   std::istringstream in(text);
   DuplicateFinder finder;
   try {
+    // One document, as YAML::Load reads: on some invalid input (found by fuzzing: a run of commas)
+    // yaml-cpp's parser keeps returning empty documents without consuming any input.
     YAML::Parser parser(in);
-    while (parser.HandleNextDocument(finder) && !finder.found) {
-    }
+    parser.HandleNextDocument(finder);
   } catch (const YAML::Exception&) {
     return;  // the full parse reports syntax errors with their position
   }

@@ -8,6 +8,8 @@
 
 #include <oneapi/tbb/parallel_for.h>
 
+#include <numbers>
+
 namespace isoring::nodes {
 
 using namespace engine;
@@ -116,8 +118,8 @@ NodeType geodesic_node_type() {
                  std::nullopt, true),
       units_param(),
       real_param("memory_budget_mib", 4096,
-                 "all_pairs is refused when this node's n x n float map exceeds this (per node: a graph with two "
-                 "geodesic nodes may use twice as much)",
+                 "the n x n map (all_pairs) or the estimated vicinities (local) over this are refused before "
+                 "they are allocated (per node: a graph with two geodesic nodes may use twice as much)",
                  1.0),
   };
   t.run = [](NodeContext& ctx) {
@@ -143,6 +145,16 @@ NodeType geodesic_node_type() {
       std::vector<int> centres;
       if (ctx.params().string("centres") == "sample")
         centres = sampling::poisson_sample(s, to_absolute(ctx.params(), "spacing", s));
+      // A flat disc's share of the vertices, per vicinity: refuse before allocating, not after.
+      const double share = std::min(1.0, std::numbers::pi * radius * radius / s.area);
+      const double rows = centres.empty() ? n : static_cast<double>(centres.size());
+      const double mib = rows * share * n * sizeof(geodesic::Reached) / (1024.0 * 1024.0);
+      const double budget = ctx.params().real("memory_budget_mib");
+      if (mib > budget)
+        throw NodeError(fmt::format("vicinities of radius {:.4g} around {:.0f} centres of {} ({} vertices) need about "
+                                    "{:.0f} MiB, over memory_budget_mib = {:.0f}; lower the radius, use centres: sample "
+                                    "with a larger spacing, or decimate the mesh first",
+                                    radius, rows, mesh->name, n, mib, budget));
       result->balls = geodesic::compute_balls(*result->oracle, n, std::move(centres), radius, [&] { ctx.check_stop(); });
     }
     if (!result->balls.empty()) {

@@ -109,7 +109,8 @@ TEST_CASE("assignment::solve_max matches brute force on small dense problems") {
   std::uniform_int_distribution<int> small(0, 2);
   const std::vector<std::pair<int, int>> shapes = {{1, 1}, {2, 2}, {3, 3}, {4, 4}, {5, 5}, {6, 6}, {7, 7}, {3, 6},
                                                    {6, 3}, {2, 5}, {5, 2}, {1, 7}, {7, 1}, {4, 6}, {6, 4}};
-  for (const auto& [rows, cols] : shapes) {
+  for (const auto& shape : shapes) {
+    const int rows = shape.first, cols = shape.second;  // not a structured binding: CAPTURE takes it in a lambda
     const int trials = rows * cols >= 36 ? 3 : 12;
     for (int t = 0; t < trials; ++t) {
       const bool ties = t % 2 == 1;

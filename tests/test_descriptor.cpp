@@ -82,7 +82,9 @@ TEST_CASE("flat disc: the interior descriptor is 1, closer with partial triangle
 TEST_CASE("sphere: the cap area 2 pi r^2 (1 - cos(rho / r)) is matched") {
   const double r = 1.0;
   const Surface sphere = primitives::icosphere(r, 5);
-  for (auto [method, tolerance] : methods_and_tolerances()) {
+  for (const auto& method_and_tolerance : methods_and_tolerances()) {
+    const auto [method_, tolerance] = method_and_tolerance;
+    const auto method = method_;  // a plain variable: CHECK_MESSAGE takes it in a lambda (clang 14)
     descriptor::Options o;
     o.radii = {0.4, 0.8, 1.2};
     o.area = descriptor::Area::partial;

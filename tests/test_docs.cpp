@@ -145,7 +145,10 @@ TEST_CASE("graph files: each ablation is graphs/paper.yaml with one change") {
     for (const auto& in : node.inputs) out.push_back(in.port + "=" + g.nodes[in.producer].id + "." + in.producer_port);
     return out;
   };
-  for (const auto& [stem, overrides] : ablations) {
+  for (const auto& ablation_case : ablations) {
+    // Plain variables, not structured bindings: CHECK_MESSAGE takes them in a lambda (clang 14).
+    const std::string& stem = ablation_case.first;
+    const std::vector<std::string>& overrides = ablation_case.second;
     const std::string relative = "graphs/ablations/" + stem + ".yaml";
     CAPTURE(relative);
     const engine::Graph paper = engine::load_graph_file((root / "graphs" / "paper.yaml").string(), overrides);
@@ -164,7 +167,9 @@ TEST_CASE("graph files: each ablation is graphs/paper.yaml with one change") {
       const engine::GraphNode& other = ablation.nodes[k];
       const std::string where = relative + ": node " + node.id;
       CHECK_MESSAGE(other.type == node.type, (where + " has another type than in graphs/paper.yaml"));
-      for (const auto& [name, value] : node.params.all()) {
+      for (const auto& param : node.params.all()) {
+        const std::string& name = param.first;
+        const engine::ParamValue& value = param.second;
         const bool same = other.params.has(name) && other.params.all().at(name) == value;
         CHECK_MESSAGE(same, (where + ": param " + name + " is not graphs/paper.yaml's " + engine::to_string(value) +
                              " (with " + std::to_string(overrides.size()) + " overrides for this ablation)"));

@@ -135,6 +135,10 @@ TEST_CASE("broken files: empty, truncated, a list instead of a map, bad syntax")
   CHECK(error_of("graph: x\n").find("missing key \"nodes\"") != std::string::npos);
   CHECK(error_of("nodes: {}\n").find("a graph needs at least one node") != std::string::npos);
   CHECK(error_of("nodes:\n  1x: {type: load}\n").find("a node id is letters") != std::string::npos);
+  // Found by fuzzing: the duplicate-key pass looped forever on these (yaml-cpp kept returning empty
+  // documents); now they are refused like any other malformed file.
+  CHECK(error_of(",,,,,,,,,,,,,,,,,,,,,,,,,,,,,,").find("g.yaml:1:1: error:") == 0);
+  CHECK(error_of(std::string("!#######,,,,,,,,,,,,,##########0\0\0\0######", 45)).find("g.yaml:") == 0);
 }
 
 TEST_CASE("graph files that cannot be read name the file") {

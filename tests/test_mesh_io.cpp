@@ -85,6 +85,20 @@ TEST_CASE("broken files are refused with the file and the problem") {
       {"garbage.off", "\x7f\x45\x4c\x46 garbage", "not an OFF file"},
       {"mesh.stl", "solid x\n", "unknown mesh format \".stl\""},
       {"bad.obj", "v 0 0 0\nv 1 0 0\nv 0 1 0\nf 1 2 9\n", "vertex index"},
+      // Found by fuzzing: OpenMesh's PLY reader looped forever on these headers.
+      {"garbled_header.ply",
+       "ply\nformat binary_little_endian 1.0\nelement vertex 4\nproperty float x\nproperty float y\n"
+       "property float z&element face 2\nproperty list uchar vertex_indices\nend_header\n0 0 0\n",
+       "PLY header line 6"},
+      {"list_without_type.ply",
+       "ply\nformat ascii 1.0\nelement vertex 3\nproperty float x\nproperty float y\nproperty float z\n"
+       "element face 1\nproperty list uchar vertex_indices\nend_header\n0 0 0\n1 0 0\n0 1 0\n3 0 1 2\n",
+       "PLY header line 8"},
+      // Found by fuzzing: OpenMesh's OBJ reader aborted the process on this face.
+      {"slashes.obj", "v 0 0 0\nv 1 0 0\nv 0 1 0\nf /&/1 2/1 3\n", "line 4"},
+      {"bad_corner.obj", "v 0 0 0\nv 1 0 0\nv 0 1 0\nf 1 2/x 3\n", "is not a face corner"},
+      {"unknown_keyword.ply", "ply\nformat ascii 1.0\nelement vertex 3\nbogus line\nend_header\n",
+       "not a PLY header keyword"},
       {"truncated.ply",
        "ply\nformat binary_little_endian 1.0\nelement vertex 100\nproperty float x\nproperty float y\n"
        "property float z\nelement face 50\nproperty list uchar int vertex_indices\nend_header\n\x01\x02",

@@ -133,6 +133,12 @@ TEST_CASE("geodesic all_pairs: symmetric, agrees with local vicinities, refused 
   auto refused = run_snippet(graph, {"map.memory_budget_mib=1"});
   CHECK_FALSE(refused.result.ok);
   CHECK(refused.result.error.find("needs 56 MiB, over memory_budget_mib = 1") != std::string::npos);
+
+  // Local vicinities are estimated and refused before they are allocated, too.
+  auto wide = run_snippet(graph, {"local.radius=1.5", "local.memory_budget_mib=50"});
+  CHECK_FALSE(wide.result.ok);
+  CHECK(wide.result.error.find("node 'local' (geodesic): vicinities of radius") == 0);
+  CHECK(wide.result.error.find("over memory_budget_mib = 50") != std::string::npos);
 }
 
 TEST_CASE("the paper graph recovers the planted correspondence of the procedural pair") {

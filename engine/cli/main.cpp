@@ -16,6 +16,7 @@
 
 #include <atomic>
 #include <csignal>
+#include <cstdlib>
 #include <fstream>
 #include <iostream>
 #include <memory>
@@ -27,7 +28,13 @@ using namespace isoring::engine;
 
 std::atomic<bool> g_stop{false};
 
-extern "C" void on_signal(int) { g_stop.store(true); }
+// The first SIGINT/SIGTERM asks a run or sweep to stop cleanly (nodes poll the flag); a second one, or
+// one outside a run, ends the process at once with exit code 128 + the signal (130 for Ctrl-C), so
+// nothing can make isoring ignore a stop.
+std::atomic<bool> g_stoppable{false};
+extern "C" void on_signal(int signal) {
+  if (!g_stoppable.load() || g_stop.exchange(true)) std::_Exit(128 + signal);
+}
 
 std::string join_command_line(int argc, char** argv) {
   std::string s;
@@ -66,7 +73,9 @@ int run_graph(const std::string& file, const std::vector<std::string>& overrides
   options.log = &log;
   options.stop = &g_stop;
   log.info("isoring: running {} ({} nodes) into {}", file, graph.nodes.size(), options.run_dir.string());
+  g_stoppable = true;
   RunResult result = execute(graph, options);
+  g_stoppable = false;
   if (!result.ok) {
     std::cerr << "isoring: error: " << result.error << "\n";
     std::cerr << "isoring: finished nodes are kept in " << options.run_dir.string() << "\n";
@@ -116,7 +125,9 @@ int run_sweep_command(const std::string& file, SweepArgs args, const std::string
   if (!args.quiet)
     std::cerr << fmt::format("isoring: sweeping {} over {} points into {}\n", file, plan.points.size(),
                              options.out_dir.string());
+  g_stoppable = true;
   SweepSummary s = run_sweep(plan, options);
+  g_stoppable = false;
   std::cout << fmt::format("{}: {} points: {} ok, {} failed, {} finished before, {} unfinished in {:.2f} s "
                            "({} node computations, {} shared); results in {}\n",
                            file, s.points, s.ok, s.failed, s.resumed, s.unfinished, s.seconds, s.computed, s.reused,

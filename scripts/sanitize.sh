@@ -1,0 +1,21 @@
+#!/usr/bin/env bash
+# Builds isoring with clang, AddressSanitizer and UndefinedBehaviorSanitizer (and the libFuzzer targets)
+# into build-fuzz/ and runs the test suite under them; any sanitizer report fails the run.
+# Usage: scripts/sanitize.sh [--fast]     (--fast: the engine, loader, sweep, mesh and CLI tests only)
+set -euo pipefail
+cd "$(dirname "$0")/.."
+if ! command -v clang++ >/dev/null; then
+  sudo_cmd=""
+  [ "$(id -u)" -ne 0 ] && sudo_cmd="sudo"
+  $sudo_cmd apt-get update -qq
+  DEBIAN_FRONTEND=noninteractive $sudo_cmd apt-get install -y -qq clang
+fi
+# -O1: fast enough to run the tests, quick to compile; -g1: line numbers in reports.
+CC=clang CXX=clang++ cmake -S . -B build-fuzz -DCMAKE_BUILD_TYPE=None -DCMAKE_CXX_FLAGS="-O1 -g1" -DISORING_FUZZ=ON >/dev/null
+cmake --build build-fuzz -j"$(nproc)"
+filter=()
+if [ "${1:-}" = "--fast" ]; then
+  filter=(-tc="*graph*,*loader*,*override*,*executor*,*run folder*,*sweep*,*node keys*,*disk cache*,*broken*,*OFF*,*PLY*,*binary*,*SIGINT*,*SIGKILL*,*topology*,*param*")
+fi
+export ASAN_OPTIONS=detect_leaks=1:abort_on_error=1 UBSAN_OPTIONS=print_stacktrace=1:halt_on_error=1
+(cd build-fuzz && ./isoring_tests "${filter[@]}")
