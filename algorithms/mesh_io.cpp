@@ -266,7 +266,9 @@ Counts announced_counts(const std::string& path, const std::string& ext, long lo
       return MeshError(path, fmt::format("PLY header line {} (\"{}\"): {}", line_no, quoted(line, 60), why));
     };
     bool saw_format = false;
+    long long header_line_count = 1;
     for (int line_no = 2; line_no < 10000 && std::getline(in, line); ++line_no) {
+      header_line_count = line_no;
       if (!line.empty() && line.back() == '\r') line.pop_back();
       std::istringstream ls(line);
       std::vector<std::string> words;
@@ -276,8 +278,8 @@ Counts announced_counts(const std::string& path, const std::string& ext, long lo
       if (word == "comment" || word == "obj_info") continue;
       if (word == "format") {
         if (words.size() != 3 || (words[1] != "ascii" && words[1] != "binary_little_endian" &&
-                                  words[1] != "binary_big_endian"))
-          throw header_error(line_no, "expected \"format ascii|binary_little_endian|binary_big_endian VERSION\"");
+                                  words[1] != "binary_big_endian") || words[2] != "1.0")
+          throw header_error(line_no, "expected \"format ascii|binary_little_endian|binary_big_endian 1.0\"");
         c.binary = words[1] != "ascii";
         saw_format = true;
       } else if (word == "element") {
@@ -311,9 +313,16 @@ Counts announced_counts(const std::string& path, const std::string& ext, long lo
     if (c.faces < 0) c.faces = 0;
     c.min_bytes = c.binary ? c.vertices * vertex_bytes + c.faces * 13 : c.vertices * 6 + c.faces * 8;
     if (!c.binary) {
+      // Every token of the data must be a number: OpenMesh's ASCII reader loops on some that are not.
       long long n = 0;
-      while (std::getline(in, line))
-        if (line.find_first_not_of(" \t\r") != std::string::npos) ++n;
+      for (long long line_no = header_line_count + 1; std::getline(in, line); ++line_no) {
+        if (line.find_first_not_of(" \t\r") == std::string::npos) continue;
+        ++n;
+        std::istringstream ls(line);
+        for (std::string w; ls >> w;)
+          if (!is_number_token(w))
+            throw MeshError(path, fmt::format("line {}: \"{}\" is not a number", line_no, quoted(w, 20)));
+      }
       c.data_lines = n;
     }
   } else if (ext == ".obj") {

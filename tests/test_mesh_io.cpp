@@ -97,6 +97,12 @@ TEST_CASE("broken files are refused with the file and the problem") {
       // Found by fuzzing: OpenMesh's OBJ reader aborted the process on this face.
       {"slashes.obj", "v 0 0 0\nv 1 0 0\nv 0 1 0\nf /&/1 2/1 3\n", "line 4"},
       {"bad_corner.obj", "v 0 0 0\nv 1 0 0\nv 0 1 0\nf 1 2/x 3\n", "is not a face corner"},
+      // Found by fuzzing: OpenMesh's ASCII PLY reader looped on a garbled number.
+      {"garbled_number.ply",
+       "ply\nformat ascii 1.0\nelement vertex 3\nproperty float x\nproperty float y\nproperty float z\n"
+       "element face 1\nproperty list uchar int vertex_indices\nend_header\n0\x83 0 0\n1 0 0\n0 1 0\n3 0 1 2\n",
+       "line 10: \"0\\x83\" is not a number"},
+      {"bad_version.ply", "ply\nformat ascii \xc7.0\nelement vertex 3\nend_header\n", "PLY header line 2"},
       {"unknown_keyword.ply", "ply\nformat ascii 1.0\nelement vertex 3\nbogus line\nend_header\n",
        "not a PLY header keyword"},
       {"truncated.ply",
