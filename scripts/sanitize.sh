@@ -1,7 +1,7 @@
 #!/usr/bin/env bash
 # Builds isoring with clang, AddressSanitizer and UndefinedBehaviorSanitizer (and the libFuzzer targets)
 # into build-fuzz/ and runs the test suite under them; any sanitizer report fails the run.
-# Usage: scripts/sanitize.sh [--fast]     (--fast: the engine, loader, sweep, mesh and CLI tests only)
+# Usage: scripts/sanitize.sh [--fast]     (--fast: the loader, executor, sweep, mesh I/O, CLI and assignment tests)
 set -euo pipefail
 cd "$(dirname "$0")/.."
 if ! command -v clang++ >/dev/null; then
@@ -15,7 +15,7 @@ CC=clang CXX=clang++ cmake -S . -B build-fuzz -DCMAKE_BUILD_TYPE=None -DCMAKE_CX
 cmake --build build-fuzz -j"$(nproc)"
 filter=()
 if [ "${1:-}" = "--fast" ]; then
-  filter=(-tc="*graph*,*loader*,*override*,*executor*,*run folder*,*sweep*,*node keys*,*disk cache*,*broken*,*OFF*,*PLY*,*binary*,*SIGINT*,*SIGKILL*,*topology*,*param*")
+  filter=(-sf="*test_graph_loader.cpp,*test_executor.cpp,*test_sweep.cpp,*test_mesh_io.cpp,*test_cli.cpp,*test_assignment.cpp")
 fi
 export ASAN_OPTIONS=detect_leaks=1:abort_on_error=1 UBSAN_OPTIONS=print_stacktrace=1:halt_on_error=1
 (cd build-fuzz && ./isoring_tests "${filter[@]}")

@@ -22,7 +22,8 @@ namespace {
 
 namespace fs = std::filesystem;
 
-// 2 radii x 40 sd1 = 80 points on the procedural pair, one thread: a few seconds, long enough to stop.
+// 2 radii x 20 sd1 = 40 points on the procedural pair, one thread: about a second, long enough to stop
+// after the third row (and not too long under the sanitizers).
 const char* kGraph = R"(vars:
   radius: 0.05
 nodes:
@@ -32,17 +33,17 @@ nodes:
   geo_tgt:  {type: geodesic, in: {mesh: tgt.mesh}, params: {radius: 0.08, centres: sample, spacing: 0.03}}
   desc_src: {type: descriptor, in: {geodesics: geo_src.geodesics}, params: {radius: "${radius}", rings: 3}}
   desc_tgt: {type: descriptor, in: {geodesics: geo_tgt.geodesics}, params: {radius: "${radius}", rings: 3}}
-  feat_src: {type: nms, in: {descriptor: desc_src.descriptor}, params: {max_features: 30}}
-  feat_tgt: {type: nms, in: {descriptor: desc_tgt.descriptor}, params: {max_features: 30}}
+  feat_src: {type: nms, in: {descriptor: desc_src.descriptor}, params: {max_features: 15}}
+  feat_tgt: {type: nms, in: {descriptor: desc_tgt.descriptor}, params: {max_features: 15}}
   affinity: {type: affinity, in: {source: feat_src.features, target: feat_tgt.features}}
   spectral: {type: spectral, in: {affinity: affinity.affinity}}
   match:    {type: discretize, in: {scores: spectral.scores}}
   error:    {type: error, in: {correspondences: match.correspondences, geodesics: geo_tgt.geodesics}, params: {truth: identity}}
 sweep:
   radius: [0.05, 0.06]
-  affinity.sd1: {linspace: [0.05, 0.5, 40]}
+  affinity.sd1: {linspace: [0.05, 0.5, 20]}
 )";
-constexpr int kPoints = 80;
+constexpr int kPoints = 40;
 
 // `output` (optional) receives the child's stdout and stderr.
 pid_t spawn(const std::vector<std::string>& args, const fs::path& output = {}) {

@@ -138,7 +138,8 @@ TEST_CASE("broken files: empty, truncated, a list instead of a map, bad syntax")
   // Found by fuzzing: the duplicate-key pass looped forever on these (yaml-cpp kept returning empty
   // documents); now they are refused like any other malformed file.
   CHECK(error_of(",,,,,,,,,,,,,,,,,,,,,,,,,,,,,,").find("g.yaml:1:1: error:") == 0);
-  CHECK(error_of(std::string("!#######,,,,,,,,,,,,,##########0\0\0\0######", 45)).find("g.yaml:") == 0);
+  const char with_nuls[] = "!#######,,,,,,,,,,,,,##########0\0\0\0######";
+  CHECK(error_of(std::string(with_nuls, sizeof with_nuls - 1)).find("g.yaml:") == 0);
 }
 
 TEST_CASE("graph files that cannot be read name the file") {
