@@ -196,7 +196,7 @@ void check_obj(const std::string& path, std::istream& in, Counts& c) {
           ok = (t.empty() ? slash != std::string::npos : is_int(t)) && (slash == std::string::npos || is_int(n));
         }
         if (!ok) throw fail(fmt::format("\"{}\" is not a face corner (i, i/t, i//n or i/t/n)", quoted(w, 20)));
-        const long long i = std::atoll(index.c_str());
+        const long long i = std::strtoll(index.c_str(), nullptr, 10);
         if (i == 0 || i > vertices || -i > vertices)
           throw fail(fmt::format("vertex index {} is out of range: {} vertices come before this face", i, vertices));
       }
@@ -246,8 +246,11 @@ Counts announced_counts(const std::string& path, const std::string& ext, long lo
     if (nv < 0 || nf < 0 || nv != std::floor(nv) || nf != std::floor(nf))
       throw MeshError(path, fmt::format("the OFF header's counts ({} vertices, {} faces) are not whole non-negative numbers",
                                         tokens[0], tokens[1]));
-    c.vertices = static_cast<long long>(nv);
-    c.faces = static_cast<long long>(nf);
+    // Clamped before the conversion (a count beyond long long is undefined behaviour, found by
+    // fuzzing); anything this large is refused by the element limit afterwards.
+    constexpr double kHuge = 1e15;
+    c.vertices = static_cast<long long>(std::min(nv, kHuge));
+    c.faces = static_cast<long long>(std::min(nf, kHuge));
     c.min_bytes = c.vertices * 6 + c.faces * 8;
   } else if (ext == ".ply") {
     std::string line;
@@ -284,7 +287,8 @@ Counts announced_counts(const std::string& path, const std::string& ext, long lo
         saw_format = true;
       } else if (word == "element") {
         long long n = -1;
-        if (words.size() != 3 || !is_number_token(words[2]) || (n = std::atoll(words[2].c_str())) < 0)
+        if (words.size() != 3 || words[2].find_first_not_of("0123456789") != std::string::npos ||
+            (n = std::strtoll(words[2].c_str(), nullptr, 10)) < 0)
           throw header_error(line_no, "expected \"element NAME COUNT\" with a count of zero or more");
         element = words[1];
         if (element == "vertex") c.vertices = n;
@@ -390,11 +394,11 @@ RawMesh read_mesh(const std::string& path, const LoadOptions& options) {
       while (ls >> w) t.push_back(w);
       for (const auto& x : t)
         if (!is_number_token(x)) throw MeshError(path, fmt::format("face {}: \"{}\" is not a number", i, quoted(x, 20)));
-      long long n = t.empty() ? 0 : std::atoll(t[0].c_str());
+      long long n = t.empty() ? 0 : std::strtoll(t[0].c_str(), nullptr, 10);
       if (n < 3 || static_cast<long long>(t.size()) < n + 1)
         throw MeshError(path, fmt::format("face {} should list its vertex count and that many indices", i));
       for (long long k = 1; k <= n; ++k) {
-        long long idx = std::atoll(t[k].c_str());
+        long long idx = std::strtoll(t[k].c_str(), nullptr, 10);
         if (idx < 0 || idx >= counts.vertices)
           throw MeshError(path, fmt::format("face {} uses vertex index {}, but the file has {} vertices (valid: 0..{})",
                                             i, t[k], counts.vertices, counts.vertices - 1));
