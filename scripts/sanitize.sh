@@ -4,12 +4,7 @@
 # Usage: scripts/sanitize.sh [--fast]     (--fast: the loader, executor, sweep, mesh I/O, CLI and assignment tests)
 set -euo pipefail
 cd "$(dirname "$0")/.."
-if ! command -v clang++ >/dev/null; then
-  sudo_cmd=""
-  [ "$(id -u)" -ne 0 ] && sudo_cmd="sudo"
-  $sudo_cmd apt-get update -qq
-  DEBIAN_FRONTEND=noninteractive $sudo_cmd apt-get install -y -qq clang
-fi
+scripts/apt-install.sh clang libclang-rt-14-dev  # the sanitizer and libFuzzer runtimes come apart from clang
 # -O1: fast enough to run the tests, quick to compile; -g1: line numbers in reports.
 CC=clang CXX=clang++ cmake -S . -B build-fuzz -DCMAKE_BUILD_TYPE=None -DCMAKE_CXX_FLAGS="-O1 -g1" -DISORING_FUZZ=ON >/dev/null
 cmake --build build-fuzz -j"$(nproc)"
