@@ -395,7 +395,7 @@ RawMesh read_mesh(const std::string& path, const LoadOptions& options) {
       for (const auto& x : t)
         if (!is_number_token(x)) throw MeshError(path, fmt::format("face {}: \"{}\" is not a number", i, quoted(x, 20)));
       long long n = t.empty() ? 0 : std::strtoll(t[0].c_str(), nullptr, 10);
-      if (n < 3 || static_cast<long long>(t.size()) < n + 1)
+      if (n < 3 || n > static_cast<long long>(t.size()) - 1)  // not n + 1: n may be LLONG_MAX (fuzzing)
         throw MeshError(path, fmt::format("face {} should list its vertex count and that many indices", i));
       for (long long k = 1; k <= n; ++k) {
         long long idx = std::strtoll(t[k].c_str(), nullptr, 10);

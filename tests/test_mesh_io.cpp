@@ -103,6 +103,7 @@ TEST_CASE("broken files are refused with the file and the problem") {
        "element face 1\nproperty list uchar int vertex_indices\nend_header\n0\x83 0 0\n1 0 0\n0 1 0\n3 0 1 2\n",
        "line 10: \"0\\x83\" is not a number"},
       {"bad_version.ply", "ply\nformat ascii \xc7.0\nelement vertex 3\nend_header\n", "PLY header line 2"},
+      {"huge_corner_count.off", "OFF\n3 1 0\n0 0 0\n1 0 0\n0 1 0\n9223372036854775807 0 1 2\n", "face 0 should list"},
       {"unknown_keyword.ply", "ply\nformat ascii 1.0\nelement vertex 3\nbogus line\nend_header\n",
        "not a PLY header keyword"},
       {"truncated.ply",
