@@ -10,9 +10,7 @@ shift || true
 targets=("$@")
 [ ${#targets[@]} -eq 0 ] && targets=(fuzz_mesh_loader fuzz_graph_loader)
 
-scripts/apt-install.sh clang libclang-rt-14-dev  # the sanitizer and libFuzzer runtimes come apart from clang
-CC=clang CXX=clang++ cmake -S . -B build-fuzz -DCMAKE_BUILD_TYPE=RelWithDebInfo -DISORING_FUZZ=ON >/dev/null
-cmake --build build-fuzz -j"$(nproc)" --target "${targets[@]}"
+scripts/build-sanitized.sh "${targets[@]}"
 
 for t in "${targets[@]}"; do
   seeds="tests/fuzz/corpus/${t#fuzz_}"
