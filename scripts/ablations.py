@@ -187,18 +187,21 @@ def main():
     lines = []
     for r in sorted(rows, key=lambda r: (pair_of(r), r["values"][both("geo.method")])):
         if r["status"] != "ok":
-            lines.append([pair_of(r), r["values"][both("geo.method")], "-", "-", "failed: " + r["error"][:60]])
+            lines.append([pair_of(r), r["values"][both("geo.method")], "-", "-", "-", "failed: " + r["error"][:60]])
             continue
         s = r["node_seconds"]
         feature = sum(s[k] for k in ("src", "tgt", "geo_src", "geo_tgt", "desc_src", "desc_tgt", "feat_src", "feat_tgt"))
-        lines.append([pair_of(r), r["values"][both("geo.method")], fmt(feature, 2), fmt(r["seconds"], 2),
-                      fmt(r["metrics"]["best_error"])])
+        lines.append([pair_of(r), r["values"][both("geo.method")], r["metrics"]["feat_src.n_features"],
+                      fmt(feature, 2), fmt(r["seconds"], 2), fmt(r["metrics"]["best_error"])])
     md.append("\n## Fast marching vs exact vs Dijkstra (Table 6.3)\n\n"
               "The thesis pipeline at its cat point, vicinities around a sample of centres 0.08 apart (exact costs "
               "one full propagation, about 0.27 s here, per centre), one thread. Feature time is load, geodesics, "
               "descriptor and NMS for both meshes, the sum of those nodes' own times; the error distances use each "
               "method's own target geodesics.\n\n")
-    md.append(table(["pair", "method", "feature phase s", "whole point s", "best_error"], lines) + "\n")
+    md.append(table(["pair", "method", "|f_S|", "feature phase s", "whole point s", "best_error"], lines) + "\n")
+    md.append("\nWith centres this sparse, NMS keeps about 90 to 145 features (each centre has few neighbours to "
+              "beat), so the affinity over them dominates the point's time; the feature phase is the comparison "
+              "the thesis makes.\n")
 
     md.append("\n## Commands\n\nEach table above came from one of these (run from the repository root):\n\n```\n" +
               "\n".join(commands) + "\n```\n")
