@@ -47,4 +47,11 @@ void write_file_atomically(const std::filesystem::path& target, const std::strin
   file.commit();
 }
 
+void create_folder(const std::filesystem::path& dir, const std::string& what) {
+  std::error_code ec;
+  std::filesystem::create_directories(dir, ec);
+  if (ec || !std::filesystem::is_directory(dir))
+    throw std::runtime_error("cannot create the " + what + " " + dir.string() + (ec ? ": " + ec.message() : ""));
+}
+
 }  // namespace isoring::engine

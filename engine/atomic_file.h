@@ -1,4 +1,4 @@
-// Files that appear whole or not at all: written to a temporary name beside the target and renamed
+// Files that appear whole or not at all, and the folders they go in: written to a temporary name beside the target and renamed
 // into place, so an interrupted run never leaves a half-written file that looks complete.
 #pragma once
 
@@ -26,5 +26,8 @@ class AtomicFile {
 };
 
 void write_file_atomically(const std::filesystem::path& target, const std::string& contents);
+
+// Creates `dir` (and its parents) unless it exists; throws std::runtime_error "cannot create the WHAT DIR".
+void create_folder(const std::filesystem::path& dir, const std::string& what);
 
 }  // namespace isoring::engine

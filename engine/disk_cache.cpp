@@ -20,10 +20,7 @@ std::string header(const GraphNode& node, const std::string& key) {
 }  // namespace
 
 DiskCache::DiskCache(std::filesystem::path dir) : dir_(std::move(dir)) {
-  std::error_code ec;
-  std::filesystem::create_directories(dir_, ec);
-  if (ec || !std::filesystem::is_directory(dir_))
-    throw std::runtime_error("cannot create the cache folder " + dir_.string() + (ec ? ": " + ec.message() : ""));
+  create_folder(dir_, "cache folder");
 }
 
 std::optional<NodeOutcome> DiskCache::load(const GraphNode& node, const std::string& key,

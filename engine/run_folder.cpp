@@ -25,10 +25,7 @@ nlohmann::json nodes_json(const std::vector<NodeRecord>& nodes) {
 }  // namespace
 
 RunFolder::RunFolder(std::filesystem::path dir) : dir_(std::move(dir)) {
-  std::error_code ec;
-  std::filesystem::create_directories(dir_, ec);
-  if (ec || !std::filesystem::is_directory(dir_))
-    throw std::runtime_error("cannot create the run folder " + dir_.string() + (ec ? ": " + ec.message() : ""));
+  create_folder(dir_, "run folder");
 }
 
 void RunFolder::start(const Graph& graph, const std::string& command_line) {

@@ -124,9 +124,7 @@ SweepSummary run_sweep(const SweepPlan& plan, const SweepOptions& options) {
 
   // The sweep folder; results of an earlier run are kept and their points skipped only on --resume.
   const auto& dir = options.out_dir;
-  std::error_code ec;
-  std::filesystem::create_directories(dir, ec);
-  if (ec || !std::filesystem::is_directory(dir)) throw std::runtime_error("cannot create the sweep folder " + dir.string());
+  create_folder(dir, "sweep folder");
   const auto jsonl_path = dir / "results.jsonl", csv_path = dir / "results.csv";
   std::vector<nlohmann::json> rows;
   std::set<std::string> finished;
