@@ -1,5 +1,6 @@
-// Files that appear whole or not at all, and the folders they go in: written to a temporary name beside the target and renamed
-// into place, so an interrupted run never leaves a half-written file that looks complete.
+// Files that appear whole or not at all: written to a temporary name beside the target and renamed
+// into place, so an interrupted run never leaves a half-written file that looks complete. Also the
+// folders they go in.
 #pragma once
 
 #include <filesystem>
