@@ -20,6 +20,13 @@ using Clock = std::chrono::steady_clock;
 double seconds_since(Clock::time_point t0) { return std::chrono::duration<double>(Clock::now() - t0).count(); }
 }  // namespace
 
+const std::vector<std::string>& benchmark_metrics() {
+  static const std::vector<std::string> names = {"n_matches",  "best_error", "mean_error",       "mean_error_sym",
+                                                 "hit_0.05",   "hit_0.10",   "hit_0.25",         "mean_error_units",
+                                                 "e_max",      "best_is_sym"};
+  return names;
+}
+
 nlohmann::json merge_metrics(const std::vector<NodeRecord>& nodes) {
   std::map<std::string, int> count;
   for (const auto& n : nodes)

@@ -4,6 +4,7 @@
 
 #include "engine/atomic_file.h"
 #include "engine/executor.h"
+#include "engine/run_report.h"
 
 #include <ctime>
 #include <stdexcept>
@@ -32,6 +33,10 @@ void RunFolder::start(const Graph& graph, const std::string& command_line) {
   // A folder reused for a new run must not show the previous run's results as this one's.
   std::error_code ec;
   std::filesystem::remove(dir_ / "metrics.json", ec);
+  std::filesystem::remove(dir_ / "report.html", ec);
+  graph_name_ = graph.name;
+  description_ = graph.description;
+  command_line_ = command_line;
   write_file_atomically(dir_ / "graph.yaml", graph.resolved_yaml());
   write_file_atomically(dir_ / "command.txt", command_line + "\n");
 }
@@ -50,6 +55,8 @@ void RunFolder::finish(const RunResult& result) {
   metrics["timings"] = timings;
   metrics["total_seconds"] = result.seconds;
   write_file_atomically(dir_ / "metrics.json", dump_json(metrics, 2) + "\n");
+  write_file_atomically(dir_ / "report.html",
+                        run_report_html(RunReport{graph_name_, description_, command_line_, dir_, &result}));
 }
 
 std::filesystem::path default_run_dir(const std::string& graph_name) {

@@ -6,6 +6,7 @@
 #include "engine/executor.h"
 #include "engine/node_key.h"
 #include "engine/node_run.h"
+#include "engine/sweep_report.h"
 
 #include <fmt/format.h>
 #include <oneapi/tbb/flow_graph.h>
@@ -44,11 +45,6 @@ struct UnionNode {
   std::vector<Value> outputs;
 };
 
-// The metrics BENCHMARK.md names come first in results.csv, in this order.
-const std::vector<std::string> kLeadingMetrics = {"n_matches",  "best_error", "mean_error", "mean_error_sym",
-                                                  "hit_0.05",   "hit_0.10",   "hit_0.25",   "mean_error_units",
-                                                  "e_max",      "best_is_sym"};
-
 std::string csv_field(const std::string& s) {
   if (s.find_first_of(",\"\n") == std::string::npos) return s;
   std::string q = "\"";
@@ -65,7 +61,7 @@ std::string json_text(const nlohmann::json& v) {
 std::string csv_of(const std::vector<nlohmann::json>& rows, const std::vector<SweepAxis>& axes) {
   std::set<std::string> seen;
   std::vector<std::string> metrics;
-  for (const auto& m : kLeadingMetrics)
+  for (const auto& m : benchmark_metrics())  // first, in this order
     for (const auto& r : rows)
       if (r["metrics"].contains(m)) {
         metrics.push_back(m), seen.insert(m);
@@ -365,6 +361,7 @@ SweepSummary run_sweep(const SweepPlan& plan, const SweepOptions& options) {
   summary.seconds = std::chrono::duration<double>(Clock::now() - t0).count();
   std::sort(rows.begin(), rows.end(), [](const auto& a, const auto& b) { return a["point"] < b["point"]; });
   write_csv();
+  write_file_atomically(options.out_dir / "report.html", sweep_report_html(plan, rows, summary, options.command_line));
   return summary;
 }
 

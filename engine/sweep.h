@@ -17,7 +17,7 @@
 namespace isoring::engine {
 
 struct SweepOptions {
-  std::filesystem::path out_dir;  // required: results.csv, results.jsonl, sweep.log, sweep.yaml
+  std::filesystem::path out_dir;  // required: results.csv, results.jsonl, report.html, sweep.log, sweep.json
   int threads = 0;                // 0: all cores
   bool resume = false;            // skip the points results.jsonl in out_dir already holds
   bool fail_fast = false;         // stop at the first failing point

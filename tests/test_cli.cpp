@@ -2,25 +2,25 @@
 // the file; a sweep stopped by SIGINT exits cleanly with its finished rows, and one killed outright
 // (SIGKILL) loses no finished row; both resume to the full table.
 #include "tests/node_runner.h"
+#include "tests/process.h"
 
 #include <doctest/doctest.h>
 #include <nlohmann/json.hpp>
 
 #include <chrono>
 #include <csignal>
-#include <fcntl.h>
 #include <sstream>
 #include <fstream>
 #include <set>
-#include <spawn.h>
 #include <sys/wait.h>
 #include <thread>
-
-extern char** environ;
 
 namespace {
 
 namespace fs = std::filesystem;
+using isoring::testing::read_text;
+using isoring::testing::spawn;
+using isoring::testing::wait_exit;
 
 // 2 radii x 20 sd1 = 40 points on the procedural pair, one thread: about a second, long enough to stop
 // after the third row (and not too long under the sanitizers).
@@ -45,31 +45,6 @@ sweep:
 )";
 constexpr int kPoints = 40;
 
-// `output` (optional) receives the child's stdout and stderr.
-pid_t spawn(const std::vector<std::string>& args, const fs::path& output = {}) {
-  std::vector<char*> argv;
-  for (const auto& a : args) argv.push_back(const_cast<char*>(a.c_str()));
-  argv.push_back(nullptr);
-  posix_spawn_file_actions_t actions;
-  posix_spawn_file_actions_init(&actions);
-  if (!output.empty()) {
-    posix_spawn_file_actions_addopen(&actions, 1, output.c_str(), O_WRONLY | O_CREAT | O_TRUNC, 0644);
-    posix_spawn_file_actions_adddup2(&actions, 1, 2);
-  }
-  pid_t pid = 0;
-  const int rc = posix_spawn(&pid, argv[0], &actions, nullptr, argv.data(), environ);
-  posix_spawn_file_actions_destroy(&actions);
-  REQUIRE(rc == 0);
-  return pid;
-}
-
-std::string read_text(const fs::path& p) {
-  std::ifstream in(p);
-  std::stringstream s;
-  s << in.rdbuf();
-  return s.str();
-}
-
 int lines_in(const fs::path& p) {
   std::ifstream in(p);
   int n = 0;
@@ -89,11 +64,6 @@ bool wait_for_rows(pid_t pid, const fs::path& jsonl, int rows) {
   return false;
 }
 
-int wait_exit(pid_t pid) {
-  int status = 0;
-  waitpid(pid, &status, 0);
-  return WIFEXITED(status) ? WEXITSTATUS(status) : 128 + WTERMSIG(status);
-}
 
 // No point twice; at most `torn` lines cut short by a kill (resume drops them).
 std::set<std::string> ids_in(const fs::path& jsonl, int torn) {

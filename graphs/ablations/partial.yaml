@@ -21,3 +21,5 @@ nodes:
   refine:   {type: refine, in: {correspondences: match.correspondences, source: geo_src.geodesics, target: geo_tgt.geodesics}}
   error:    {type: error, in: {correspondences: refine.correspondences, geodesics: geo_tgt.geodesics}, params: {truth: "${truth}", truth_sym: "${truth_sym}"}}
   export:   {type: export_correspondences, in: {correspondences: refine.correspondences, metrics: error.metrics}}
+  picture:  {type: picture_matches, in: {correspondences: refine.correspondences, source: feat_src.features, target: feat_tgt.features}}
+  heatmap:  {type: picture_descriptor, in: {source: desc_src.descriptor, target: desc_tgt.descriptor}}

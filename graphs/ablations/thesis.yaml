@@ -28,3 +28,5 @@ nodes:
   match:    {type: discretize, in: {scores: spectral.scores}, params: {method: hungarian, refine: none}}
   error:    {type: error, in: {correspondences: match.correspondences, geodesics: geo_tgt.geodesics}, params: {truth: "${truth}", truth_sym: "${truth_sym}"}}
   export:   {type: export_correspondences, in: {correspondences: match.correspondences, metrics: error.metrics}}
+  picture:  {type: picture_matches, in: {correspondences: match.correspondences, source: feat_src.features, target: feat_tgt.features}}
+  heatmap:  {type: picture_descriptor, in: {source: desc_src.descriptor, target: desc_tgt.descriptor}}

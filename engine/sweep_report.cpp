@@ -1,0 +1,153 @@
+#include "engine/sweep_report.h"
+
+#include "engine/executor.h"
+#include "engine/html.h"
+#include "engine/svg_plot.h"
+
+#include <fmt/format.h>
+
+#include <algorithm>
+#include <cmath>
+#include <cstdlib>
+#include <map>
+
+namespace isoring::engine {
+
+namespace {
+
+std::optional<double> number(const std::string& s) {
+  if (s.empty()) return std::nullopt;
+  char* end = nullptr;
+  const double v = std::strtod(s.c_str(), &end);
+  if (end != s.c_str() + s.size() || !std::isfinite(v)) return std::nullopt;
+  return v;
+}
+
+// The metric the plots show: the benchmark's headline error when the points have it.
+std::string plotted_metric(const std::vector<const nlohmann::json*>& ok) {
+  for (const char* m : {"best_error", "mean_error"})
+    for (const auto* r : ok)
+      if ((*r)["metrics"].contains(m)) return m;
+  for (const auto* r : ok)
+    for (const auto& [k, v] : (*r)["metrics"].items())
+      if (v.is_number()) return k;
+  return "";
+}
+
+double median(std::vector<double> v) {
+  std::sort(v.begin(), v.end());
+  const size_t n = v.size();
+  return n % 2 ? v[n / 2] : (v[n / 2 - 1] + v[n / 2]) / 2;
+}
+
+std::string axis_plot(const SweepAxis& axis, const std::vector<const nlohmann::json*>& ok, const std::string& metric) {
+  svg::Plot plot;
+  plot.title = metric + " against " + axis.name;
+  plot.x_label = axis.name;
+  plot.y_label = metric;
+  bool numeric = true;
+  std::vector<double> xs;
+  for (const auto& label : axis.labels) {
+    const auto v = number(label);
+    numeric = numeric && v.has_value();
+    xs.push_back(v.value_or(0));
+  }
+  if (!numeric) {
+    plot.x_categories = axis.labels;
+    for (size_t i = 0; i < xs.size(); ++i) xs[i] = static_cast<double>(i);
+  } else if (!xs.empty()) {
+    const auto [lo, hi] = std::minmax_element(xs.begin(), xs.end());
+    plot.log_x = *lo > 0 && *hi / *lo >= 100;
+  }
+  std::map<std::string, size_t> index;
+  for (size_t i = 0; i < axis.labels.size(); ++i) index.emplace(axis.labels[i], i);
+  svg::Series all{"every point", {}, false, true, "#9ab"};
+  std::vector<std::vector<double>> per_value(axis.labels.size());
+  for (const auto* r : ok) {
+    const auto& values = (*r)["values"];
+    const auto& m = (*r)["metrics"];
+    if (!values.contains(axis.name) || !m.contains(metric) || !m[metric].is_number()) continue;
+    const auto it = index.find(values[axis.name].get<std::string>());
+    if (it == index.end()) continue;
+    const double y = m[metric].get<double>();
+    all.points.push_back({xs[it->second], y});
+    per_value[it->second].push_back(y);
+  }
+  svg::Series best{"best per value", {}, true, true, "#d62728"}, mid{"median per value", {}, true, true, "#1f77b4"};
+  std::vector<size_t> order(axis.labels.size());
+  for (size_t i = 0; i < order.size(); ++i) order[i] = i;
+  std::sort(order.begin(), order.end(), [&](size_t a, size_t b) { return xs[a] < xs[b]; });
+  for (size_t i : order) {
+    if (per_value[i].empty()) continue;
+    best.points.push_back({xs[i], *std::min_element(per_value[i].begin(), per_value[i].end())});
+    mid.points.push_back({xs[i], median(per_value[i])});
+  }
+  plot.series = {all, best, mid};
+  return svg::render_svg(plot);
+}
+
+std::string best_points_table(const SweepPlan& plan, std::vector<const nlohmann::json*> ok, const std::string& metric) {
+  std::erase_if(ok, [&](const nlohmann::json* r) { return !(*r)["metrics"].contains(metric) || !(*r)["metrics"][metric].is_number(); });
+  std::sort(ok.begin(), ok.end(), [&](const auto* a, const auto* b) {
+    return (*a)["metrics"][metric].template get<double>() < (*b)["metrics"][metric].template get<double>();
+  });
+  if (ok.size() > 10) ok.resize(10);
+  std::vector<std::string> columns;
+  for (const auto& m : benchmark_metrics())
+    for (const auto* r : ok)
+      if ((*r)["metrics"].contains(m)) {
+        columns.push_back(m);
+        break;
+      }
+  std::string s = "<table>\n<tr><th>point</th>";
+  for (const auto& a : plan.axes) s += "<th>" + html_escape(a.name) + "</th>";
+  for (const auto& c : columns) s += "<th>" + html_escape(c) + "</th>";
+  s += "</tr>\n";
+  for (const auto* r : ok) {
+    s += "<tr><td>" + std::to_string((*r)["point"].get<int>()) + "</td>";
+    for (const auto& a : plan.axes)
+      s += "<td>" + ((*r)["values"].contains(a.name) ? html_escape(display_value((*r)["values"][a.name])) : "") + "</td>";
+    for (const auto& c : columns)
+      s += "<td class=\"num\">" + ((*r)["metrics"].contains(c) ? html_escape(display_value((*r)["metrics"][c])) : "") + "</td>";
+    s += "</tr>\n";
+  }
+  return s + "</table>\n";
+}
+
+}  // namespace
+
+std::string sweep_report_html(const SweepPlan& plan, const std::vector<nlohmann::json>& rows, const SweepSummary& summary,
+                              const std::string& command_line) {
+  std::vector<const nlohmann::json*> ok, failed;
+  for (const auto& r : rows) (r["status"] == "ok" ? ok : failed).push_back(&r);
+  std::string body = "<h1>Sweep of " + html_escape(plan.file) + "</h1>\n";
+  body += fmt::format("<p>{} points: {} ok, {} failed, {} not finished; {} done in earlier runs. {:.2f} s.</p>\n",
+                      summary.points, ok.size(), failed.size(), summary.unfinished, summary.resumed, summary.seconds);
+  if (!command_line.empty()) body += "<pre>" + html_escape(command_line) + "</pre>\n";
+  body += "<h2>Axes</h2>\n<table>\n<tr><th>axis</th><th>values</th></tr>\n";
+  for (const auto& a : plan.axes) {
+    std::string values;
+    for (const auto& l : a.labels) values += (values.empty() ? "" : ", ") + l;
+    body += "<tr><td>" + html_escape(a.name) + "</td><td>" + html_escape(values) + "</td></tr>\n";
+  }
+  body += "</table>\n";
+  const std::string metric = plotted_metric(ok);
+  if (!metric.empty()) {
+    body += "<h2>" + html_escape(metric) + " against each parameter</h2>\n<div class=\"plots\">\n";
+    for (const auto& a : plan.axes) body += "<div>" + axis_plot(a, ok, metric) + "</div>\n";
+    body += "</div>\n<h2>Best points by " + html_escape(metric) + "</h2>\n" + best_points_table(plan, ok, metric);
+  } else {
+    body += "<p>No finished point has a metric to plot.</p>\n";
+  }
+  if (!failed.empty()) {
+    body += "<h2>Failed points</h2>\n<table>\n<tr><th>point</th><th>error</th></tr>\n";
+    for (size_t i = 0; i < failed.size() && i < 50; ++i)
+      body += "<tr><td>" + std::to_string((*failed[i])["point"].get<int>()) + "</td><td>" +
+              html_escape((*failed[i])["error"].get<std::string>()) + "</td></tr>\n";
+    if (failed.size() > 50) body += fmt::format("<tr><td colspan=\"2\">and {} more (results.csv)</td></tr>\n", failed.size() - 50);
+    body += "</table>\n";
+  }
+  return html_page("sweep of " + plan.file + " - isoring", body);
+}
+
+}  // namespace isoring::engine
