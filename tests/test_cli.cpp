@@ -5,6 +5,7 @@
 #include "tests/process.h"
 
 #include <doctest/doctest.h>
+#include <fmt/format.h>
 #include <nlohmann/json.hpp>
 
 #include <chrono>
@@ -97,6 +98,9 @@ void stop_and_resume(int signal, const std::string& name) {
   const auto before = ids_in(out / "results.jsonl", signal == SIGKILL ? 1 : 0);
   CHECK(before.size() >= 3);
   CHECK(before.size() < kPoints);
+  // A clean stop leaves the report of the finished points; a kill leaves none to look complete.
+  if (signal == SIGINT) CHECK(read_text(out / "report.html").find(std::to_string(before.size()) + " ok") != std::string::npos);
+  if (signal == SIGKILL) CHECK_FALSE(fs::exists(out / "report.html"));
 
   pid = spawn({ISORING_BINARY, "sweep", graph.string(), "--resume", out.string(), "-q"});
   CHECK(wait_exit(pid) == 0);
@@ -104,6 +108,7 @@ void stop_and_resume(int signal, const std::string& name) {
   CHECK(after.size() == kPoints);
   for (const auto& id : before) CHECK(after.count(id) == 1);
   CHECK(lines_in(out / "results.csv") == kPoints + 1);
+  CHECK(read_text(out / "report.html").find(fmt::format("{} points: {} ok", kPoints, kPoints)) != std::string::npos);
 }
 
 }  // namespace
