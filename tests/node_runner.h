@@ -33,6 +33,33 @@ inline SnippetRun run_snippet(const std::string& yaml, const std::vector<std::st
   return run;
 }
 
+// The procedural pair matched end to end on few features: a whole graph of a dozen nodes that runs in
+// a fraction of a second. Tests append nodes (indented by two) or a `sweep:` block.
+inline const std::string kSmallPairGraph = R"(vars:
+  radius: 0.05
+nodes:
+  src:      {type: load, params: {path: builtin:creature}}
+  tgt:      {type: load, params: {path: builtin:creature-bent}}
+  geo_src:  {type: geodesic, in: {mesh: src.mesh}, params: {radius: 0.08, centres: sample, spacing: 0.03}}
+  geo_tgt:  {type: geodesic, in: {mesh: tgt.mesh}, params: {radius: 0.08, centres: sample, spacing: 0.03}}
+  desc_src: {type: descriptor, in: {geodesics: geo_src.geodesics}, params: {radius: "${radius}", rings: 3}}
+  desc_tgt: {type: descriptor, in: {geodesics: geo_tgt.geodesics}, params: {radius: "${radius}", rings: 3}}
+  feat_src: {type: nms, in: {descriptor: desc_src.descriptor}, params: {max_features: 15}}
+  feat_tgt: {type: nms, in: {descriptor: desc_tgt.descriptor}, params: {max_features: 15}}
+  affinity: {type: affinity, in: {source: feat_src.features, target: feat_tgt.features}}
+  spectral: {type: spectral, in: {affinity: affinity.affinity}}
+  match:    {type: discretize, in: {scores: spectral.scores}}
+  error:    {type: error, in: {correspondences: match.correspondences, geodesics: geo_tgt.geodesics}, params: {truth: identity}}
+)";
+
+// An empty folder TMP/isoring-test-NAME, created afresh (left afterwards, to look at after a failure).
+inline std::filesystem::path fresh_dir(const std::string& name) {
+  const auto d = std::filesystem::temp_directory_path() / ("isoring-test-" + name);
+  std::filesystem::remove_all(d);
+  std::filesystem::create_directories(d);
+  return d;
+}
+
 // The repository's root, for graphs/ and docs/, and ../shared/data beside it.
 inline std::filesystem::path source_dir() { return ISORING_SOURCE_DIR; }
 

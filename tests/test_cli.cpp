@@ -25,21 +25,7 @@ using isoring::testing::wait_exit;
 
 // 2 radii x 20 sd1 = 40 points on the procedural pair, one thread: about a second, long enough to stop
 // after the third row (and not too long under the sanitizers).
-const char* kGraph = R"(vars:
-  radius: 0.05
-nodes:
-  src:      {type: load, params: {path: builtin:creature}}
-  tgt:      {type: load, params: {path: builtin:creature-bent}}
-  geo_src:  {type: geodesic, in: {mesh: src.mesh}, params: {radius: 0.08, centres: sample, spacing: 0.03}}
-  geo_tgt:  {type: geodesic, in: {mesh: tgt.mesh}, params: {radius: 0.08, centres: sample, spacing: 0.03}}
-  desc_src: {type: descriptor, in: {geodesics: geo_src.geodesics}, params: {radius: "${radius}", rings: 3}}
-  desc_tgt: {type: descriptor, in: {geodesics: geo_tgt.geodesics}, params: {radius: "${radius}", rings: 3}}
-  feat_src: {type: nms, in: {descriptor: desc_src.descriptor}, params: {max_features: 15}}
-  feat_tgt: {type: nms, in: {descriptor: desc_tgt.descriptor}, params: {max_features: 15}}
-  affinity: {type: affinity, in: {source: feat_src.features, target: feat_tgt.features}}
-  spectral: {type: spectral, in: {affinity: affinity.affinity}}
-  match:    {type: discretize, in: {scores: spectral.scores}}
-  error:    {type: error, in: {correspondences: match.correspondences, geodesics: geo_tgt.geodesics}, params: {truth: identity}}
+const std::string kGraph = isoring::testing::kSmallPairGraph + R"(
 sweep:
   radius: [0.05, 0.06]
   affinity.sd1: {linspace: [0.05, 0.5, 20]}

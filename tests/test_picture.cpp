@@ -43,24 +43,8 @@ Image read_png(const fs::path& p) {
   return decode_png(s.str());
 }
 
-fs::path fresh_dir(const std::string& name) {
-  fs::path d = fs::temp_directory_path() / ("isoring-test-" + name);
-  fs::remove_all(d);
-  return d;
-}
 
-const char* kPipeline = R"(
-  src:      {type: load, params: {path: "builtin:creature"}}
-  tgt:      {type: load, params: {path: "builtin:creature-bent"}}
-  geo_src:  {type: geodesic, in: {mesh: src.mesh}, params: {radius: 0.08, centres: sample, spacing: 0.03}}
-  geo_tgt:  {type: geodesic, in: {mesh: tgt.mesh}, params: {radius: 0.08, centres: sample, spacing: 0.03}}
-  desc_src: {type: descriptor, in: {geodesics: geo_src.geodesics}, params: {radius: 0.05, rings: 3}}
-  desc_tgt: {type: descriptor, in: {geodesics: geo_tgt.geodesics}, params: {radius: 0.05, rings: 3}}
-  feat_src: {type: nms, in: {descriptor: desc_src.descriptor}, params: {max_features: 15}}
-  feat_tgt: {type: nms, in: {descriptor: desc_tgt.descriptor}, params: {max_features: 15}}
-  affinity: {type: affinity, in: {source: feat_src.features, target: feat_tgt.features}}
-  spectral: {type: spectral, in: {affinity: affinity.affinity}}
-  match:    {type: discretize, in: {scores: spectral.scores}}
+const std::string kPipeline = isoring::testing::kSmallPairGraph + R"(
   picture:  {type: picture_matches, in: {correspondences: match.correspondences, source: feat_src.features, target: feat_tgt.features}, params: {width: 400}}
   heatmap:  {type: picture_descriptor, in: {source: desc_src.descriptor, target: desc_tgt.descriptor}, params: {width: 400}}
 )";
@@ -140,7 +124,7 @@ TEST_CASE("camera: a rotation that keeps up up and looks across the thinnest hor
 }
 
 TEST_CASE("picture nodes: PNGs that are not blank, in the run folder; none without one") {
-  const fs::path dir = fresh_dir("pictures");
+  const fs::path dir = isoring::testing::fresh_dir("pictures");
   auto run = run_snippet(kPipeline, {}, 0, dir);
   REQUIRE_MESSAGE(run.result.ok, run.result.error);
   const Image matches = read_png(dir / "matches.png");
@@ -170,7 +154,7 @@ TEST_CASE("picture nodes: PNGs that are not blank, in the run folder; none witho
 }
 
 TEST_CASE("picture nodes: a bad file name or ring is refused naming the node") {
-  const fs::path dir = fresh_dir("pictures-bad");
+  const fs::path dir = isoring::testing::fresh_dir("pictures-bad");
   auto bad_name = run_snippet(kPipeline, {"picture.file=matches.jpg"}, 0, dir);
   CHECK_FALSE(bad_name.result.ok);
   CHECK(bad_name.result.error.find("node 'picture' (picture_matches): picture file name \"matches.jpg\" must end in .png") == 0);

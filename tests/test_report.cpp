@@ -20,12 +20,6 @@ namespace fs = std::filesystem;
 
 namespace {
 
-fs::path fresh_dir(const std::string& name) {
-  fs::path d = fs::temp_directory_path() / ("isoring-test-" + name);
-  fs::remove_all(d);
-  fs::create_directories(d);
-  return d;
-}
 
 int count(const std::string& text, const std::string& what) {
   int n = 0;
@@ -36,7 +30,7 @@ int count(const std::string& text, const std::string& what) {
 // The run report of graphs/paper.yaml on the procedural pair, made by the binary once.
 const fs::path& paper_run() {
   static const fs::path dir = [] {
-    const fs::path d = fresh_dir("report-run") / "run";
+    const fs::path d = testing::fresh_dir("report-run") / "run";
     const fs::path graph = testing::source_dir() / "graphs" / "paper.yaml";
     const int code = testing::wait_exit(testing::spawn({ISORING_BINARY, "run", graph.string(), "--out", d.string(), "-q"},
                                                        d.parent_path() / "output.txt"));
@@ -46,20 +40,7 @@ const fs::path& paper_run() {
   return dir;
 }
 
-const char* kSweep = R"(
-nodes:
-  src:      {type: load, params: {path: builtin:creature}}
-  tgt:      {type: load, params: {path: builtin:creature-bent}}
-  geo_src:  {type: geodesic, in: {mesh: src.mesh}, params: {radius: 0.08, centres: sample, spacing: 0.03}}
-  geo_tgt:  {type: geodesic, in: {mesh: tgt.mesh}, params: {radius: 0.08, centres: sample, spacing: 0.03}}
-  desc_src: {type: descriptor, in: {geodesics: geo_src.geodesics}, params: {radius: 0.05, rings: 3}}
-  desc_tgt: {type: descriptor, in: {geodesics: geo_tgt.geodesics}, params: {radius: 0.05, rings: 3}}
-  feat_src: {type: nms, in: {descriptor: desc_src.descriptor}, params: {max_features: 15}}
-  feat_tgt: {type: nms, in: {descriptor: desc_tgt.descriptor}, params: {max_features: 15}}
-  affinity: {type: affinity, in: {source: feat_src.features, target: feat_tgt.features}}
-  spectral: {type: spectral, in: {affinity: affinity.affinity}}
-  match:    {type: discretize, in: {scores: spectral.scores}}
-  error:    {type: error, in: {correspondences: match.correspondences, geodesics: geo_tgt.geodesics}, params: {truth: identity}}
+const std::string kSweep = testing::kSmallPairGraph + R"(
 sweep:
   affinity.sd1: [0.1, 0.3, 0.5]
   match.method: [greedy, hungarian]
@@ -67,7 +48,7 @@ sweep:
 
 const fs::path& sweep_run() {
   static const fs::path dir = [] {
-    const fs::path d = fresh_dir("report-sweep") / "sweep";
+    const fs::path d = testing::fresh_dir("report-sweep") / "sweep";
     SweepOptions options;
     options.out_dir = d;
     const SweepSummary s = run_sweep(plan_sweep_text(kSweep, "sweep.yaml", {}), options);
@@ -146,7 +127,7 @@ TEST_CASE("headless Chromium renders the run and sweep reports without errors") 
     MESSAGE("skipped: chromium is not installed (Debian package chromium)");
     return;
   }
-  const fs::path dir = fresh_dir("report-chromium");
+  const fs::path dir = testing::fresh_dir("report-chromium");
   // A page whose image cannot decode and whose script throws: the check must report both.
   std::ofstream(dir / "broken.html") << html_page("broken", "<img alt=\"bad\" src=\"data:image/png;base64,AAAA\">",
                                                   "undefined_function();");

@@ -43,11 +43,6 @@ sweep:
   affinity.sd1: [0.05, 0.1, 0.2]
 )";
 
-fs::path fresh_dir(const std::string& name) {
-  fs::path d = fs::temp_directory_path() / ("isoring-test-sweep-" + name);
-  fs::remove_all(d);
-  return d;
-}
 
 SweepSummary sweep(const SweepPlan& plan, const fs::path& dir, SweepOptions options = {}) {
   options.out_dir = dir;
@@ -153,7 +148,7 @@ TEST_CASE("sweep plan: a bad axis is refused where it is written") {
 }
 
 TEST_CASE("sweep plan: a pairs file sets the four vars per line, with the TOSCA layout by default") {
-  fs::path dir = fresh_dir("pairs");
+  fs::path dir = isoring::testing::fresh_dir("sweep-pairs");
   fs::create_directories(dir);
   {
     std::ofstream(dir / "pairs.txt") << "cat0\tcat1\n# a comment\n\ncat0 cat2\n";
@@ -210,7 +205,7 @@ TEST_CASE("node keys change exactly where a param that matters changes") {
 
 TEST_CASE("a sweep computes each distinct node once and matches a run without the cache") {
   SweepPlan plan = plan_sweep_text(kSweepGraph, "sweep.yaml", {});
-  const fs::path cached_dir = fresh_dir("cached"), uncached_dir = fresh_dir("uncached");
+  const fs::path cached_dir = isoring::testing::fresh_dir("sweep-cached"), uncached_dir = isoring::testing::fresh_dir("sweep-uncached");
   SweepSummary cached = sweep(plan, cached_dir);
   CHECK(cached.ok == 6);
   // load 2 + geodesic 2 (the reach is fixed) + descriptor 4 + nms 4 + 6 each of affinity, spectral, match, error.
@@ -239,7 +234,7 @@ TEST_CASE("a sweep computes each distinct node once and matches a run without th
 TEST_CASE("a failing point is recorded and the others go on; --fail-fast stops") {
   // A radius beyond the geodesics' reach fails in the descriptor node at run time.
   SweepPlan plan = plan_sweep_text(kSweepGraph, "sweep.yaml", {"radius=[0.05, 0.2]", "affinity.sd1=[0.1, 0.2]"});
-  fs::path dir = fresh_dir("failing");
+  fs::path dir = isoring::testing::fresh_dir("sweep-failing");
   SweepSummary s = sweep(plan, dir);
   CHECK(s.ok == 2);
   CHECK(s.failed == 2);
@@ -254,18 +249,18 @@ TEST_CASE("a failing point is recorded and the others go on; --fail-fast stops")
   SweepOptions fast;
   fast.fail_fast = true;
   fast.threads = 1;
-  SweepSummary f = sweep(plan, fresh_dir("fail-fast"), fast);
+  SweepSummary f = sweep(plan, isoring::testing::fresh_dir("sweep-fail-fast"), fast);
   CHECK(f.failed >= 1);
   CHECK(f.ok + f.failed + f.unfinished == 4);
 }
 
 TEST_CASE("a stopped sweep keeps its rows and resumes where it stopped") {
   SweepPlan plan = plan_sweep_text(kSweepGraph, "sweep.yaml", {});
-  fs::path full = fresh_dir("full");
+  fs::path full = isoring::testing::fresh_dir("sweep-full");
   REQUIRE(sweep(plan, full).ok == 6);
 
   // Killed while writing: two whole rows and a torn third.
-  fs::path killed = fresh_dir("killed");
+  fs::path killed = isoring::testing::fresh_dir("sweep-killed");
   fs::create_directories(killed);
   {
     std::ifstream in(full / "results.jsonl");
@@ -287,7 +282,7 @@ TEST_CASE("a stopped sweep keeps its rows and resumes where it stopped") {
   for (const auto& [id, row] : a) CHECK(row["metrics"] == b.at(id)["metrics"]);
 
   // A stop request before anything ran: no row is written, and a resume does all of it.
-  fs::path stopped = fresh_dir("stopped");
+  fs::path stopped = isoring::testing::fresh_dir("sweep-stopped");
   std::atomic<bool> stop{true};
   SweepOptions stopping;
   stopping.stop = &stop;
@@ -304,7 +299,7 @@ TEST_CASE("a stopped sweep keeps its rows and resumes where it stopped") {
 TEST_CASE("the disk cache keeps geodesics between runs and shrugs off a corrupt entry") {
   std::string base = std::string(kSweepGraph).substr(0, std::string(kSweepGraph).find("sweep:"));
   Graph g = load_graph_text(base, "g.yaml", {});
-  fs::path dir = fresh_dir("disk-cache");
+  fs::path dir = isoring::testing::fresh_dir("sweep-disk-cache");
   DiskCache cache(dir);
   RunOptions options;
   options.cache = &cache;
