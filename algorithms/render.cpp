@@ -11,7 +11,6 @@
 #include <cmath>
 #include <limits>
 #include <map>
-#include <memory>
 #include <mutex>
 #include <numbers>
 #include <stdexcept>
@@ -82,10 +81,6 @@ const UnitSphere& unit_sphere() {
   }();
   return sphere;
 }
-
-struct ContextDeleter {
-  void operator()(osmesa_context* c) const { OSMesaDestroyContext(c); }
-};
 
 void set_lights() {
   glEnable(GL_LIGHTING);
@@ -191,15 +186,17 @@ Image render(const Scene& scene, const RenderOptions& options) {
   if (half.x() / half.y() < aspect) half.x() = half.y() * aspect;
   else half.y() = half.x() / aspect;
 
-  static std::mutex mutex;  // one OSMesa context at a time
+  // One context for the process, made current by one render at a time: creating a context (and
+  // compiling its shaders) took about a third of a picture's time. It is never destroyed.
+  static std::mutex mutex;
   std::lock_guard lock(mutex);
-  std::unique_ptr<osmesa_context, ContextDeleter> context(OSMesaCreateContextExt(OSMESA_RGBA, 24, 0, 0, nullptr));
+  static OSMesaContext context = OSMesaCreateContextExt(OSMESA_RGBA, 24, 0, 0, nullptr);
   if (!context) throw std::runtime_error("OSMesa could not create a rendering context");
   Image big;
   big.width = w;
   big.height = h;
   big.rgba.assign(4 * static_cast<size_t>(w) * h, 0);
-  if (!OSMesaMakeCurrent(context.get(), big.rgba.data(), GL_UNSIGNED_BYTE, w, h))
+  if (!OSMesaMakeCurrent(context, big.rgba.data(), GL_UNSIGNED_BYTE, w, h))
     throw std::runtime_error("OSMesa could not render a " + std::to_string(w) + "x" + std::to_string(h) + " picture");
   OSMesaPixelStore(OSMESA_Y_UP, 0);  // rows from the top, as PNG stores them
   GLint max_size[2] = {0, 0};
@@ -209,6 +206,7 @@ Image render(const Scene& scene, const RenderOptions& options) {
                              std::to_string(max_size[0]) + "x" + std::to_string(max_size[1]));
 
   glViewport(0, 0, w, h);
+  glDisable(GL_BLEND);  // the context is reused: the last render's segments left blending on
   glClearColor(scene.background.x(), scene.background.y(), scene.background.z(), 1);
   glClear(GL_COLOR_BUFFER_BIT | GL_DEPTH_BUFFER_BIT);
   glMatrixMode(GL_PROJECTION);

@@ -8,6 +8,7 @@ using namespace engine;
 
 std::vector<ParamSpec> picture_params(const std::string& default_file) {
   return {
+      bool_param("draw", true, "render the picture (false: the node does nothing, for runs that want numbers only)"),
       string_param("file", default_file, "PNG file name in the run folder"),
       int_param("width", 1600, "picture width in pixels", 64, 4096),
       int_param("height", 0, "picture height in pixels (0: fitted to the shapes)", 0, 4096),
@@ -43,6 +44,8 @@ PicturePair picture_pair(const Surface& first, const Surface& second, const Para
   }
   return p;
 }
+
+bool picture_wanted(const NodeContext& ctx) { return ctx.has_run_folder() && ctx.params().boolean("draw"); }
 
 std::string write_picture(NodeContext& ctx, const render::Scene& scene) {
   render::RenderOptions options;

@@ -11,7 +11,7 @@
 
 namespace isoring::nodes {
 
-// file, width, height, up, turn, tilt.
+// draw, file, width, height, up, turn, tilt.
 std::vector<engine::ParamSpec> picture_params(const std::string& default_file);
 
 // Two meshes in the camera of the params (fitted to `first`), side by side, left to right.
@@ -23,6 +23,9 @@ struct PicturePair {
   Vec3 at(int side, const Vec3& world) const { return rotation * world + shift[side]; }
 };
 PicturePair picture_pair(const Surface& first, const Surface& second, const engine::Params& params);
+
+// False when there is nothing to draw into (no run folder, as in sweeps) or `draw` is off.
+bool picture_wanted(const engine::NodeContext& ctx);
 
 // Renders at the params' size and writes the PNG; returns its name.
 std::string write_picture(engine::NodeContext& ctx, const render::Scene& scene);

@@ -48,7 +48,7 @@ NodeType picture_descriptor_node_type() {
   NodeType t;
   t.name = "picture_descriptor";
   t.doc = "PNG of one ring's vicinity area score as a heat map (viridis) on both meshes, on one scale "
-          "(skipped without a run folder, as in sweeps)";
+          "(skipped without a run folder, as in sweeps, or with draw off)";
   t.inputs = {port<Descriptor>("source", "the source descriptor"), port<Descriptor>("target", "the target descriptor")};
   t.outputs = {};
   t.params = picture_params("descriptor.png");
@@ -60,7 +60,7 @@ NodeType picture_descriptor_node_type() {
     const int ring = static_cast<int>(ctx.params().integer("ring"));
     if (ring > rings || dt->scores.cols() != rings)
       throw NodeError(fmt::format("ring {} asked of descriptors with {} and {} rings", ring, rings, dt->scores.cols()));
-    if (!ctx.has_run_folder()) return;
+    if (!picture_wanted(ctx)) return;
     const int column = (ring == 0 ? rings : ring) - 1;
     std::vector<double> scores[2] = {vertex_scores(*ds, column), vertex_scores(*dt, column)};
     std::vector<double> both = scores[0];

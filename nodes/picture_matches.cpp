@@ -44,7 +44,7 @@ NodeType picture_matches_node_type() {
   NodeType t;
   t.name = "picture_matches";
   t.doc = "PNG of the matches: both meshes side by side, features as spheres, matched pairs in one colour joined "
-          "by lines (skipped without a run folder, as in sweeps)";
+          "by lines (skipped without a run folder, as in sweeps, or with draw off)";
   t.inputs = {port<Correspondences>("correspondences", "the matches (the preferred map is drawn)"),
               port<Features>("source", "the source features (unmatched ones are drawn small and grey)"),
               port<Features>("target", "the target features")};
@@ -59,7 +59,7 @@ NodeType picture_matches_node_type() {
     auto ft = ctx.in<Features>("target");
     if (fs->descriptor->geodesics->mesh != c->source || ft->descriptor->geodesics->mesh != c->target)
       throw NodeError("the features are not on the correspondences' meshes (source features first)");
-    if (!ctx.has_run_folder()) return;  // nothing to write to: do not spend the time
+    if (!picture_wanted(ctx)) return;  // nothing to write to, or not wanted: do not spend the time
     const Params& p = ctx.params();
     PicturePair pair = picture_pair(c->source->surface, c->target->surface, p);
     const double radius = p.real("sphere") * std::sqrt(c->source->surface.area);

@@ -37,20 +37,24 @@ def main():
     t = os.path.join(args.data, "tosca")
     if not os.path.isdir(t):
         sys.exit("benchmark: no TOSCA meshes at {}".format(t))
+    cat = ["source=" + os.path.join(t, "cat0.off"), "target=" + os.path.join(t, "cat2.off"), "truth=identity",
+           "truth_sym=sym:" + os.path.join(t, "cat.sym")]
+    michael = ["source=" + os.path.join(t, "michael1.off"), "target=" + os.path.join(t, "michael2.off"),
+               "truth=identity", "truth_sym=sym:" + os.path.join(t, "michael.sym")]
+    # The paper graph with its pictures (the default) and without them (pictures=false).
     configs = [
         ("features", "cat0", ["source=" + os.path.join(t, "cat0.off")]),
         ("features", "michael1", ["source=" + os.path.join(t, "michael1.off")]),
-        ("paper", "cat0 -> cat2", ["source=" + os.path.join(t, "cat0.off"), "target=" + os.path.join(t, "cat2.off"),
-                                   "truth=identity", "truth_sym=sym:" + os.path.join(t, "cat.sym")]),
-        ("paper", "michael1 -> michael2",
-         ["source=" + os.path.join(t, "michael1.off"), "target=" + os.path.join(t, "michael2.off"), "truth=identity",
-          "truth_sym=sym:" + os.path.join(t, "michael.sym")]),
+        ("paper", "cat0 -> cat2", cat),
+        ("paper", "cat0 -> cat2, pictures=false", cat + ["pictures=false"]),
+        ("paper", "michael1 -> michael2", michael),
+        ("paper", "michael1 -> michael2, pictures=false", michael + ["pictures=false"]),
     ]
     print("{} runs each, --threads {} ({} cores here); medians\n".format(args.repeat, args.threads or "all",
                                                                        os.cpu_count()))
     print("| graph | mesh | vertices | wall s | peak MiB | slowest nodes (s) |\n|---|---|---|---|---|---|")
     for graph, name, overrides in configs:
-        out = os.path.join(ROOT, "runs", "benchmark", graph + "-" + name.split()[0])
+        out = os.path.join(ROOT, "runs", "benchmark", graph + "-" + name.split()[0] + ("-nopic" if "pictures" in name else ""))
         walls, rss, nodes, m = [], [], {}, {}
         for _ in range(args.repeat):
             cmd = [args.binary, "run", os.path.join(ROOT, "graphs", graph + ".yaml"), "--out", out, "-q",

@@ -89,6 +89,19 @@ TEST_CASE("render: a sphere fills a disc of area pi r^2, lit and in its colour")
   CHECK((im.pixel(5, 5) >> 8) == 0xffffff);  // background in the corner
 }
 
+TEST_CASE("render: the same scene gives the same pixels, whatever was rendered before") {
+  render::Scene sphere, lines;
+  sphere.spheres.push_back({Vec3(0, 0, 0), 1.0, {0.2f, 0.5f, 0.9f}});
+  lines.segments.push_back({Vec3(-1, -1, 0), Vec3(1, 1, 0), {1, 0, 0}});
+  lines.background = {0, 0, 0};
+  render::RenderOptions options;
+  options.width = options.height = 120;
+  const Image first = render::render(sphere, options);
+  render::render(lines, options);  // blending on, depth test and lighting off at its end
+  const Image again = render::render(sphere, options);
+  CHECK(again.rgba == first.rgba);
+}
+
 TEST_CASE("render: a height of 0 follows the scene's aspect ratio; an impossible size is refused") {
   render::Scene scene;
   scene.segments.push_back({Vec3(0, 0, 0), Vec3(4, 1, 0), {0, 0, 0}});
@@ -146,6 +159,14 @@ TEST_CASE("picture nodes: PNGs that are not blank, in the run folder; none witho
   CHECK(distinct_colours(heat) > 100);
   CHECK(fs::exists(dir / "matches.view.json"));
   CHECK(fs::exists(dir / "report.html"));
+
+  // With draw off (graphs/paper.yaml's pictures=false) they render nothing; the report is still made.
+  const fs::path off = isoring::testing::fresh_dir("pictures-off");
+  auto undrawn = run_snippet(kPipeline, {"picture.draw=false", "heatmap.draw=false"}, 0, off);
+  REQUIRE_MESSAGE(undrawn.result.ok, undrawn.result.error);
+  CHECK_FALSE(fs::exists(off / "matches.png"));
+  CHECK_FALSE(fs::exists(off / "descriptor.png"));
+  CHECK(fs::exists(off / "report.html"));
 
   // Without a run folder (as in sweeps) the nodes succeed and render nothing.
   auto bare = run_snippet(kPipeline);

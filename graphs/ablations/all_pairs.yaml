@@ -6,6 +6,7 @@ vars:
   truth: identity                  # identity, sym:FILE, vts:A.vts,B.vts, or empty
   truth_sym: ""                    # the left-right flipped ground truth, same forms
   radius: 0.05                     # rho_B / sqrt(area)
+  pictures: true                   # false: no matches.png or descriptor.png (report.html still)
 nodes:
   src:      {type: load, params: {path: "${source}"}}
   tgt:      {type: load, params: {path: "${target}"}}
@@ -21,5 +22,5 @@ nodes:
   refine:   {type: refine, in: {correspondences: match.correspondences, source: geo_src.geodesics, target: geo_tgt.geodesics}}
   error:    {type: error, in: {correspondences: refine.correspondences, geodesics: geo_tgt.geodesics}, params: {truth: "${truth}", truth_sym: "${truth_sym}"}}
   export:   {type: export_correspondences, in: {correspondences: refine.correspondences, metrics: error.metrics}}
-  picture:  {type: picture_matches, in: {correspondences: refine.correspondences, source: feat_src.features, target: feat_tgt.features}}
-  heatmap:  {type: picture_descriptor, in: {source: desc_src.descriptor, target: desc_tgt.descriptor}}
+  picture:  {type: picture_matches, in: {correspondences: refine.correspondences, source: feat_src.features, target: feat_tgt.features}, params: {draw: "${pictures}"}}
+  heatmap:  {type: picture_descriptor, in: {source: desc_src.descriptor, target: desc_tgt.descriptor}, params: {draw: "${pictures}"}}

@@ -13,6 +13,7 @@ vars:
   truth: identity                  # identity, sym:FILE, vts:A.vts,B.vts, or empty
   truth_sym: ""                    # the left-right flipped ground truth, same forms
   radius: 0.075                    # rho_B / sqrt(area); the thesis's best cat radius 10.68 is 0.076 of sqrt(area)
+  pictures: true                   # false: no matches.png or descriptor.png (report.html still)
 nodes:
   src:      {type: load, params: {path: "${source}"}}
   tgt:      {type: load, params: {path: "${target}"}}
@@ -28,5 +29,5 @@ nodes:
   match:    {type: discretize, in: {scores: spectral.scores}, params: {method: hungarian, refine: none}}
   error:    {type: error, in: {correspondences: match.correspondences, geodesics: geo_tgt.geodesics}, params: {truth: "${truth}", truth_sym: "${truth_sym}"}}
   export:   {type: export_correspondences, in: {correspondences: match.correspondences, metrics: error.metrics}}
-  picture:  {type: picture_matches, in: {correspondences: match.correspondences, source: feat_src.features, target: feat_tgt.features}}
-  heatmap:  {type: picture_descriptor, in: {source: desc_src.descriptor, target: desc_tgt.descriptor}}
+  picture:  {type: picture_matches, in: {correspondences: match.correspondences, source: feat_src.features, target: feat_tgt.features}, params: {draw: "${pictures}"}}
+  heatmap:  {type: picture_descriptor, in: {source: desc_src.descriptor, target: desc_tgt.descriptor}, params: {draw: "${pictures}"}}
