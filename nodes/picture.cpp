@@ -45,15 +45,18 @@ PicturePair picture_pair(const Surface& first, const Surface& second, const Para
   return p;
 }
 
-bool picture_wanted(const NodeContext& ctx) { return ctx.has_run_folder() && ctx.params().boolean("draw"); }
+bool picture_wanted(const NodeContext& ctx) {
+  const std::string& file = ctx.params().string("file");
+  if (file.size() < 5 || file.substr(file.size() - 4) != ".png")
+    throw NodeError("picture file name \"" + file + "\" must end in .png");
+  return ctx.has_run_folder() && ctx.params().boolean("draw");
+}
 
 std::string write_picture(NodeContext& ctx, const render::Scene& scene) {
   render::RenderOptions options;
   options.width = static_cast<int>(ctx.params().integer("width"));
   options.height = static_cast<int>(ctx.params().integer("height"));
   const std::string& file = ctx.params().string("file");
-  if (file.size() < 5 || file.substr(file.size() - 4) != ".png")
-    throw NodeError("picture file name \"" + file + "\" must end in .png");
   try {
     ctx.write_file(file, encode_png(render::render(scene, options)));
   } catch (const std::runtime_error& e) {

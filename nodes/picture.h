@@ -24,7 +24,8 @@ struct PicturePair {
 };
 PicturePair picture_pair(const Surface& first, const Surface& second, const engine::Params& params);
 
-// False when there is nothing to draw into (no run folder, as in sweeps) or `draw` is off.
+// Checks the file name (a NodeError unless it ends in .png), then says whether to draw: not without a
+// run folder (as in sweeps) or with `draw` off.
 bool picture_wanted(const engine::NodeContext& ctx);
 
 // Renders at the params' size and writes the PNG; returns its name.

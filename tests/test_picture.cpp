@@ -183,4 +183,7 @@ TEST_CASE("picture nodes: a bad file name or ring is refused naming the node") {
   CHECK_FALSE(bad_ring.result.ok);
   CHECK(bad_ring.result.error.find("node 'heatmap' (picture_descriptor): ring 4 asked of descriptors with 3 and 3 rings") == 0);
   CHECK_THROWS_WITH(run_snippet(kPipeline, {"picture.width=10"}), doctest::Contains("width"));
+  // Also where nothing would be drawn (no run folder), so a sweep reports it too.
+  auto bare = run_snippet(kPipeline, {"heatmap.file=heat"});
+  CHECK(bare.result.error.find("node 'heatmap' (picture_descriptor): picture file name \"heat\" must end in .png") == 0);
 }
