@@ -53,9 +53,11 @@ std::string curve_plot(const nlohmann::json& metrics) {
     svg::Series series;
     series.name = k == "curve" ? "best of direct and flipped truth" : k.substr(0, k.size() - 6);
     series.markers = true;
-    for (const auto& p : v)
-      if (p.contains("threshold") && p.contains("fraction"))
+    for (const auto& p : v)  // any node may report a "curve": take only points of the error node's form
+      if (p.is_object() && p.contains("threshold") && p.contains("fraction") && p["threshold"].is_number() &&
+          p["fraction"].is_number())
         series.points.push_back({p["threshold"].get<double>(), 100 * p["fraction"].get<double>()});
+    if (series.points.empty()) continue;
     plot.series.push_back(std::move(series));
   }
   return plot.series.empty() ? "" : svg::render_svg(plot);
