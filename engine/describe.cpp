@@ -27,6 +27,7 @@ std::string describe_node_type(const NodeType& t) {
   if (t.inputs.empty()) out += "  (none)\n";
   for (const auto& p : t.inputs) out += fmt::format("  {:<14} {:<16} {}\n", p.name, p.type_name, p.doc);
   out += "\noutputs:\n";
+  if (t.outputs.empty()) out += "  (none)\n";
   for (const auto& p : t.outputs) out += fmt::format("  {:<14} {:<16} {}\n", p.name, p.type_name, p.doc);
   out += "\nparams:\n";
   if (t.params.empty()) out += "  (none)\n";
