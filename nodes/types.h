@@ -119,6 +119,13 @@ struct Correspondences {
   bool preferred(size_t k) const { return group.empty() || group[k] == 0; }
 };
 
+// The first eigenfunctions of a mesh's Laplace-Beltrami operator (algorithms/laplace_basis.h).
+struct LaplaceBasis {
+  std::shared_ptr<const Mesh> mesh;
+  Eigen::VectorXd eigenvalues;  // ascending, for the mesh scaled to unit area
+  Eigen::MatrixXd vectors;      // #V x k
+};
+
 struct Metrics {
   nlohmann::json values = nlohmann::json::object();
   std::vector<double> errors;  // per correspondence, in units of sqrt(target area)
@@ -133,4 +140,5 @@ ISORING_PORT_TYPE(isoring::Features, "Features");
 ISORING_PORT_TYPE(isoring::Affinity, "Affinity");
 ISORING_PORT_TYPE(isoring::Scores, "Scores");
 ISORING_PORT_TYPE(isoring::Correspondences, "Correspondences");
+ISORING_PORT_TYPE(isoring::LaplaceBasis, "LaplaceBasis");
 ISORING_PORT_TYPE(isoring::Metrics, "Metrics");

@@ -1,5 +1,5 @@
 graph: no_refine
-description: graphs/paper.yaml without the refine node; error and export take the discretized matches (match.correspondences) directly
+description: graphs/paper.yaml without the refine node; zoomout starts from the discretized matches (match.correspondences) directly
 vars:
   source: builtin:creature         # mesh files, or builtin:NAME (the default pair is procedural, identity ground truth)
   target: builtin:creature-bent
@@ -19,7 +19,10 @@ nodes:
   affinity: {type: affinity, in: {source: feat_src.features, target: feat_tgt.features}, params: {order: double, sd1: 0.1, tolerance: distortion, sd2: 0.1, cutoff: 0.1}}
   spectral: {type: spectral, in: {affinity: affinity.affinity}}
   match:    {type: discretize, in: {scores: spectral.scores}, params: {method: hungarian, refine: ipfp}}
-  error:    {type: error, in: {correspondences: match.correspondences, geodesics: geo_tgt.geodesics}, params: {truth: "${truth}", truth_sym: "${truth_sym}"}}
-  export:   {type: export_correspondences, in: {correspondences: match.correspondences, metrics: error.metrics}}
-  picture:  {type: picture_matches, in: {correspondences: match.correspondences, source: feat_src.features, target: feat_tgt.features}, params: {draw: "${pictures}"}}
+  lap_src:  {type: laplacian, in: {mesh: src.mesh}, params: {eigenpairs: 60}}
+  lap_tgt:  {type: laplacian, in: {mesh: tgt.mesh}, params: {eigenpairs: 60}}
+  zoomout:  {type: zoomout, in: {correspondences: match.correspondences, source: lap_src.basis, target: lap_tgt.basis}, params: {k_end: 60}}
+  error:    {type: error, in: {correspondences: zoomout.correspondences, geodesics: geo_tgt.geodesics}, params: {truth: "${truth}", truth_sym: "${truth_sym}"}}
+  export:   {type: export_correspondences, in: {correspondences: zoomout.correspondences, metrics: error.metrics}}
+  picture:  {type: picture_matches, in: {correspondences: zoomout.correspondences, source: feat_src.features, target: feat_tgt.features}, params: {draw: "${pictures}"}}
   heatmap:  {type: picture_descriptor, in: {source: desc_src.descriptor, target: desc_tgt.descriptor}, params: {draw: "${pictures}"}}

@@ -1,0 +1,151 @@
+#include "algorithms/zoomout.h"
+
+#include <Eigen/QR>
+#include <Eigen/SVD>
+#include <oneapi/tbb/parallel_for.h>
+
+#include <algorithm>
+#include <cmath>
+#include <limits>
+#include <stdexcept>
+#include <string>
+
+namespace isoring::zoomout {
+
+namespace {
+
+Eigen::MatrixXd rows_of(const Eigen::MatrixXd& m, const std::vector<int>& rows, int k) {
+  Eigen::MatrixXd out(static_cast<Eigen::Index>(rows.size()), k);
+  for (size_t i = 0; i < rows.size(); ++i) out.row(static_cast<Eigen::Index>(i)) = m.row(rows[i]).head(k);
+  return out;
+}
+
+// C fitted to pairs (s_i, t_i) in the first k basis functions: PhiS(s_i) C ~ PhiT(t_i). The source rows
+// are the design matrix, so an even sample of the source keeps it well conditioned whatever the map does.
+Eigen::MatrixXd fit_map(const Eigen::MatrixXd& phi_s, const Eigen::MatrixXd& phi_t, const std::vector<int>& s,
+                        const std::vector<int>& t, int k, bool orthogonal) {
+  Eigen::MatrixXd c = rows_of(phi_s, s, k).colPivHouseholderQr().solve(rows_of(phi_t, t, k));
+  if (!orthogonal) return c;
+  // The nearest orthogonal matrix (Procrustes): U V^T of the SVD.
+  Eigen::JacobiSVD<Eigen::MatrixXd> svd(c, Eigen::ComputeFullU | Eigen::ComputeFullV);
+  return svd.matrixU() * svd.matrixV().transpose();
+}
+
+void check_vertices(const std::vector<int>& v, Eigen::Index n, const char* what) {
+  for (int x : v)
+    if (x < 0 || x >= n)
+      throw std::invalid_argument(std::string("zoomout: ") + what + " vertex " + std::to_string(x) + " out of range");
+}
+
+std::vector<int> sources_of(const std::vector<Pair>& pairs) {
+  std::vector<int> s;
+  for (const Pair& p : pairs) s.push_back(p.source);
+  return s;
+}
+
+std::vector<int> targets_of(const std::vector<Pair>& pairs) {
+  std::vector<int> t;
+  for (const Pair& p : pairs) t.push_back(p.target);
+  return t;
+}
+
+double mean_residual(const Eigen::MatrixXd& moved, const Eigen::MatrixXd& sites, const std::vector<int>& nearest) {
+  double sum = 0;
+  for (size_t j = 0; j < nearest.size(); ++j)
+    sum += (sites.row(nearest[j]) - moved.row(static_cast<Eigen::Index>(j))).norm();
+  return nearest.empty() ? 0.0 : sum / static_cast<double>(nearest.size());
+}
+
+}  // namespace
+
+std::vector<int> schedule(int first, const Options& o) {
+  if (first < 1 || o.k_end < first || o.step < 1)
+    throw std::invalid_argument("zoomout: need 1 <= k_start <= k_end and step >= 1");
+  std::vector<int> ks;
+  for (int k = first; k < o.k_end; k += o.step) ks.push_back(k);
+  ks.push_back(o.k_end);
+  return ks;
+}
+
+std::vector<int> nearest_rows(const Eigen::MatrixXd& points, const Eigen::MatrixXd& sites) {
+  if (points.cols() != sites.cols()) throw std::invalid_argument("zoomout: points and sites differ in dimension");
+  if (sites.rows() == 0 && points.rows() > 0) throw std::invalid_argument("zoomout: no sites to be nearest to");
+  const Eigen::VectorXd site_norms = sites.rowwise().squaredNorm();
+  std::vector<int> nearest(static_cast<size_t>(points.rows()), -1);
+  constexpr Eigen::Index kBlock = 256;  // rows per product: a block of distances stays in a few MiB
+  const Eigen::Index blocks = (points.rows() + kBlock - 1) / kBlock;
+  tbb::parallel_for(Eigen::Index{0}, blocks, [&](Eigen::Index b) {
+    const Eigen::Index first = b * kBlock, rows = std::min(kBlock, points.rows() - first);
+    // |p - s|^2 = |s|^2 - 2 p.s + |p|^2; the last term does not change the argmin.
+    Eigen::MatrixXd d = -2.0 * points.middleRows(first, rows) * sites.transpose();
+    d.rowwise() += site_norms.transpose();
+    for (Eigen::Index r = 0; r < rows; ++r) {
+      Eigen::Index best = 0;
+      d.row(r).minCoeff(&best);
+      nearest[static_cast<size_t>(first + r)] = static_cast<int>(best);
+    }
+  });
+  return nearest;
+}
+
+Result refine(const Eigen::MatrixXd& phi_s, const Eigen::MatrixXd& phi_t, const std::vector<Pair>& pairs,
+              const std::vector<int>& samples, const std::vector<int>& candidates, const std::vector<int>& queries,
+              const Options& options, const std::function<void()>& stop) {
+  schedule(options.k_start, options);  // checks the sizes
+  if (options.starts < 1) throw std::invalid_argument("zoomout: at least one start");
+  if (phi_s.cols() < options.k_end || phi_t.cols() < options.k_end)
+    throw std::invalid_argument("zoomout: the bases have fewer than k_end = " + std::to_string(options.k_end) +
+                                " functions");
+  if (static_cast<int>(pairs.size()) < options.k_start)
+    throw std::invalid_argument("zoomout: " + std::to_string(pairs.size()) + " pairs cannot fit a " +
+                                std::to_string(options.k_start) + "-function map (k_start)");
+  const std::vector<int> s = sources_of(pairs), t = targets_of(pairs);
+  check_vertices(s, phi_s.rows(), "pair source");
+  check_vertices(t, phi_t.rows(), "pair target");
+  if (static_cast<int>(samples.size()) < options.k_end)
+    throw std::invalid_argument("zoomout: " + std::to_string(samples.size()) + " samples cannot fit a " +
+                                std::to_string(options.k_end) + "-function map (k_end)");
+  if (candidates.empty()) throw std::invalid_argument("zoomout: no candidate target vertices");
+  check_vertices(samples, phi_s.rows(), "sample");
+  check_vertices(queries, phi_s.rows(), "query");
+  check_vertices(candidates, phi_t.rows(), "candidate");
+
+  const int k = options.k_end;
+  const Eigen::MatrixXd sample_rows = rows_of(phi_s, samples, k), candidate_rows = rows_of(phi_t, candidates, k);
+  Result result;
+  double best = std::numeric_limits<double>::infinity();
+  for (int start = 0; start < options.starts; ++start) {
+    const int first = options.k_start + 2 * start;
+    if (first > k || first > static_cast<int>(s.size())) break;
+    const std::vector<int> ks = schedule(first, options);
+    Eigen::MatrixXd c = fit_map(phi_s, phi_t, s, t, ks.front(), options.orthogonal);
+    for (size_t i = 1; i < ks.size(); ++i) {
+      if (stop) stop();
+      // Map the samples with the current map, then fit the next, larger one to that point map.
+      const int ki = ks[i - 1];
+      const std::vector<int> nearest =
+          nearest_rows(sample_rows.leftCols(ki) * c, candidate_rows.leftCols(ki));
+      std::vector<int> mapped(nearest.size());
+      for (size_t j = 0; j < nearest.size(); ++j) mapped[j] = candidates[nearest[j]];
+      c = fit_map(phi_s, phi_t, samples, mapped, ks[i], options.orthogonal);
+      ++result.iterations;
+    }
+    const Eigen::MatrixXd moved = sample_rows * c;
+    const double residual = mean_residual(moved, candidate_rows, nearest_rows(moved, candidate_rows));
+    result.start_residuals.push_back(residual);
+    if (residual < best) {
+      best = residual;
+      result.residual = residual;
+      result.winning_start = first;
+      result.map = std::move(c);
+    }
+  }
+  if (stop) stop();
+  const Eigen::MatrixXd sites = phi_t.leftCols(k);
+  result.targets = nearest_rows(rows_of(phi_s, queries, k) * result.map, sites);
+  result.orthogonality =
+      (result.map.transpose() * result.map - Eigen::MatrixXd::Identity(k, k)).norm() / std::sqrt(static_cast<double>(k));
+  return result;
+}
+
+}  // namespace isoring::zoomout

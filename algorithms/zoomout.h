@@ -1,0 +1,59 @@
+// ZoomOut (Melzi, Ren, Rodola, Sharma, Wonka and Ovsjanikov 2019): a rough point-to-point map is made
+// smooth and near-isometric by going back and forth between a functional map C in the two shapes'
+// Laplace-Beltrami bases and the point map it induces, a few basis functions more each time:
+//   C    = argmin sum_i || PhiS(s_i) C - PhiT(t_i) ||^2        (least squares over the current pairs)
+//   t(s) = argmin_t || PhiS(s) C - PhiT(t) ||                  (nearest neighbour in the spectral embedding)
+// With `orthogonal`, C is replaced by the nearest orthogonal matrix after each fit, as an isometry's
+// functional map between orthonormal bases is orthogonal (Ovsjanikov et al. 2012, their ICP step).
+// Several runs are made, from first basis sizes k_start, k_start + 2, ..., and the one whose final map
+// fits best (the lowest mean embedding residual over the samples) wins.
+// Only intrinsic quantities enter, so a map and its left-right mirror are refined alike.
+#pragma once
+
+#include <Eigen/Core>
+
+#include <functional>
+#include <vector>
+
+namespace isoring::zoomout {
+
+struct Pair {
+  int source;
+  int target;
+};
+
+struct Options {
+  int k_start = 4;          // basis size of the first functional map, fitted to the given pairs
+  int k_end = 60;           // basis size of the last
+  int step = 5;             // basis functions added per iteration
+  int starts = 4;           // runs, with first basis sizes k_start, k_start + 2, ... (at most k_end)
+  bool orthogonal = true;   // project each C onto the orthogonal matrices
+};
+
+struct Result {
+  std::vector<int> targets;  // one per query
+  Eigen::MatrixXd map;       // the winning run's last C (k_end x k_end)
+  int iterations = 0;        // over all runs
+  int winning_start = 0;     // the winning run's first basis size
+  // Mean || PhiS(s) C - PhiT(t(s)) || over the samples in the final basis, one per run and the winner's.
+  std::vector<double> start_residuals;
+  double residual = 0;
+  // || C^T C - I ||_F / sqrt(k_end) of the winner: near 0 for an area-preserving map.
+  double orthogonality = 0;
+};
+
+// The basis sizes one run uses: first, first + step, ..., k_end.
+std::vector<int> schedule(int first, const Options& options);
+
+// phi_s, phi_t: the bases (one row per vertex, at least k_end columns). `pairs` start the map.
+// The iterations map `samples` (source vertices) onto `candidates` (target vertices); at the end each
+// query (a source vertex) goes to its nearest target vertex of all. `stop` is called between iterations.
+// Throws std::invalid_argument on bad sizes or indices.
+Result refine(const Eigen::MatrixXd& phi_s, const Eigen::MatrixXd& phi_t, const std::vector<Pair>& pairs,
+              const std::vector<int>& samples, const std::vector<int>& candidates, const std::vector<int>& queries,
+              const Options& options, const std::function<void()>& stop = {});
+
+// For each row of `points`, the index of the nearest row of `sites` (Euclidean; ties: the lower index).
+std::vector<int> nearest_rows(const Eigen::MatrixXd& points, const Eigen::MatrixXd& sites);
+
+}  // namespace isoring::zoomout

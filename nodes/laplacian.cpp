@@ -1,0 +1,58 @@
+// laplacian: Mesh -> LaplaceBasis, the first eigenfunctions of the Laplace-Beltrami operator (beyond the
+// thesis: the basis the zoomout node refines maps in).
+#include "algorithms/laplace_basis.h"
+#include "engine/context.h"
+#include "nodes/types.h"
+
+namespace isoring::nodes {
+
+using namespace engine;
+
+namespace {
+
+NodeType laplacian_node_type() {
+  NodeType t;
+  t.name = "laplacian";
+  t.doc = "The first eigenfunctions of the cotangent Laplace-Beltrami operator with lumped mass (shift-invert Lanczos, "
+          "Spectra)";
+  t.inputs = {port<Mesh>("mesh", "the mesh")};
+  t.outputs = {port<LaplaceBasis>("basis", "eigenvalues (unit-area shape) and mass-orthonormal eigenvectors")};
+  t.params = {
+      int_param("eigenpairs", 60, "how many eigenfunctions, from the constant one up", 2, 1000),
+      real_param("tolerance", 1e-8, "the eigen solver's convergence, relative to each eigenvalue of the shift-inverted operator",
+                 0.0, 0.1, true),
+      real_param("memory_budget_mib", 4096, "refuse bases larger than this", 0.0),
+  };
+  t.run = [](NodeContext& ctx) {
+    auto mesh = ctx.in<Mesh>("mesh");
+    const int k = static_cast<int>(ctx.params().integer("eigenpairs"));
+    if (!laplace::available()) throw NodeError("this build has no Spectra, which the Laplace-Beltrami basis needs");
+    const int n = mesh->surface.n_vertices();
+    if (k >= n) throw NodeError(fmt::format("{} eigenpairs asked of {} ({} vertices)", k, mesh->name, n));
+    // The vectors and the Lanczos workspace (about 2k + 1 vectors of n).
+    const double mib = 8.0 * n * (3.0 * k + 1) / (1024.0 * 1024.0);
+    if (mib > ctx.params().real("memory_budget_mib"))
+      throw NodeError(fmt::format("{} eigenpairs of {} ({} vertices) need {:.0f} MiB, over memory_budget_mib = {:.0f}", k,
+                                  mesh->name, n, mib, ctx.params().real("memory_budget_mib")));
+    auto basis = std::make_shared<LaplaceBasis>();
+    basis->mesh = mesh;
+    try {
+      laplace::Basis b = laplace::smallest_eigenpairs(mesh->surface, k, ctx.params().real("tolerance"));
+      basis->eigenvalues = std::move(b.eigenvalues);
+      basis->vectors = std::move(b.vectors);
+    } catch (const std::runtime_error& e) {
+      throw NodeError(fmt::format("{}: {}", mesh->name, e.what()));
+    }
+    ctx.info(fmt::format("{}: {} eigenpairs, eigenvalues {:.3g} to {:.4g} (unit area)", mesh->name, k,
+                         basis->eigenvalues[0], basis->eigenvalues[k - 1]));
+    ctx.metric("eigenvalue_last", basis->eigenvalues[k - 1]);
+    ctx.out<LaplaceBasis>("basis", std::move(basis));
+  };
+  return t;
+}
+
+}  // namespace
+
+ISORING_REGISTER_NODE(laplacian_node_type)
+
+}  // namespace isoring::nodes

@@ -1,0 +1,101 @@
+// zoomout: Correspondences x source and target LaplaceBasis -> Correspondences, the map made smooth and
+// near-isometric by ZoomOut in the Laplace-Beltrami bases (beyond the thesis).
+#include "algorithms/sampling.h"
+#include "algorithms/zoomout.h"
+#include "engine/context.h"
+#include "nodes/scale.h"
+#include "nodes/types.h"
+
+namespace isoring::nodes {
+
+using namespace engine;
+
+namespace {
+
+NodeType zoomout_node_type() {
+  NodeType t;
+  t.name = "zoomout";
+  t.doc = "Refines a map by ZoomOut (Melzi et al. 2019): functional maps in growing Laplace-Beltrami bases, each fitted to "
+          "the point map the last one induces; the input's source vertices are placed again, on any target vertex";
+  t.inputs = {port<Correspondences>("correspondences", "the map to start from"),
+              port<LaplaceBasis>("source", "the source mesh's basis"), port<LaplaceBasis>("target", "the target mesh's basis")};
+  t.outputs = {port<Correspondences>("correspondences", "the same source vertices, placed again")};
+  t.params = {
+      int_param("k_start", 4, "basis size of the first functional map, fitted to the input's matches", 1),
+      int_param("k_end", 60, "basis size of the last (at most the bases' eigenpairs)", 1),
+      int_param("step", 5, "basis functions added per iteration", 1),
+      int_param("starts", 4,
+                "runs from first basis sizes k_start, k_start + 2, ...; the one whose final map fits best wins", 1, 100),
+      bool_param("orthogonal", true,
+                 "project each functional map onto the orthogonal matrices (false: plain least squares, as ZoomOut)"),
+      real_param("spacing", 0.04, "distance between the source vertices the iterations map, in `units`", 0.0, std::nullopt,
+                 true),
+      real_param("target_spacing", 0.02,
+                 "distance between the target vertices the iterations map onto, in `units` (0: every vertex)", 0.0),
+      units_param(),
+  };
+  t.run = [](NodeContext& ctx) {
+    auto c = ctx.in<Correspondences>("correspondences");
+    auto bs = ctx.in<LaplaceBasis>("source");
+    auto bt = ctx.in<LaplaceBasis>("target");
+    if (bs->mesh != c->source || bt->mesh != c->target)
+      throw NodeError("the bases must be those of the correspondences' source and target meshes");
+    const auto& p = ctx.params();
+    zoomout::Options o;
+    o.k_start = static_cast<int>(p.integer("k_start"));
+    o.k_end = static_cast<int>(p.integer("k_end"));
+    o.step = static_cast<int>(p.integer("step"));
+    o.starts = static_cast<int>(p.integer("starts"));
+    o.orthogonal = p.boolean("orthogonal");
+    if (o.k_start > o.k_end) throw NodeError(fmt::format("k_start = {} exceeds k_end = {}", o.k_start, o.k_end));
+    const int k_have = static_cast<int>(std::min(bs->vectors.cols(), bt->vectors.cols()));
+    if (o.k_end > k_have)
+      throw NodeError(fmt::format("k_end = {} exceeds the bases' {} eigenpairs (laplacian eigenpairs)", o.k_end, k_have));
+    std::vector<zoomout::Pair> pairs;
+    std::vector<int> queries;
+    for (const auto& m : c->matches) {
+      pairs.push_back({m.source_vertex, m.target_vertex});
+      queries.push_back(m.source_vertex);
+    }
+    if (static_cast<int>(pairs.size()) < o.k_start)
+      throw NodeError(fmt::format("{} matches cannot fit a functional map of k_start = {} functions", pairs.size(), o.k_start));
+    const Surface& ss = c->source->surface;
+    const Surface& ts = c->target->surface;
+    const std::vector<int> samples = sampling::poisson_sample(ss, to_absolute(p, "spacing", ss));
+    std::vector<int> candidates;
+    if (p.real("target_spacing") > 0) {
+      candidates = sampling::poisson_sample(ts, to_absolute(p, "target_spacing", ts));
+    } else {
+      for (int v = 0; v < ts.n_vertices(); ++v)
+        if (ts.vertex_faces.size(v) > 0) candidates.push_back(v);
+    }
+    if (static_cast<int>(samples.size()) < o.k_end)
+      throw NodeError(fmt::format("{} source samples at this spacing cannot fit k_end = {} functions; lower the spacing",
+                                  samples.size(), o.k_end));
+    auto r = zoomout::refine(bs->vectors, bt->vectors, pairs, samples, candidates, queries, o, [&] { ctx.check_stop(); });
+    auto out = std::make_shared<Correspondences>();
+    out->source = c->source;
+    out->target = c->target;
+    int moved = 0;
+    for (size_t q = 0; q < queries.size(); ++q) {
+      out->matches.push_back({queries[q], r.targets[q], c->matches[q].score});
+      moved += r.targets[q] != c->matches[q].target_vertex;
+    }
+    ctx.info(fmt::format("{} runs, {} iterations up to {} functions over {} samples and {} target vertices; the run from "
+                         "{} functions won (residual {:.3f}); {} of {} matches moved",
+                         r.start_residuals.size(), r.iterations, o.k_end, samples.size(), candidates.size(),
+                         r.winning_start, r.residual, moved, queries.size()));
+    ctx.metric("zoomout_residual", r.residual);
+    ctx.metric("zoomout_moved", moved);
+    ctx.metric("zoomout_start", r.winning_start);
+    ctx.metric("zoomout_orthogonality", r.orthogonality);
+    ctx.out<Correspondences>("correspondences", std::move(out));
+  };
+  return t;
+}
+
+}  // namespace
+
+ISORING_REGISTER_NODE(zoomout_node_type)
+
+}  // namespace isoring::nodes

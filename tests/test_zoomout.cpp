@@ -1,0 +1,266 @@
+// The Laplace-Beltrami basis (analytic spectra, invariances) and ZoomOut (nearest neighbours against
+// brute force, recovery of a known map from a corrupted one), as functions and as nodes.
+#include "algorithms/laplace_basis.h"
+#include "algorithms/primitives.h"
+#include "algorithms/procedural.h"
+#include "algorithms/sampling.h"
+#include "algorithms/zoomout.h"
+#include "nodes/types.h"
+#include "tests/node_runner.h"
+
+#include <doctest/doctest.h>
+
+#include <Eigen/Geometry>
+
+#include <cmath>
+#include <numbers>
+#include <random>
+#include <stdexcept>
+#include <vector>
+
+using namespace isoring;
+
+namespace {
+
+// The fraction of queries whose image is within `tolerance` (Euclidean, over sqrt(area)) of vertex q
+// itself: the truth for a mesh matched to itself or to a same-connectivity copy.
+double hit_rate(const Surface& target, const std::vector<int>& queries, const std::vector<int>& images, double tolerance) {
+  int hits = 0;
+  for (size_t i = 0; i < queries.size(); ++i)
+    hits += (target.positions[images[i]] - target.positions[queries[i]]).norm() <= tolerance * std::sqrt(target.area);
+  return queries.empty() ? 0.0 : static_cast<double>(hits) / queries.size();
+}
+
+}  // namespace
+
+TEST_CASE("laplace::cotangent_operator: symmetric, rows summing to 0, positive semi-definite, mass = area") {
+  const Surface s = primitives::irregular_disc(1.0, 8, 3);
+  const auto op = laplace::cotangent_operator(s);
+  const Eigen::MatrixXd w = Eigen::MatrixXd(op.stiffness);
+  CHECK((w - w.transpose()).cwiseAbs().maxCoeff() < 1e-12);
+  CHECK(w.rowwise().sum().cwiseAbs().maxCoeff() < 1e-10);
+  std::mt19937 rng(1);
+  std::normal_distribution<double> g;
+  for (int trial = 0; trial < 20; ++trial) {
+    Eigen::VectorXd x(s.n_vertices());
+    for (auto& v : x) v = g(rng);
+    CHECK(x.dot(w * x) >= -1e-9);
+  }
+  CHECK(op.mass.sum() == doctest::Approx(s.area).epsilon(1e-12));
+  // The Dirichlet energy of a linear function f = x on a flat piece is its area times |grad f|^2 = 1.
+  Eigen::VectorXd fx(s.n_vertices());
+  for (int v = 0; v < s.n_vertices(); ++v) fx[v] = s.positions[v].x();
+  CHECK(fx.dot(w * fx) == doctest::Approx(s.area).epsilon(1e-9));
+}
+
+TEST_CASE("laplace::smallest_eigenpairs: a sphere's spectrum is l(l+1) with multiplicity 2l+1") {
+  if (!laplace::available()) {
+    MESSAGE("skipped: this build has no Spectra");
+    return;
+  }
+  const Surface s = primitives::icosphere(2.0, 4);  // 2562 vertices
+  // 20 eigenpairs end inside the l = 4 cluster; ending at an exact multiplicity's edge (16) would let
+  // Lanczos trade one of the l = 3 functions for an l = 4 one, which real shapes (no exact
+  // multiplicities) do not meet.
+  const auto b = laplace::smallest_eigenpairs(s, 20);
+  // At unit area (r^2 = 1 / (4 pi)), lambda_l = 4 pi l (l + 1): 0; 3 x 8 pi; 5 x 24 pi; 7 x 48 pi; 80 pi.
+  CHECK(std::abs(b.eigenvalues[0]) < 1e-6);
+  const double pi = std::numbers::pi;
+  for (int i = 1; i < 4; ++i) CHECK(b.eigenvalues[i] == doctest::Approx(8 * pi).epsilon(0.01));
+  for (int i = 4; i < 9; ++i) CHECK(b.eigenvalues[i] == doctest::Approx(24 * pi).epsilon(0.01));
+  for (int i = 9; i < 16; ++i) CHECK(b.eigenvalues[i] == doctest::Approx(48 * pi).epsilon(0.02));
+  for (int i = 16; i < 20; ++i) CHECK(b.eigenvalues[i] == doctest::Approx(80 * pi).epsilon(0.02));
+  // Orthonormal under the mass of the unit-area shape.
+  auto op = laplace::cotangent_operator(s);
+  const Eigen::VectorXd mass = op.mass / op.mass.sum();
+  const Eigen::MatrixXd gram = b.vectors.transpose() * mass.asDiagonal() * b.vectors;
+  CHECK((gram - Eigen::MatrixXd::Identity(20, 20)).cwiseAbs().maxCoeff() < 1e-6);
+}
+
+TEST_CASE("laplace::smallest_eigenpairs: the spectrum ignores rigid motion, scale and vertex order") {
+  if (!laplace::available()) {
+    MESSAGE("skipped: this build has no Spectra");
+    return;
+  }
+  const Surface s = procedural::creature({48, 20, 0.0, 0.0});
+  const auto base = laplace::smallest_eigenpairs(s, 12);
+
+  const Eigen::Matrix3d r = Eigen::AngleAxisd(0.7, Eigen::Vector3d(1, 2, 3).normalized()).toRotationMatrix();
+  std::vector<Vec3> moved;
+  for (const auto& p : s.positions) moved.push_back(3.5 * (r * p) + Vec3(4, -1, 2));
+  const auto rigid = laplace::smallest_eigenpairs(Surface::build(moved, s.faces), 12);
+
+  // Reverse the vertex order: vertex v becomes n - 1 - v.
+  const int n = s.n_vertices();
+  std::vector<Vec3> reordered(n);
+  for (int v = 0; v < n; ++v) reordered[n - 1 - v] = s.positions[v];
+  std::vector<Face> faces;
+  for (const auto& f : s.faces) faces.push_back({n - 1 - f[0], n - 1 - f[1], n - 1 - f[2]});
+  const auto permuted = laplace::smallest_eigenpairs(Surface::build(reordered, faces), 12);
+
+  for (int i = 1; i < 12; ++i) {
+    CHECK(rigid.eigenvalues[i] == doctest::Approx(base.eigenvalues[i]).epsilon(1e-6));
+    CHECK(permuted.eigenvalues[i] == doctest::Approx(base.eigenvalues[i]).epsilon(1e-6));
+  }
+}
+
+TEST_CASE("laplace::smallest_eigenpairs: vertices in no face get zero rows; bad requests are refused") {
+  if (!laplace::available()) {
+    MESSAGE("skipped: this build has no Spectra");
+    return;
+  }
+  Surface s = primitives::icosphere(1.0, 2);
+  std::vector<Vec3> positions = s.positions;
+  positions.push_back(Vec3(5, 5, 5));  // in no face
+  const auto b = laplace::smallest_eigenpairs(Surface::build(positions, s.faces), 4);
+  CHECK(b.vectors.rows() == static_cast<Eigen::Index>(positions.size()));
+  CHECK(b.vectors.row(positions.size() - 1).norm() == 0.0);
+  CHECK(std::abs(b.eigenvalues[0]) < 1e-6);
+  CHECK_THROWS_AS(laplace::smallest_eigenpairs(s, 0), std::invalid_argument);
+  CHECK_THROWS_AS(laplace::smallest_eigenpairs(s, s.n_vertices()), std::runtime_error);
+}
+
+TEST_CASE("zoomout::nearest_rows agrees with brute force") {
+  std::mt19937 rng(7);
+  std::normal_distribution<double> g;
+  Eigen::MatrixXd points(600, 5), sites(300, 5);
+  for (auto m : {&points, &sites})
+    for (Eigen::Index i = 0; i < m->size(); ++i) m->data()[i] = g(rng);
+  const auto nearest = zoomout::nearest_rows(points, sites);
+  for (Eigen::Index p = 0; p < points.rows(); ++p) {
+    Eigen::Index best = 0;
+    (sites.rowwise() - points.row(p)).rowwise().squaredNorm().minCoeff(&best);
+    CHECK(nearest[p] == best);
+  }
+  CHECK_THROWS_AS(zoomout::nearest_rows(points, Eigen::MatrixXd(3, 4)), std::invalid_argument);
+}
+
+TEST_CASE("zoomout::schedule counts up by step and ends at k_end") {
+  zoomout::Options o;
+  o.k_end = 20;
+  o.step = 5;
+  CHECK(zoomout::schedule(4, o) == std::vector<int>{4, 9, 14, 19, 20});
+  CHECK(zoomout::schedule(20, o) == std::vector<int>{20});
+  CHECK_THROWS_AS(zoomout::schedule(21, o), std::invalid_argument);
+  o.step = 0;
+  CHECK_THROWS_AS(zoomout::schedule(4, o), std::invalid_argument);
+}
+
+TEST_CASE("zoomout::refine recovers the identity between a creature and its bent copy from a corrupted map") {
+  if (!laplace::available()) {
+    MESSAGE("skipped: this build has no Spectra");
+    return;
+  }
+  const Surface a = procedural::creature({64, 28, 0.0, 0.0});
+  const Surface b = procedural::creature({64, 28, 1.2, 0.3});
+  const auto ba = laplace::smallest_eigenpairs(a, 30);
+  const auto bb = laplace::smallest_eigenpairs(b, 30);
+  const auto queries = sampling::poisson_sample(a, 0.08 * std::sqrt(a.area));
+  // The start: each query sent to a vertex up to 0.1 sqrt(area) away from its true image, and one in
+  // four to a random vertex.
+  std::mt19937 rng(11);
+  std::uniform_int_distribution<int> any(0, b.n_vertices() - 1);
+  std::vector<zoomout::Pair> pairs;
+  std::vector<int> start;
+  for (int q : queries) {
+    int t = any(rng);
+    if (rng() % 4 != 0)
+      while ((b.positions[t] - b.positions[q]).norm() > 0.1 * std::sqrt(b.area)) t = any(rng);
+    pairs.push_back({q, t});
+    start.push_back(t);
+  }
+  zoomout::Options o;
+  o.k_start = 4;
+  o.k_end = 30;
+  o.step = 2;
+  const auto samples = sampling::poisson_sample(a, 0.03 * std::sqrt(a.area));
+  std::vector<int> candidates(b.n_vertices());
+  for (int v = 0; v < b.n_vertices(); ++v) candidates[v] = v;
+  const auto r = zoomout::refine(ba.vectors, bb.vectors, pairs, samples, candidates, queries, o);
+  REQUIRE(r.targets.size() == queries.size());
+  const double before = hit_rate(b, queries, start, 0.05), after = hit_rate(b, queries, r.targets, 0.05);
+  MESSAGE("within 0.05 of the truth: " << before << " before, " << after << " after");
+  CHECK(before < 0.5);
+  CHECK(after >= 0.95);
+  CHECK(r.orthogonality < 1e-8);
+  CHECK(r.start_residuals.size() == static_cast<size_t>(o.starts));
+  CHECK(r.residual == doctest::Approx(*std::min_element(r.start_residuals.begin(), r.start_residuals.end())));
+}
+
+TEST_CASE("zoomout::refine validates its input") {
+  const Eigen::MatrixXd phi = Eigen::MatrixXd::Random(50, 10);
+  std::vector<zoomout::Pair> pairs;
+  std::vector<int> all;
+  for (int i = 0; i < 50; ++i) {
+    pairs.push_back({i, i});
+    all.push_back(i);
+  }
+  zoomout::Options o;
+  o.k_start = 4;
+  o.k_end = 10;
+  CHECK_NOTHROW(zoomout::refine(phi, phi, pairs, all, all, all, o));
+  o.k_end = 11;
+  CHECK_THROWS_AS(zoomout::refine(phi, phi, pairs, all, all, all, o), std::invalid_argument);  // basis too small
+  o.k_end = 10;
+  CHECK_THROWS_AS(zoomout::refine(phi, phi, {pairs.begin(), pairs.begin() + 3}, all, all, all, o),
+                  std::invalid_argument);  // too few pairs
+  CHECK_THROWS_AS(zoomout::refine(phi, phi, pairs, {1, 2, 3}, all, all, o), std::invalid_argument);  // too few samples
+  CHECK_THROWS_AS(zoomout::refine(phi, phi, pairs, all, {}, all, o), std::invalid_argument);  // no candidates
+  auto bad = pairs;
+  bad[0].target = 50;
+  CHECK_THROWS_AS(zoomout::refine(phi, phi, bad, all, all, all, o), std::invalid_argument);  // out of range
+}
+
+TEST_CASE("laplacian and zoomout nodes: through the engine, zoomout improves the procedural pair's match") {
+  if (!laplace::available()) {
+    MESSAGE("skipped: this build has no Spectra");
+    return;
+  }
+  const std::string graph = testing::kSmallPairGraph + R"(
+  lap_src:  {type: laplacian, in: {mesh: src.mesh}, params: {eigenpairs: 30}}
+  lap_tgt:  {type: laplacian, in: {mesh: tgt.mesh}, params: {eigenpairs: 30}}
+  zoomout:  {type: zoomout, in: {correspondences: match.correspondences, source: lap_src.basis, target: lap_tgt.basis}, params: {k_end: 30, step: 2}}
+  zo_error: {type: error, in: {correspondences: zoomout.correspondences, geodesics: geo_tgt.geodesics}, params: {truth: identity}}
+)";
+  auto run = testing::run_snippet(graph);
+  REQUIRE_MESSAGE(run.result.ok, run.result.error);
+  const auto before = run.output<Metrics>("error", "metrics");
+  const auto after = run.output<Metrics>("zo_error", "metrics");
+  const double e0 = before->values["best_error"].get<double>(), e1 = after->values["best_error"].get<double>();
+  MESSAGE("best_error " << e0 << " from the discretized features, " << e1 << " after zoomout");
+  CHECK(e1 < 0.02);
+  CHECK(e1 <= e0);
+  CHECK(after->values["n_matches"].get<int>() == before->values["n_matches"].get<int>());
+  const auto basis = run.output<LaplaceBasis>("lap_src", "basis");
+  CHECK(basis->vectors.cols() == 30);
+  CHECK(basis->eigenvalues[0] < 1e-6);
+}
+
+TEST_CASE("laplacian and zoomout nodes refuse bad params, naming the problem") {
+  const std::string base = testing::kSmallPairGraph + R"(
+  lap_src:  {type: laplacian, in: {mesh: src.mesh}, params: {eigenpairs: 20}}
+  lap_tgt:  {type: laplacian, in: {mesh: tgt.mesh}, params: {eigenpairs: 20}}
+  zoomout:  {type: zoomout, in: {correspondences: match.correspondences, source: lap_src.basis, target: lap_tgt.basis}, params: {k_end: 20}}
+)";
+  auto failing = [&](const std::vector<std::string>& overrides) {
+    auto run = testing::run_snippet(base, overrides);
+    CHECK_FALSE(run.result.ok);
+    return run.result.error;
+  };
+  CHECK(failing({"zoomout.k_end=30"}).find("exceeds the bases' 20 eigenpairs") != std::string::npos);
+  CHECK(failing({"zoomout.k_start=25"}).find("k_start = 25 exceeds k_end = 20") != std::string::npos);
+  CHECK(failing({"zoomout.k_start=18"}).find("cannot fit a functional map") != std::string::npos);  // 15 features
+  CHECK(failing({"lap_src.memory_budget_mib=0.1"}).find("over memory_budget_mib") != std::string::npos);
+  try {
+    testing::run_snippet(base, {"lap_src.eigenpairs=5000"});
+    FAIL("eigenpairs above the range was accepted");
+  } catch (const std::exception& e) {
+    CHECK(std::string(e.what()).find("eigenpairs") != std::string::npos);
+  }
+  // Bases of the other mesh.
+  std::string swapped = base;
+  swapped.replace(swapped.find("source: lap_src.basis"), 21, "source: lap_tgt.basis");
+  auto run = testing::run_snippet(swapped);
+  CHECK_FALSE(run.result.ok);
+  CHECK(run.result.error.find("must be those of the correspondences'") != std::string::npos);
+}
