@@ -88,6 +88,10 @@ std::vector<int> nearest_rows(const Eigen::MatrixXd& points, const Eigen::Matrix
   return nearest;
 }
 
+Nearest nearest_both_ways(const Eigen::MatrixXd& points, const Eigen::MatrixXd& sites) {
+  return {nearest_rows(points, sites), nearest_rows(sites, points)};
+}
+
 Result refine(const Eigen::MatrixXd& phi_s, const Eigen::MatrixXd& phi_t, const std::vector<Pair>& pairs,
               const std::vector<int>& samples, const std::vector<int>& candidates, const std::vector<int>& queries,
               const Options& options, const std::function<void()>& stop) {
@@ -123,11 +127,19 @@ Result refine(const Eigen::MatrixXd& phi_s, const Eigen::MatrixXd& phi_t, const 
       if (stop) stop();
       // Map the samples with the current map, then fit the next, larger one to that point map.
       const int ki = ks[i - 1];
-      const std::vector<int> nearest =
-          nearest_rows(sample_rows.leftCols(ki) * c, candidate_rows.leftCols(ki));
-      std::vector<int> mapped(nearest.size());
-      for (size_t j = 0; j < nearest.size(); ++j) mapped[j] = candidates[nearest[j]];
-      c = fit_map(phi_s, phi_t, samples, mapped, ks[i], options.orthogonal);
+      const Eigen::MatrixXd moved = sample_rows.leftCols(ki) * c;
+      std::vector<int> from = samples, to;
+      if (options.bijective) {
+        const Nearest both = nearest_both_ways(moved, candidate_rows.leftCols(ki));
+        for (int n : both.of_points) to.push_back(candidates[n]);
+        for (size_t j = 0; j < both.of_sites.size(); ++j) {
+          from.push_back(samples[both.of_sites[j]]);
+          to.push_back(candidates[j]);
+        }
+      } else {
+        for (int n : nearest_rows(moved, candidate_rows.leftCols(ki))) to.push_back(candidates[n]);
+      }
+      c = fit_map(phi_s, phi_t, from, to, ks[i], options.orthogonal);
       ++result.iterations;
     }
     const Eigen::MatrixXd moved = sample_rows * c;

@@ -28,6 +28,9 @@ struct Options {
   int step = 5;             // basis functions added per iteration
   int starts = 4;           // runs, with first basis sizes k_start, k_start + 2, ... (at most k_end)
   bool orthogonal = true;   // project each C onto the orthogonal matrices
+  // Also fit C to the map back: each candidate paired with its nearest sample, so that a map folding
+  // many samples onto one part of the target is pulled back by the parts it misses.
+  bool bijective = false;
 };
 
 struct Result {
@@ -55,5 +58,12 @@ Result refine(const Eigen::MatrixXd& phi_s, const Eigen::MatrixXd& phi_t, const 
 
 // For each row of `points`, the index of the nearest row of `sites` (Euclidean; ties: the lower index).
 std::vector<int> nearest_rows(const Eigen::MatrixXd& points, const Eigen::MatrixXd& sites);
+
+// Both ways at once: nearest_rows(points, sites) and nearest_rows(sites, points).
+struct Nearest {
+  std::vector<int> of_points;  // per point, the nearest site
+  std::vector<int> of_sites;   // per site, the nearest point
+};
+Nearest nearest_both_ways(const Eigen::MatrixXd& points, const Eigen::MatrixXd& sites);
 
 }  // namespace isoring::zoomout

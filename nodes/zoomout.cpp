@@ -28,6 +28,8 @@ NodeType zoomout_node_type() {
                 "runs from first basis sizes k_start, k_start + 2, ...; the one whose final map fits best wins", 1, 100),
       bool_param("orthogonal", true,
                  "project each functional map onto the orthogonal matrices (false: plain least squares, as ZoomOut)"),
+      bool_param("bijective", false,
+                 "fit each map to the point map both ways (every target vertex paired with its nearest sample too)"),
       real_param("spacing", 0.04, "distance between the source vertices the iterations map, in `units`", 0.0, std::nullopt,
                  true),
       real_param("target_spacing", 0.02,
@@ -47,6 +49,7 @@ NodeType zoomout_node_type() {
     o.step = static_cast<int>(p.integer("step"));
     o.starts = static_cast<int>(p.integer("starts"));
     o.orthogonal = p.boolean("orthogonal");
+    o.bijective = p.boolean("bijective");
     if (o.k_start > o.k_end) throw NodeError(fmt::format("k_start = {} exceeds k_end = {}", o.k_start, o.k_end));
     const int k_have = static_cast<int>(std::min(bs->vectors.cols(), bt->vectors.cols()));
     if (o.k_end > k_have)

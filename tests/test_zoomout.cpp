@@ -31,6 +31,20 @@ double hit_rate(const Surface& target, const std::vector<int>& queries, const st
   return queries.empty() ? 0.0 : static_cast<double>(hits) / queries.size();
 }
 
+bool skipped_without_spectra() {
+  if (laplace::available()) return false;
+  MESSAGE("skipped: this build has no Spectra, which the Laplace-Beltrami basis needs");
+  return true;
+}
+
+// A creature and its bent, twisted copy (vertex i corresponds to vertex i), with their bases.
+struct BentPair {
+  Surface a = procedural::creature({64, 28, 0.0, 0.0});
+  Surface b = procedural::creature({64, 28, 1.2, 0.3});
+  laplace::Basis ba = laplace::smallest_eigenpairs(a, 30);
+  laplace::Basis bb = laplace::smallest_eigenpairs(b, 30);
+};
+
 }  // namespace
 
 TEST_CASE("laplace::cotangent_operator: symmetric, rows summing to 0, positive semi-definite, mass = area") {
@@ -54,10 +68,7 @@ TEST_CASE("laplace::cotangent_operator: symmetric, rows summing to 0, positive s
 }
 
 TEST_CASE("laplace::smallest_eigenpairs: a sphere's spectrum is l(l+1) with multiplicity 2l+1") {
-  if (!laplace::available()) {
-    MESSAGE("skipped: this build has no Spectra");
-    return;
-  }
+  if (skipped_without_spectra()) return;
   const Surface s = primitives::icosphere(2.0, 4);  // 2562 vertices
   // 20 eigenpairs end inside the l = 4 cluster; ending at an exact multiplicity's edge (16) would let
   // Lanczos trade one of the l = 3 functions for an l = 4 one, which real shapes (no exact
@@ -78,10 +89,7 @@ TEST_CASE("laplace::smallest_eigenpairs: a sphere's spectrum is l(l+1) with mult
 }
 
 TEST_CASE("laplace::smallest_eigenpairs: the spectrum ignores rigid motion, scale and vertex order") {
-  if (!laplace::available()) {
-    MESSAGE("skipped: this build has no Spectra");
-    return;
-  }
+  if (skipped_without_spectra()) return;
   const Surface s = procedural::creature({48, 20, 0.0, 0.0});
   const auto base = laplace::smallest_eigenpairs(s, 12);
 
@@ -105,10 +113,7 @@ TEST_CASE("laplace::smallest_eigenpairs: the spectrum ignores rigid motion, scal
 }
 
 TEST_CASE("laplace::smallest_eigenpairs: vertices in no face get zero rows; bad requests are refused") {
-  if (!laplace::available()) {
-    MESSAGE("skipped: this build has no Spectra");
-    return;
-  }
+  if (skipped_without_spectra()) return;
   Surface s = primitives::icosphere(1.0, 2);
   std::vector<Vec3> positions = s.positions;
   positions.push_back(Vec3(5, 5, 5));  // in no face
@@ -133,6 +138,13 @@ TEST_CASE("zoomout::nearest_rows agrees with brute force") {
     CHECK(nearest[p] == best);
   }
   CHECK_THROWS_AS(zoomout::nearest_rows(points, Eigen::MatrixXd(3, 4)), std::invalid_argument);
+  const auto both = zoomout::nearest_both_ways(points, sites);
+  CHECK(both.of_points == nearest);
+  for (Eigen::Index q = 0; q < sites.rows(); ++q) {
+    Eigen::Index best = 0;
+    (points.rowwise() - sites.row(q)).rowwise().squaredNorm().minCoeff(&best);
+    CHECK(both.of_sites[q] == best);
+  }
 }
 
 TEST_CASE("zoomout::schedule counts up by step and ends at k_end") {
@@ -147,14 +159,10 @@ TEST_CASE("zoomout::schedule counts up by step and ends at k_end") {
 }
 
 TEST_CASE("zoomout::refine recovers the identity between a creature and its bent copy from a corrupted map") {
-  if (!laplace::available()) {
-    MESSAGE("skipped: this build has no Spectra");
-    return;
-  }
-  const Surface a = procedural::creature({64, 28, 0.0, 0.0});
-  const Surface b = procedural::creature({64, 28, 1.2, 0.3});
-  const auto ba = laplace::smallest_eigenpairs(a, 30);
-  const auto bb = laplace::smallest_eigenpairs(b, 30);
+  if (skipped_without_spectra()) return;
+  const BentPair pair;
+  const Surface &a = pair.a, &b = pair.b;
+  const laplace::Basis &ba = pair.ba, &bb = pair.bb;
   const auto queries = sampling::poisson_sample(a, 0.08 * std::sqrt(a.area));
   // The start: each query sent to a vertex up to 0.1 sqrt(area) away from its true image, and one in
   // four to a random vertex.
@@ -187,6 +195,32 @@ TEST_CASE("zoomout::refine recovers the identity between a creature and its bent
   CHECK(r.residual == doctest::Approx(*std::min_element(r.start_residuals.begin(), r.start_residuals.end())));
 }
 
+TEST_CASE("zoomout::refine: the bijective fit recovers the identity too") {
+  if (skipped_without_spectra()) return;
+  const BentPair pair;
+  const Surface &a = pair.a, &b = pair.b;
+  const laplace::Basis &ba = pair.ba, &bb = pair.bb;
+  // Start from every third vertex sent three cross-sections (of 28 vertices) along the axis.
+  std::vector<zoomout::Pair> pairs;
+  std::vector<int> queries;
+  for (int v = 0; v + 84 < a.n_vertices(); v += 3) {
+    pairs.push_back({v, v + 84});
+    queries.push_back(v);
+  }
+  zoomout::Options o;
+  o.k_end = 30;
+  o.bijective = true;
+  const auto samples = sampling::poisson_sample(a, 0.04 * std::sqrt(a.area));
+  const auto candidates = sampling::poisson_sample(b, 0.02 * std::sqrt(b.area));
+  const auto r = zoomout::refine(ba.vectors, bb.vectors, pairs, samples, candidates, queries, o);
+  std::vector<int> start;
+  for (const auto& p : pairs) start.push_back(p.target);
+  const double before = hit_rate(b, queries, start, 0.05), after = hit_rate(b, queries, r.targets, 0.05);
+  MESSAGE("within 0.05 of the truth: " << before << " before, " << after << " after");
+  CHECK(before < 0.5);
+  CHECK(after >= 0.9);
+}
+
 TEST_CASE("zoomout::refine validates its input") {
   const Eigen::MatrixXd phi = Eigen::MatrixXd::Random(50, 10);
   std::vector<zoomout::Pair> pairs;
@@ -212,10 +246,7 @@ TEST_CASE("zoomout::refine validates its input") {
 }
 
 TEST_CASE("laplacian and zoomout nodes: through the engine, zoomout improves the procedural pair's match") {
-  if (!laplace::available()) {
-    MESSAGE("skipped: this build has no Spectra");
-    return;
-  }
+  if (skipped_without_spectra()) return;
   const std::string graph = testing::kSmallPairGraph + R"(
   lap_src:  {type: laplacian, in: {mesh: src.mesh}, params: {eigenpairs: 30}}
   lap_tgt:  {type: laplacian, in: {mesh: tgt.mesh}, params: {eigenpairs: 30}}
