@@ -153,6 +153,7 @@ Result refine(const Eigen::MatrixXd& phi_s, const Eigen::MatrixXd& phi_t, const 
     }
   }
   if (stop) stop();
+  if (result.map.size() == 0) throw std::runtime_error("zoomout: no run gave a finite residual (a basis with NaN?)");
   const Eigen::MatrixXd sites = phi_t.leftCols(k);
   result.targets = nearest_rows(rows_of(phi_s, queries, k) * result.map, sites);
   result.orthogonality =
