@@ -1,5 +1,6 @@
 // geodesic: Mesh -> Geodesics, a distance oracle with every vertex's vicinity (local mode) or the
 // thesis's all-pairs distance map.
+#include "algorithms/field_cache.h"
 #include "algorithms/sampling.h"
 #include "engine/binary_io.h"
 #include "engine/context.h"
@@ -22,9 +23,13 @@ geodesic::Method parse_method(const std::string& m) {
   return geodesic::Method::exact;
 }
 
+// Fields from single vertices are remembered up to this much per mesh: the features' fields (60 a side)
+// fit for meshes of up to about 100,000 vertices, and a sweep holding many meshes stays bounded.
+constexpr std::size_t kFieldCacheBytes = std::size_t{64} << 20;
+
 std::shared_ptr<const geodesic::DistanceOracle> make_oracle(const Surface& s, const std::string& method) {
   try {
-    return geodesic::make_propagation_oracle(s, parse_method(method));
+    return geodesic::make_field_cache(geodesic::make_propagation_oracle(s, parse_method(method)), kFieldCacheBytes);
   } catch (const std::runtime_error& e) {
     throw NodeError(e.what());
   }
