@@ -11,6 +11,7 @@
 
 #include <cstdlib>
 #include <fstream>
+#include <map>
 #include <regex>
 
 using namespace isoring;
@@ -28,16 +29,20 @@ int count(const std::string& text, const std::string& what) {
 }
 
 // The run report of graphs/paper.yaml on the procedural pair, made by the binary once.
-const fs::path& paper_run() {
-  static const fs::path dir = [] {
-    const fs::path d = testing::fresh_dir("report-run") / "run";
+// Each test case gets its own folders (`user` names it): ctest runs test cases as concurrent processes,
+// which must not clear each other's run.
+fs::path paper_run(const std::string& user) {
+  static std::map<std::string, fs::path> done;
+  if (auto it = done.find(user); it != done.end()) return it->second;
+  const fs::path dir = [&] {
+    const fs::path d = testing::fresh_dir("report-run-" + user) / "run";
     const fs::path graph = testing::source_dir() / "graphs" / "paper.yaml";
     const int code = testing::wait_exit(testing::spawn({ISORING_BINARY, "run", graph.string(), "--out", d.string(), "-q"},
                                                        d.parent_path() / "output.txt"));
     REQUIRE_MESSAGE(code == 0, read_text(d.parent_path() / "output.txt"));
     return d;
   }();
-  return dir;
+  return done[user] = dir;
 }
 
 const std::string kSweep = testing::kSmallPairGraph + R"(
@@ -46,16 +51,18 @@ sweep:
   match.method: [greedy, hungarian]
 )";
 
-const fs::path& sweep_run() {
-  static const fs::path dir = [] {
-    const fs::path d = testing::fresh_dir("report-sweep") / "sweep";
+fs::path sweep_run(const std::string& user) {
+  static std::map<std::string, fs::path> done;
+  if (auto it = done.find(user); it != done.end()) return it->second;
+  const fs::path dir = [&] {
+    const fs::path d = testing::fresh_dir("report-sweep-" + user) / "sweep";
     SweepOptions options;
     options.out_dir = d;
     const SweepSummary s = run_sweep(plan_sweep_text(kSweep, "sweep.yaml", {}), options);
     REQUIRE(s.ok == 6);
     return d;
   }();
-  return dir;
+  return done[user] = dir;
 }
 
 // <body data-status=...> after Chromium has loaded the page and run its scripts.
@@ -96,8 +103,8 @@ TEST_CASE("svg plot: round ticks, escaped labels, non-finite points left out") {
 }
 
 TEST_CASE("isoring run graphs/paper.yaml leaves matches.png and a self-contained report.html") {
-  const fs::path& dir = paper_run();
-  for (const char* f : {"matches.png", "descriptor.png", "matches.view.json", "report.html", "metrics.json", "correspondences.csv"})
+  const fs::path dir = paper_run("files");
+  for (std::string f : {"matches.png", "descriptor.png", "matches.view.json", "report.html", "metrics.json", "correspondences.csv"})
     CHECK_MESSAGE(fs::exists(dir / f), f);
   const std::string html = read_text(dir / "report.html");
   CHECK(count(html, "src=\"data:image/png;base64,") == 2);
@@ -111,7 +118,7 @@ TEST_CASE("isoring run graphs/paper.yaml leaves matches.png and a self-contained
 }
 
 TEST_CASE("a sweep's report.html plots the error against each swept parameter") {
-  const std::string html = read_text(sweep_run() / "report.html");
+  const std::string html = read_text(sweep_run("plots") / "report.html");
   CHECK(count(html, "<svg ") == 2);
   CHECK(html.find("best_error against affinity.sd1") != std::string::npos);
   CHECK(html.find("best_error against match.method") != std::string::npos);
@@ -132,7 +139,7 @@ TEST_CASE("headless Chromium renders the run and sweep reports without errors") 
   std::ofstream(dir / "broken.html") << html_page("broken", "<img alt=\"bad\" src=\"data:image/png;base64,AAAA\">",
                                                   "undefined_function();");
   const std::vector<std::pair<std::string, fs::path>> pages = {
-      {"run", paper_run() / "report.html"}, {"sweep", sweep_run() / "report.html"}, {"broken", dir / "broken.html"}};
+      {"run", paper_run("chromium") / "report.html"}, {"sweep", sweep_run("chromium") / "report.html"}, {"broken", dir / "broken.html"}};
   std::vector<pid_t> children;
   for (const auto& [name, page] : pages)
     children.push_back(testing::spawn({"/usr/bin/timeout", "120", chromium.string(), "--headless=new", "--no-sandbox",
