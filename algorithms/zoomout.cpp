@@ -92,7 +92,7 @@ Nearest nearest_both_ways(const Eigen::MatrixXd& points, const Eigen::MatrixXd& 
   return {nearest_rows(points, sites), nearest_rows(sites, points)};
 }
 
-Result refine(const Eigen::MatrixXd& phi_s, const Eigen::MatrixXd& phi_t, const std::vector<Pair>& pairs,
+Result refine(const Eigen::MatrixXd& phi_s, const Eigen::MatrixXd& phi_t, const std::vector<std::vector<Pair>>& hypotheses,
               const std::vector<int>& samples, const std::vector<int>& candidates, const std::vector<int>& queries,
               const Options& options, const std::function<void()>& stop) {
   schedule(options.k_start, options);  // checks the sizes
@@ -100,12 +100,14 @@ Result refine(const Eigen::MatrixXd& phi_s, const Eigen::MatrixXd& phi_t, const 
   if (phi_s.cols() < options.k_end || phi_t.cols() < options.k_end)
     throw std::invalid_argument("zoomout: the bases have fewer than k_end = " + std::to_string(options.k_end) +
                                 " functions");
-  if (static_cast<int>(pairs.size()) < options.k_start)
-    throw std::invalid_argument("zoomout: " + std::to_string(pairs.size()) + " pairs cannot fit a " +
-                                std::to_string(options.k_start) + "-function map (k_start)");
-  const std::vector<int> s = sources_of(pairs), t = targets_of(pairs);
-  check_vertices(s, phi_s.rows(), "pair source");
-  check_vertices(t, phi_t.rows(), "pair target");
+  if (hypotheses.empty()) throw std::invalid_argument("zoomout: no map to start from");
+  for (const auto& pairs : hypotheses) {
+    if (static_cast<int>(pairs.size()) < options.k_start)
+      throw std::invalid_argument("zoomout: " + std::to_string(pairs.size()) + " pairs cannot fit a " +
+                                  std::to_string(options.k_start) + "-function map (k_start)");
+    check_vertices(sources_of(pairs), phi_s.rows(), "pair source");
+    check_vertices(targets_of(pairs), phi_t.rows(), "pair target");
+  }
   if (static_cast<int>(samples.size()) < options.k_end)
     throw std::invalid_argument("zoomout: " + std::to_string(samples.size()) + " samples cannot fit a " +
                                 std::to_string(options.k_end) + "-function map (k_end)");
@@ -118,7 +120,9 @@ Result refine(const Eigen::MatrixXd& phi_s, const Eigen::MatrixXd& phi_t, const 
   const Eigen::MatrixXd sample_rows = rows_of(phi_s, samples, k), candidate_rows = rows_of(phi_t, candidates, k);
   Result result;
   double best = std::numeric_limits<double>::infinity();
+  for (size_t h = 0; h < hypotheses.size(); ++h)
   for (int start = 0; start < options.starts; ++start) {
+    const std::vector<int> s = sources_of(hypotheses[h]), t = targets_of(hypotheses[h]);
     const int first = options.k_start + 2 * start;
     if (first > k || first > static_cast<int>(s.size())) break;
     const std::vector<int> ks = schedule(first, options);
@@ -149,6 +153,7 @@ Result refine(const Eigen::MatrixXd& phi_s, const Eigen::MatrixXd& phi_t, const 
       best = residual;
       result.residual = residual;
       result.winning_start = first;
+      result.winning_hypothesis = static_cast<int>(h);
       result.map = std::move(c);
     }
   }

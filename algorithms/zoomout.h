@@ -5,8 +5,9 @@
 //   t(s) = argmin_t || PhiS(s) C - PhiT(t) ||                  (nearest neighbour in the spectral embedding)
 // With `orthogonal`, C is replaced by the nearest orthogonal matrix after each fit, as an isometry's
 // functional map between orthonormal bases is orthogonal (Ovsjanikov et al. 2012, their ICP step).
-// Several runs are made, from first basis sizes k_start, k_start + 2, ..., and the one whose final map
-// fits best (the lowest mean embedding residual over the samples) wins.
+// Several runs are made, from each given map (hypothesis) and each first basis size k_start,
+// k_start + 2, ..., and the one whose final map fits best (the lowest mean embedding residual over the
+// samples) wins.
 // Only intrinsic quantities enter, so a map and its left-right mirror are refined alike.
 #pragma once
 
@@ -37,7 +38,8 @@ struct Result {
   std::vector<int> targets;  // one per query
   Eigen::MatrixXd map;       // the winning run's last C (k_end x k_end)
   int iterations = 0;        // over all runs
-  int winning_start = 0;     // the winning run's first basis size
+  int winning_start = 0;       // the winning run's first basis size
+  int winning_hypothesis = 0;  // and the map it started from
   // Mean || PhiS(s) C - PhiT(t(s)) || over the samples in the final basis, one per run and the winner's.
   std::vector<double> start_residuals;
   double residual = 0;
@@ -48,11 +50,12 @@ struct Result {
 // The basis sizes one run uses: first, first + step, ..., k_end.
 std::vector<int> schedule(int first, const Options& options);
 
-// phi_s, phi_t: the bases (one row per vertex, at least k_end columns). `pairs` start the map.
+// phi_s, phi_t: the bases (one row per vertex, at least k_end columns). Each set of pairs is a map to
+// start from (at least one).
 // The iterations map `samples` (source vertices) onto `candidates` (target vertices); at the end each
 // query (a source vertex) goes to its nearest target vertex of all. `stop` is called between iterations.
 // Throws std::invalid_argument on bad sizes or indices.
-Result refine(const Eigen::MatrixXd& phi_s, const Eigen::MatrixXd& phi_t, const std::vector<Pair>& pairs,
+Result refine(const Eigen::MatrixXd& phi_s, const Eigen::MatrixXd& phi_t, const std::vector<std::vector<Pair>>& hypotheses,
               const std::vector<int>& samples, const std::vector<int>& candidates, const std::vector<int>& queries,
               const Options& options, const std::function<void()>& stop = {});
 

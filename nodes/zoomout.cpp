@@ -17,9 +17,10 @@ NodeType zoomout_node_type() {
   t.name = "zoomout";
   t.doc = "Refines a map by ZoomOut (Melzi et al. 2019): functional maps in growing Laplace-Beltrami bases, each fitted to "
           "the point map the last one induces; the input's source vertices are placed again, on any target vertex";
-  t.inputs = {port<Correspondences>("correspondences", "the map to start from"),
+  t.inputs = {port<Correspondences>("correspondences",
+                                    "the map to start from, or several labelled as hypotheses (an alternatives node)"),
               port<LaplaceBasis>("source", "the source mesh's basis"), port<LaplaceBasis>("target", "the target mesh's basis")};
-  t.outputs = {port<Correspondences>("correspondences", "the same source vertices, placed again")};
+  t.outputs = {port<Correspondences>("correspondences", "the (first hypothesis's) source vertices, placed again")};
   t.params = {
       int_param("k_start", 4, "basis size of the first functional map, fitted to the input's matches", 1),
       int_param("k_end", 60, "basis size of the last (at most the bases' eigenpairs)", 1),
@@ -54,14 +55,26 @@ NodeType zoomout_node_type() {
     const int k_have = static_cast<int>(std::min(bs->vectors.cols(), bt->vectors.cols()));
     if (o.k_end > k_have)
       throw NodeError(fmt::format("k_end = {} exceeds the bases' {} eigenpairs (laplacian eigenpairs)", o.k_end, k_have));
-    std::vector<zoomout::Pair> pairs;
+    // Hypotheses (group labels, as an alternatives node gives) are maps to start from; the first
+    // one's source vertices are placed.
+    std::vector<std::vector<zoomout::Pair>> hypotheses;
     std::vector<int> queries;
-    for (const auto& m : c->matches) {
-      pairs.push_back({m.source_vertex, m.target_vertex});
-      queries.push_back(m.source_vertex);
+    std::vector<const Match*> first;
+    for (size_t i = 0; i < c->matches.size(); ++i) {
+      const Match& m = c->matches[i];
+      const size_t h = c->group.empty() ? 0 : static_cast<size_t>(c->group[i]);
+      if (h >= hypotheses.size()) hypotheses.resize(h + 1);
+      hypotheses[h].push_back({m.source_vertex, m.target_vertex});
+      if (h == 0) {
+        queries.push_back(m.source_vertex);
+        first.push_back(&m);
+      }
     }
-    if (static_cast<int>(pairs.size()) < o.k_start)
-      throw NodeError(fmt::format("{} matches cannot fit a functional map of k_start = {} functions", pairs.size(), o.k_start));
+    for (size_t h = 0; h < hypotheses.size(); ++h)
+      if (static_cast<int>(hypotheses[h].size()) < o.k_start)
+        throw NodeError(fmt::format("{} matches{} cannot fit a functional map of k_start = {} functions",
+                                    hypotheses[h].size(), hypotheses.size() > 1 ? fmt::format(" in hypothesis {}", h) : "",
+                                    o.k_start));
     const Surface& ss = c->source->surface;
     const Surface& ts = c->target->surface;
     const std::vector<int> samples = sampling::poisson_sample(ss, to_absolute(p, "spacing", ss));
@@ -75,22 +88,23 @@ NodeType zoomout_node_type() {
     if (static_cast<int>(samples.size()) < o.k_end)
       throw NodeError(fmt::format("{} source samples at this spacing cannot fit k_end = {} functions; lower the spacing",
                                   samples.size(), o.k_end));
-    auto r = zoomout::refine(bs->vectors, bt->vectors, pairs, samples, candidates, queries, o, [&] { ctx.check_stop(); });
+    auto r = zoomout::refine(bs->vectors, bt->vectors, hypotheses, samples, candidates, queries, o, [&] { ctx.check_stop(); });
     auto out = std::make_shared<Correspondences>();
     out->source = c->source;
     out->target = c->target;
     int moved = 0;
     for (size_t q = 0; q < queries.size(); ++q) {
-      out->matches.push_back({queries[q], r.targets[q], c->matches[q].score});
-      moved += r.targets[q] != c->matches[q].target_vertex;
+      out->matches.push_back({queries[q], r.targets[q], first[q]->score});
+      moved += r.targets[q] != first[q]->target_vertex;
     }
     ctx.info(fmt::format("{} runs, {} iterations up to {} functions over {} samples and {} target vertices; the run from "
-                         "{} functions won (residual {:.3f}); {} of {} matches moved",
+                         "hypothesis {} and {} functions won (residual {:.3f}); {} of {} matches moved",
                          r.start_residuals.size(), r.iterations, o.k_end, samples.size(), candidates.size(),
-                         r.winning_start, r.residual, moved, queries.size()));
+                         r.winning_hypothesis, r.winning_start, r.residual, moved, queries.size()));
     ctx.metric("zoomout_residual", r.residual);
     ctx.metric("zoomout_moved", moved);
     ctx.metric("zoomout_start", r.winning_start);
+    ctx.metric("zoomout_hypothesis", r.winning_hypothesis);
     ctx.metric("zoomout_orthogonality", r.orthogonality);
     ctx.out<Correspondences>("correspondences", std::move(out));
   };

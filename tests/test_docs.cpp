@@ -156,8 +156,9 @@ TEST_CASE("graph files: each ablation is graphs/paper.yaml with one change") {
     CHECK_MESSAGE(ablation.vars == paper.vars, (relative + ": the vars differ from graphs/paper.yaml's"));
     for (const auto& node : paper.nodes) {
       const int k = ablation.index_of(node.id);
-      if (stem == "no_refine" && node.id == "refine") {
-        CHECK_MESSAGE(k < 0, (relative + ": still has the refine node"));
+      // no_refine drops the refine node and the alternatives node that pairs its map with the matcher's.
+      if (stem == "no_refine" && (node.id == "refine" || node.id == "starts")) {
+        CHECK_MESSAGE(k < 0, (relative + ": still has the node " + node.id));
         continue;
       }
       if (k < 0) {
@@ -177,10 +178,10 @@ TEST_CASE("graph files: each ablation is graphs/paper.yaml with one change") {
       std::vector<std::string> want = inputs_of(paper, node);
       if (stem == "no_refine")
         for (auto& in : want)
-          if (in == "correspondences=refine.correspondences") in = "correspondences=match.correspondences";
+          if (in == "correspondences=starts.correspondences") in = "correspondences=match.correspondences";
       CHECK_MESSAGE(inputs_of(ablation, other) == want, (where + ": its inputs differ from graphs/paper.yaml's"));
     }
-    const size_t expected_nodes = paper.nodes.size() - (stem == "no_refine" ? 1 : 0);
+    const size_t expected_nodes = paper.nodes.size() - (stem == "no_refine" ? 2 : 0);
     CHECK_MESSAGE(ablation.nodes.size() == expected_nodes, (relative + ": has nodes that graphs/paper.yaml lacks"));
   }
 }

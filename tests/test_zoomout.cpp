@@ -184,7 +184,7 @@ TEST_CASE("zoomout::refine recovers the identity between a creature and its bent
   const auto samples = sampling::poisson_sample(a, 0.03 * std::sqrt(a.area));
   std::vector<int> candidates(b.n_vertices());
   for (int v = 0; v < b.n_vertices(); ++v) candidates[v] = v;
-  const auto r = zoomout::refine(ba.vectors, bb.vectors, pairs, samples, candidates, queries, o);
+  const auto r = zoomout::refine(ba.vectors, bb.vectors, {pairs}, samples, candidates, queries, o);
   REQUIRE(r.targets.size() == queries.size());
   const double before = hit_rate(b, queries, start, 0.05), after = hit_rate(b, queries, r.targets, 0.05);
   MESSAGE("within 0.05 of the truth: " << before << " before, " << after << " after");
@@ -212,13 +212,38 @@ TEST_CASE("zoomout::refine: the bijective fit recovers the identity too") {
   o.bijective = true;
   const auto samples = sampling::poisson_sample(a, 0.04 * std::sqrt(a.area));
   const auto candidates = sampling::poisson_sample(b, 0.02 * std::sqrt(b.area));
-  const auto r = zoomout::refine(ba.vectors, bb.vectors, pairs, samples, candidates, queries, o);
+  const auto r = zoomout::refine(ba.vectors, bb.vectors, {pairs}, samples, candidates, queries, o);
   std::vector<int> start;
   for (const auto& p : pairs) start.push_back(p.target);
   const double before = hit_rate(b, queries, start, 0.05), after = hit_rate(b, queries, r.targets, 0.05);
   MESSAGE("within 0.05 of the truth: " << before << " before, " << after << " after");
   CHECK(before < 0.5);
   CHECK(after >= 0.9);
+}
+
+TEST_CASE("zoomout::refine: of two starting maps, the run from the better one wins") {
+  if (skipped_without_spectra()) return;
+  const BentPair pair;
+  const Surface &a = pair.a, &b = pair.b;
+  const laplace::Basis &ba = pair.ba, &bb = pair.bb;
+  // Hypothesis 0: every query sent to a random vertex; hypothesis 1: the identity, slightly off.
+  std::mt19937 rng(5);
+  std::uniform_int_distribution<int> any(0, b.n_vertices() - 1);
+  std::vector<zoomout::Pair> noise, near;
+  std::vector<int> queries;
+  for (int v = 0; v + 1 < a.n_vertices(); v += 5) {
+    noise.push_back({v, any(rng)});
+    near.push_back({v, v + 1});
+    queries.push_back(v);
+  }
+  zoomout::Options o;
+  o.k_end = 30;
+  const auto samples = sampling::poisson_sample(a, 0.04 * std::sqrt(a.area));
+  const auto candidates = sampling::poisson_sample(b, 0.02 * std::sqrt(b.area));
+  const auto r = zoomout::refine(ba.vectors, bb.vectors, {noise, near}, samples, candidates, queries, o);
+  CHECK(r.winning_hypothesis == 1);
+  CHECK(r.start_residuals.size() == static_cast<size_t>(2 * o.starts));
+  CHECK(hit_rate(b, queries, r.targets, 0.05) >= 0.95);
 }
 
 TEST_CASE("zoomout::refine validates its input") {
@@ -232,17 +257,18 @@ TEST_CASE("zoomout::refine validates its input") {
   zoomout::Options o;
   o.k_start = 4;
   o.k_end = 10;
-  CHECK_NOTHROW(zoomout::refine(phi, phi, pairs, all, all, all, o));
+  CHECK_NOTHROW(zoomout::refine(phi, phi, {pairs}, all, all, all, o));
   o.k_end = 11;
-  CHECK_THROWS_AS(zoomout::refine(phi, phi, pairs, all, all, all, o), std::invalid_argument);  // basis too small
+  CHECK_THROWS_AS(zoomout::refine(phi, phi, {pairs}, all, all, all, o), std::invalid_argument);  // basis too small
   o.k_end = 10;
-  CHECK_THROWS_AS(zoomout::refine(phi, phi, {pairs.begin(), pairs.begin() + 3}, all, all, all, o),
+  CHECK_THROWS_AS(zoomout::refine(phi, phi, {{pairs.begin(), pairs.begin() + 3}}, all, all, all, o),
                   std::invalid_argument);  // too few pairs
-  CHECK_THROWS_AS(zoomout::refine(phi, phi, pairs, {1, 2, 3}, all, all, o), std::invalid_argument);  // too few samples
-  CHECK_THROWS_AS(zoomout::refine(phi, phi, pairs, all, {}, all, o), std::invalid_argument);  // no candidates
+  CHECK_THROWS_AS(zoomout::refine(phi, phi, {pairs}, {1, 2, 3}, all, all, o), std::invalid_argument);  // too few samples
+  CHECK_THROWS_AS(zoomout::refine(phi, phi, {pairs}, all, {}, all, o), std::invalid_argument);  // no candidates
   auto bad = pairs;
   bad[0].target = 50;
-  CHECK_THROWS_AS(zoomout::refine(phi, phi, bad, all, all, all, o), std::invalid_argument);  // out of range
+  CHECK_THROWS_AS(zoomout::refine(phi, phi, {bad}, all, all, all, o), std::invalid_argument);  // out of range
+  CHECK_THROWS_AS(zoomout::refine(phi, phi, {}, all, all, all, o), std::invalid_argument);     // no map at all
 }
 
 TEST_CASE("laplacian and zoomout nodes: through the engine, zoomout improves the procedural pair's match") {
@@ -265,6 +291,32 @@ TEST_CASE("laplacian and zoomout nodes: through the engine, zoomout improves the
   const auto basis = run.output<LaplaceBasis>("lap_src", "basis");
   CHECK(basis->vectors.cols() == 30);
   CHECK(basis->eigenvalues[0] < 1e-6);
+}
+
+TEST_CASE("alternatives node: two maps labelled as hypotheses, zoomout placing the first one's vertices") {
+  if (skipped_without_spectra()) return;
+  const std::string graph = testing::kSmallPairGraph + R"(
+  shuffled: {type: alternatives, in: {first: match.correspondences, second: match.correspondences}}
+  lap_src:  {type: laplacian, in: {mesh: src.mesh}, params: {eigenpairs: 30}}
+  lap_tgt:  {type: laplacian, in: {mesh: tgt.mesh}, params: {eigenpairs: 30}}
+  zoomout:  {type: zoomout, in: {correspondences: shuffled.correspondences, source: lap_src.basis, target: lap_tgt.basis}, params: {k_end: 30, step: 2}}
+  zo_error: {type: error, in: {correspondences: zoomout.correspondences, geodesics: geo_tgt.geodesics}, params: {truth: identity}}
+)";
+  auto run = testing::run_snippet(graph);
+  REQUIRE_MESSAGE(run.result.ok, run.result.error);
+  const auto both = run.output<Correspondences>("shuffled", "correspondences");
+  const auto one = run.output<Correspondences>("match", "correspondences");
+  REQUIRE(both->matches.size() == 2 * one->matches.size());
+  CHECK(both->group.front() == 0);
+  CHECK(both->group.back() == 1);
+  const auto after = run.output<Metrics>("zo_error", "metrics");
+  // The first hypothesis's source vertices are the ones placed.
+  CHECK(after->values["n_matches"].get<int>() == static_cast<int>(one->matches.size()));
+  CHECK(after->values["best_error"].get<double>() < 0.02);
+  // Maps that already hold hypotheses are refused.
+  auto nested = testing::run_snippet(graph + "  again:    {type: alternatives, in: {first: shuffled.correspondences, second: match.correspondences}}\n");
+  CHECK_FALSE(nested.result.ok);
+  CHECK(nested.result.error.find("already holds hypotheses") != std::string::npos);
 }
 
 TEST_CASE("laplacian and zoomout nodes refuse bad params, naming the problem") {

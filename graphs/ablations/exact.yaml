@@ -20,9 +20,10 @@ nodes:
   spectral: {type: spectral, in: {affinity: affinity.affinity}}
   match:    {type: discretize, in: {scores: spectral.scores}, params: {method: hungarian, refine: ipfp}}
   refine:   {type: refine, in: {correspondences: match.correspondences, source: geo_src.geodesics, target: geo_tgt.geodesics}}
+  starts:   {type: alternatives, in: {first: refine.correspondences, second: match.correspondences}}
   lap_src:  {type: laplacian, in: {mesh: src.mesh}, params: {eigenpairs: 60}}
   lap_tgt:  {type: laplacian, in: {mesh: tgt.mesh}, params: {eigenpairs: 60}}
-  zoomout:  {type: zoomout, in: {correspondences: refine.correspondences, source: lap_src.basis, target: lap_tgt.basis}, params: {k_end: 60}}
+  zoomout:  {type: zoomout, in: {correspondences: starts.correspondences, source: lap_src.basis, target: lap_tgt.basis}, params: {k_end: 60}}
   error:    {type: error, in: {correspondences: zoomout.correspondences, geodesics: geo_tgt.geodesics}, params: {truth: "${truth}", truth_sym: "${truth_sym}"}}
   export:   {type: export_correspondences, in: {correspondences: zoomout.correspondences, metrics: error.metrics}}
   picture:  {type: picture_matches, in: {correspondences: zoomout.correspondences, source: feat_src.features, target: feat_tgt.features}, params: {draw: "${pictures}"}}

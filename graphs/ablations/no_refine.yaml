@@ -1,5 +1,5 @@
 graph: no_refine
-description: graphs/paper.yaml without the refine node; zoomout starts from the discretized matches (match.correspondences) directly
+description: graphs/paper.yaml without the refine node; zoomout starts from the discretized matches (match.correspondences) alone
 vars:
   source: builtin:creature         # mesh files, or builtin:NAME (the default pair is procedural, identity ground truth)
   target: builtin:creature-bent
