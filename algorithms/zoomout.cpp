@@ -120,41 +120,42 @@ Result refine(const Eigen::MatrixXd& phi_s, const Eigen::MatrixXd& phi_t, const 
   const Eigen::MatrixXd sample_rows = rows_of(phi_s, samples, k), candidate_rows = rows_of(phi_t, candidates, k);
   Result result;
   double best = std::numeric_limits<double>::infinity();
-  for (size_t h = 0; h < hypotheses.size(); ++h)
-  for (int start = 0; start < options.starts; ++start) {
+  for (size_t h = 0; h < hypotheses.size(); ++h) {
     const std::vector<int> s = sources_of(hypotheses[h]), t = targets_of(hypotheses[h]);
-    const int first = options.k_start + 2 * start;
-    if (first > k || first > static_cast<int>(s.size())) break;
-    const std::vector<int> ks = schedule(first, options);
-    Eigen::MatrixXd c = fit_map(phi_s, phi_t, s, t, ks.front(), options.orthogonal);
-    for (size_t i = 1; i < ks.size(); ++i) {
-      if (stop) stop();
-      // Map the samples with the current map, then fit the next, larger one to that point map.
-      const int ki = ks[i - 1];
-      const Eigen::MatrixXd moved = sample_rows.leftCols(ki) * c;
-      std::vector<int> from = samples, to;
-      if (options.bijective) {
-        const Nearest both = nearest_both_ways(moved, candidate_rows.leftCols(ki));
-        for (int n : both.of_points) to.push_back(candidates[n]);
-        for (size_t j = 0; j < both.of_sites.size(); ++j) {
-          from.push_back(samples[both.of_sites[j]]);
-          to.push_back(candidates[j]);
+    for (int start = 0; start < options.starts; ++start) {
+      const int first = options.k_start + 2 * start;
+      if (first > k || first > static_cast<int>(s.size())) break;
+      const std::vector<int> ks = schedule(first, options);
+      Eigen::MatrixXd c = fit_map(phi_s, phi_t, s, t, ks.front(), options.orthogonal);
+      for (size_t i = 1; i < ks.size(); ++i) {
+        if (stop) stop();
+        // Map the samples with the current map, then fit the next, larger one to that point map.
+        const int ki = ks[i - 1];
+        const Eigen::MatrixXd moved = sample_rows.leftCols(ki) * c;
+        std::vector<int> from = samples, to;
+        if (options.bijective) {
+          const Nearest both = nearest_both_ways(moved, candidate_rows.leftCols(ki));
+          for (int n : both.of_points) to.push_back(candidates[n]);
+          for (size_t j = 0; j < both.of_sites.size(); ++j) {
+            from.push_back(samples[both.of_sites[j]]);
+            to.push_back(candidates[j]);
+          }
+        } else {
+          for (int n : nearest_rows(moved, candidate_rows.leftCols(ki))) to.push_back(candidates[n]);
         }
-      } else {
-        for (int n : nearest_rows(moved, candidate_rows.leftCols(ki))) to.push_back(candidates[n]);
+        c = fit_map(phi_s, phi_t, from, to, ks[i], options.orthogonal);
+        ++result.iterations;
       }
-      c = fit_map(phi_s, phi_t, from, to, ks[i], options.orthogonal);
-      ++result.iterations;
-    }
-    const Eigen::MatrixXd moved = sample_rows * c;
-    const double residual = mean_residual(moved, candidate_rows, nearest_rows(moved, candidate_rows));
-    result.start_residuals.push_back(residual);
-    if (residual < best) {
-      best = residual;
-      result.residual = residual;
-      result.winning_start = first;
-      result.winning_hypothesis = static_cast<int>(h);
-      result.map = std::move(c);
+      const Eigen::MatrixXd moved = sample_rows * c;
+      const double residual = mean_residual(moved, candidate_rows, nearest_rows(moved, candidate_rows));
+      result.start_residuals.push_back(residual);
+      if (residual < best) {
+        best = residual;
+        result.residual = residual;
+        result.winning_start = first;
+        result.winning_hypothesis = static_cast<int>(h);
+        result.map = std::move(c);
+      }
     }
   }
   if (stop) stop();

@@ -45,6 +45,16 @@ struct BentPair {
   laplace::Basis bb = laplace::smallest_eigenpairs(b, 30);
 };
 
+// Nodes to append to testing::kSmallPairGraph: both bases, zoomout from `start`, and its error.
+std::string zoomout_nodes(const std::string& start) {
+  return "  lap_src:  {type: laplacian, in: {mesh: src.mesh}, params: {eigenpairs: 30}}\n"
+         "  lap_tgt:  {type: laplacian, in: {mesh: tgt.mesh}, params: {eigenpairs: 30}}\n"
+         "  zoomout:  {type: zoomout, in: {correspondences: " + start +
+         ", source: lap_src.basis, target: lap_tgt.basis}, params: {k_end: 30, step: 2}}\n"
+         "  zo_error: {type: error, in: {correspondences: zoomout.correspondences, geodesics: geo_tgt.geodesics}, "
+         "params: {truth: identity}}\n";
+}
+
 }  // namespace
 
 TEST_CASE("laplace::cotangent_operator: symmetric, rows summing to 0, positive semi-definite, mass = area") {
@@ -273,12 +283,7 @@ TEST_CASE("zoomout::refine validates its input") {
 
 TEST_CASE("laplacian and zoomout nodes: through the engine, zoomout improves the procedural pair's match") {
   if (skipped_without_spectra()) return;
-  const std::string graph = testing::kSmallPairGraph + R"(
-  lap_src:  {type: laplacian, in: {mesh: src.mesh}, params: {eigenpairs: 30}}
-  lap_tgt:  {type: laplacian, in: {mesh: tgt.mesh}, params: {eigenpairs: 30}}
-  zoomout:  {type: zoomout, in: {correspondences: match.correspondences, source: lap_src.basis, target: lap_tgt.basis}, params: {k_end: 30, step: 2}}
-  zo_error: {type: error, in: {correspondences: zoomout.correspondences, geodesics: geo_tgt.geodesics}, params: {truth: identity}}
-)";
+  const std::string graph = testing::kSmallPairGraph + zoomout_nodes("match.correspondences");
   auto run = testing::run_snippet(graph);
   REQUIRE_MESSAGE(run.result.ok, run.result.error);
   const auto before = run.output<Metrics>("error", "metrics");
@@ -295,13 +300,9 @@ TEST_CASE("laplacian and zoomout nodes: through the engine, zoomout improves the
 
 TEST_CASE("alternatives node: two maps labelled as hypotheses, zoomout placing the first one's vertices") {
   if (skipped_without_spectra()) return;
-  const std::string graph = testing::kSmallPairGraph + R"(
-  shuffled: {type: alternatives, in: {first: match.correspondences, second: match.correspondences}}
-  lap_src:  {type: laplacian, in: {mesh: src.mesh}, params: {eigenpairs: 30}}
-  lap_tgt:  {type: laplacian, in: {mesh: tgt.mesh}, params: {eigenpairs: 30}}
-  zoomout:  {type: zoomout, in: {correspondences: shuffled.correspondences, source: lap_src.basis, target: lap_tgt.basis}, params: {k_end: 30, step: 2}}
-  zo_error: {type: error, in: {correspondences: zoomout.correspondences, geodesics: geo_tgt.geodesics}, params: {truth: identity}}
-)";
+  const std::string graph = testing::kSmallPairGraph +
+                            "  shuffled: {type: alternatives, in: {first: match.correspondences, second: match.correspondences}}\n" +
+                            zoomout_nodes("shuffled.correspondences");
   auto run = testing::run_snippet(graph);
   REQUIRE_MESSAGE(run.result.ok, run.result.error);
   const auto both = run.output<Correspondences>("shuffled", "correspondences");
