@@ -1,11 +1,11 @@
 #include "engine/executor.h"
 
+#include "engine/dag_run.h"
 #include "engine/disk_cache.h"
 #include "engine/node_key.h"
 #include "engine/node_run.h"
 #include "engine/run_folder.h"
 
-#include <oneapi/tbb/flow_graph.h>
 #include <oneapi/tbb/task_arena.h>
 
 #include <chrono>
@@ -94,19 +94,12 @@ RunResult execute(const Graph& graph, const RunOptions& options) {
     if (folder) folder->update(result.nodes);
   };
 
+  std::vector<std::vector<int>> producers(n);
+  for (size_t i = 0; i < n; ++i)
+    for (const auto& in : graph.nodes[i].inputs) producers[i].push_back(static_cast<int>(in.producer));
   auto body = [&] {
-    tbb::flow::graph g;
-    std::vector<std::unique_ptr<tbb::flow::continue_node<tbb::flow::continue_msg>>> flow_nodes;
-    flow_nodes.reserve(n);
-    for (size_t i = 0; i < n; ++i)
-      flow_nodes.push_back(std::make_unique<tbb::flow::continue_node<tbb::flow::continue_msg>>(
-          g, [&run_one, i](const tbb::flow::continue_msg&) { run_one(i); }));
-    for (size_t i = 0; i < n; ++i)
-      for (const auto& in : graph.nodes[i].inputs) tbb::flow::make_edge(*flow_nodes[in.producer], *flow_nodes[i]);
-    for (size_t i = 0; i < n; ++i)
-      if (graph.nodes[i].inputs.empty()) flow_nodes[i]->try_put(tbb::flow::continue_msg());
     try {
-      g.wait_for_all();
+      run_dag(producers, run_one, chain_priorities(producers));
     } catch (...) {
       // The failing node recorded itself; the graph is cancelled and the rest does not run.
     }

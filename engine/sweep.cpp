@@ -3,13 +3,13 @@
 #include "engine/json_dump.h"
 
 #include "engine/atomic_file.h"
+#include "engine/dag_run.h"
 #include "engine/executor.h"
 #include "engine/node_key.h"
 #include "engine/node_run.h"
 #include "engine/sweep_report.h"
 
 #include <fmt/format.h>
-#include <oneapi/tbb/flow_graph.h>
 #include <oneapi/tbb/task_arena.h>
 
 #include <chrono>
@@ -315,19 +315,9 @@ SweepSummary run_sweep(const SweepPlan& plan, const SweepOptions& options) {
       if (remaining[p].fetch_sub(1) == 1) finish_point(static_cast<size_t>(p));
   };
 
-  auto body = [&] {
-    tbb::flow::graph g;
-    std::vector<std::unique_ptr<tbb::flow::continue_node<tbb::flow::continue_msg>>> flow;
-    flow.reserve(nodes.size());
-    for (size_t i = 0; i < nodes.size(); ++i)
-      flow.push_back(std::make_unique<tbb::flow::continue_node<tbb::flow::continue_msg>>(
-          g, [&run_union, i](const tbb::flow::continue_msg&) { run_union(static_cast<int>(i)); }));
-    for (size_t i = 0; i < nodes.size(); ++i)
-      for (int prod : nodes[i]->producers) tbb::flow::make_edge(*flow[prod], *flow[i]);
-    for (size_t i = 0; i < nodes.size(); ++i)
-      if (nodes[i]->producers.empty()) flow[i]->try_put(tbb::flow::continue_msg());
-    g.wait_for_all();
-  };
+  std::vector<std::vector<int>> producers;
+  for (const auto& u : nodes) producers.push_back(u->producers);
+  auto body = [&] { run_dag(producers, [&run_union](size_t i) { run_union(static_cast<int>(i)); }); };
   try {
     if (options.threads > 0) {
       tbb::task_arena arena(options.threads);

@@ -41,7 +41,10 @@ void check_conventions(const SpMat& M, const EigenResult& r) {
   CHECK(r.vector.minCoeff() >= 0.0);
   const Eigen::VectorXd Mx = M * r.vector;
   CHECK(r.eigenvalue == doctest::Approx(r.vector.dot(Mx)).epsilon(1e-12));
-  CHECK(r.residual == doctest::Approx((Mx - r.eigenvalue * r.vector).norm()).epsilon(1e-6).scale(1e-12));
+  // Relative, with an absolute floor: a converged residual is itself rounding (1e-13 here), and its two
+  // computations differ in the last digits.
+  const double residual = (Mx - r.eigenvalue * r.vector).norm();
+  CHECK(std::abs(r.residual - residual) <= 1e-6 * residual + 1e-12);
 }
 
 std::vector<EigenResult> all_solvers(const SpMat& M, const isoring::spectral::EigenOptions& options = {}) {

@@ -1,0 +1,28 @@
+// Running a graph's nodes on a oneTBB flow graph: each node once all of its producers have finished,
+// independent branches at once. The executor (with critical-path priorities) and the sweep (without)
+// both schedule through this.
+#pragma once
+
+#include <cstddef>
+#include <functional>
+#include <vector>
+
+namespace isoring::engine {
+
+// For each node of a DAG (given by each node's producers, repeats allowed), the number of nodes on the
+// longest chain from it down to a sink: 1 for a sink. Used as the node's flow-graph priority, so that
+// when the cores are short the start of a long chain (geodesics -> affinity -> refine -> zoomout) runs
+// before a long but short-chained node (the Laplacian) rather than after it: the whole run then ends
+// sooner (the critical-path rule of list scheduling). Nodes on a cycle, which a valid graph has none of,
+// get 1.
+std::vector<unsigned> chain_priorities(const std::vector<std::vector<int>>& producers);
+
+// Calls task(i) for every node, each after all of its producers' tasks returned. Among ready nodes, a
+// higher `priorities[i]` goes first; empty: no priorities (oneTBB's own order, which finishes a branch
+// it has started before it starts another: what a sweep wants, so that its points end one by one).
+// An exception thrown by a task cancels the nodes not yet started and is rethrown here once the running
+// ones have finished.
+void run_dag(const std::vector<std::vector<int>>& producers, const std::function<void(size_t)>& task,
+             const std::vector<unsigned>& priorities = {});
+
+}  // namespace isoring::engine
