@@ -27,7 +27,7 @@ struct Options {
   int k_start = 4;          // basis size of the first functional map, fitted to the given pairs
   int k_end = 60;           // basis size of the last
   int step = 5;             // basis functions added per iteration
-  int starts = 4;           // runs, with first basis sizes k_start, k_start + 2, ... (at most k_end)
+  int starts = 3;           // runs, with first basis sizes k_start, k_start + 2, ... (at most k_end)
   bool orthogonal = true;   // project each C onto the orthogonal matrices
   // Also fit C to the map back: each candidate paired with its nearest sample, so that a map folding
   // many samples onto one part of the target is pulled back by the parts it misses.

@@ -25,7 +25,7 @@ NodeType zoomout_node_type() {
       int_param("k_start", 4, "basis size of the first functional map, fitted to the input's matches", 1),
       int_param("k_end", 60, "basis size of the last (at most the bases' eigenpairs)", 1),
       int_param("step", 5, "basis functions added per iteration", 1),
-      int_param("starts", 4,
+      int_param("starts", 3,
                 "runs from first basis sizes k_start, k_start + 2, ...; the one whose final map fits best wins", 1, 100),
       bool_param("orthogonal", true,
                  "project each functional map onto the orthogonal matrices (false: plain least squares, as ZoomOut)"),
@@ -33,7 +33,7 @@ NodeType zoomout_node_type() {
                  "fit each map to the point map both ways (every target vertex paired with its nearest sample too)"),
       real_param("spacing", 0.04, "distance between the source vertices the iterations map, in `units`", 0.0, std::nullopt,
                  true),
-      real_param("target_spacing", 0.02,
+      real_param("target_spacing", 0.03,
                  "distance between the target vertices the iterations map onto, in `units` (0: every vertex)", 0.0),
       units_param(),
   };

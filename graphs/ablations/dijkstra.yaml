@@ -19,7 +19,7 @@ nodes:
   affinity: {type: affinity, in: {source: feat_src.features, target: feat_tgt.features}, params: {order: double, sd1: 0.1, tolerance: distortion, sd2: 0.1, cutoff: 0.1}}
   spectral: {type: spectral, in: {affinity: affinity.affinity}}
   match:    {type: discretize, in: {scores: spectral.scores}, params: {method: hungarian, refine: ipfp}}
-  refine:   {type: refine, in: {correspondences: match.correspondences, source: geo_src.geodesics, target: geo_tgt.geodesics}}
+  refine:   {type: refine, in: {correspondences: match.correspondences, source: geo_src.geodesics, target: geo_tgt.geodesics}, params: {iterations: 1}}
   starts:   {type: alternatives, in: {first: refine.correspondences, second: match.correspondences}}
   lap_src:  {type: laplacian, in: {mesh: src.mesh}, params: {eigenpairs: 60}}
   lap_tgt:  {type: laplacian, in: {mesh: tgt.mesh}, params: {eigenpairs: 60}}
