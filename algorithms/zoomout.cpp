@@ -27,7 +27,7 @@ Eigen::MatrixXd fit_map(const Eigen::MatrixXd& phi_s, const Eigen::MatrixXd& phi
   Eigen::MatrixXd c = rows_of(phi_s, s, k).colPivHouseholderQr().solve(rows_of(phi_t, t, k));
   if (!orthogonal) return c;
   // The nearest orthogonal matrix (Procrustes): U V^T of the SVD.
-  Eigen::JacobiSVD<Eigen::MatrixXd> svd(c, Eigen::ComputeFullU | Eigen::ComputeFullV);
+  Eigen::BDCSVD<Eigen::MatrixXd> svd(c, Eigen::ComputeFullU | Eigen::ComputeFullV);
   return svd.matrixU() * svd.matrixV().transpose();
 }
 
@@ -76,12 +76,20 @@ std::vector<int> nearest_rows(const Eigen::MatrixXd& points, const Eigen::Matrix
   const Eigen::Index blocks = (points.rows() + kBlock - 1) / kBlock;
   tbb::parallel_for(Eigen::Index{0}, blocks, [&](Eigen::Index b) {
     const Eigen::Index first = b * kBlock, rows = std::min(kBlock, points.rows() - first);
-    // |p - s|^2 = |s|^2 - 2 p.s + |p|^2; the last term does not change the argmin.
-    Eigen::MatrixXd d = -2.0 * points.middleRows(first, rows) * sites.transpose();
-    d.rowwise() += site_norms.transpose();
+    // |p - s|^2 = |s|^2 - 2 p.s + |p|^2; the last term does not change the argmin. Sites x points, so
+    // that each point's products are one contiguous column for the scan.
+    const Eigen::MatrixXd dots = sites * points.middleRows(first, rows).transpose();
     for (Eigen::Index r = 0; r < rows; ++r) {
+      const double* col = dots.col(r).data();
       Eigen::Index best = 0;
-      d.row(r).minCoeff(&best);
+      double best_value = std::numeric_limits<double>::infinity();
+      for (Eigen::Index j = 0; j < sites.rows(); ++j) {
+        const double value = site_norms[j] - 2.0 * col[j];
+        if (value < best_value) {
+          best_value = value;
+          best = j;
+        }
+      }
       nearest[static_cast<size_t>(first + r)] = static_cast<int>(best);
     }
   });

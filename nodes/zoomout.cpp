@@ -1,5 +1,6 @@
 // zoomout: Correspondences x source and target LaplaceBasis -> Correspondences, the map made smooth and
 // near-isometric by ZoomOut in the Laplace-Beltrami bases (beyond the thesis).
+#include "algorithms/orientation.h"
 #include "algorithms/sampling.h"
 #include "algorithms/zoomout.h"
 #include "engine/context.h"
@@ -35,6 +36,9 @@ NodeType zoomout_node_type() {
                  true),
       real_param("target_spacing", 0.03,
                  "distance between the target vertices the iterations map onto, in `units` (0: every vertex)", 0.0),
+      choice_param("orientation", "both", {"any", "agreeing", "both"},
+                   "start from each map as given (any), from its matches whose local orientation agrees with the map's "
+                   "majority (agreeing: a map mixing a direct and a left-right flipped part keeps one), or from both"),
       units_param(),
   };
   t.run = [](NodeContext& ctx) {
@@ -77,6 +81,29 @@ NodeType zoomout_node_type() {
                                     o.k_start));
     const Surface& ss = c->source->surface;
     const Surface& ts = c->target->surface;
+    const std::string orientation = p.string("orientation");
+    if (orientation != "any") {
+      std::vector<std::vector<zoomout::Pair>> oriented;
+      std::string kept;
+      double first_agreeing = 1.0;
+      for (const auto& pairs : hypotheses) {
+        std::vector<int> sv, tv;
+        for (const auto& q : pairs) {
+          sv.push_back(q.source);
+          tv.push_back(q.target);
+        }
+        std::vector<zoomout::Pair> agree;
+        for (int i : orientation::agreeing(orientation::votes(ss, ts, sv, tv))) agree.push_back(pairs[i]);
+        if (oriented.empty()) first_agreeing = static_cast<double>(agree.size()) / static_cast<double>(pairs.size());
+        kept += fmt::format("{}{} of {}", kept.empty() ? "" : ", ", agree.size(), pairs.size());
+        // Too few left to fit the first map: the map as given.
+        if (orientation == "both") oriented.push_back(pairs);
+        oriented.push_back(static_cast<int>(agree.size()) >= o.k_start ? agree : pairs);
+      }
+      ctx.info(fmt::format("orientation: {} matches agree with their map's majority", kept));
+      ctx.metric("orientation_agreeing", first_agreeing);
+      hypotheses = std::move(oriented);
+    }
     const std::vector<int> samples = sampling::poisson_sample(ss, to_absolute(p, "spacing", ss));
     std::vector<int> candidates;
     if (p.real("target_spacing") > 0) {

@@ -1,0 +1,141 @@
+// Orientation votes of point maps: +1 where a map keeps the surface's turning sense, -1 where it
+// reverses it (a mirror symmetry), and the majority part of a mixed map.
+#include "algorithms/orientation.h"
+#include "algorithms/primitives.h"
+#include "node_runner.h"
+#include "nodes/types.h"
+
+#include <doctest/doctest.h>
+#include <Eigen/Geometry>
+
+#include <algorithm>
+#include <cmath>
+#include <stdexcept>
+#include <vector>
+
+using namespace isoring;
+
+namespace {
+
+// The vertex at the mirror image (x -> -x) of each vertex of a mirror-symmetric mesh.
+std::vector<int> mirror_of(const Surface& s) {
+  std::vector<int> out(s.positions.size(), -1);
+  for (size_t i = 0; i < s.positions.size(); ++i) {
+    const Vec3 m(-s.positions[i].x(), s.positions[i].y(), s.positions[i].z());
+    double best = INFINITY;
+    for (size_t j = 0; j < s.positions.size(); ++j) {
+      const double d = (s.positions[j] - m).norm();
+      if (d < best) {
+        best = d;
+        out[i] = static_cast<int>(j);
+      }
+    }
+  }
+  return out;
+}
+
+std::vector<int> all_vertices(const Surface& s) {
+  std::vector<int> v(s.positions.size());
+  for (size_t i = 0; i < v.size(); ++i) v[i] = static_cast<int>(i);
+  return v;
+}
+
+}  // namespace
+
+TEST_CASE("orientation::vertex_normals: a sphere's are radial and all on one side") {
+  const Surface s = primitives::icosphere(2.0, 2);
+  const auto n = orientation::vertex_normals(s);
+  double lowest = 1, highest = -1;
+  for (size_t i = 0; i < n.size(); ++i) {
+    CHECK(n[i].norm() == doctest::Approx(1.0).epsilon(1e-12));
+    const double c = n[i].dot(s.positions[i].normalized());
+    lowest = std::min(lowest, c);
+    highest = std::max(highest, c);
+  }
+  // One side for all: a consistently oriented mesh.
+  CHECK((lowest > 0.99 || highest < -0.99));
+}
+
+TEST_CASE("orientation::votes: +1 for the identity, also onto a moved copy; -1 for a mirror symmetry") {
+  const Surface s = primitives::icosphere(1.0, 2);
+  const std::vector<int> all = all_vertices(s);
+  // Sources: every third vertex, so that neighbours are a few edges apart.
+  std::vector<int> src;
+  for (int v : all)
+    if (v % 3 == 0) src.push_back(v);
+  const auto identity = orientation::votes(s, s, src, src);
+  std::vector<Vec3> moved = s.positions;
+  const Eigen::Matrix3d r = Eigen::AngleAxisd(0.7, Vec3(1, 2, 3).normalized()).toRotationMatrix();
+  for (auto& p : moved) p = 3.0 * (r * p) + Vec3(5, -1, 2);
+  const Surface t = Surface::build(moved, s.faces);
+  const auto rigid = orientation::votes(s, t, src, src);
+  const std::vector<int> mirror = mirror_of(s);
+  std::vector<int> mirrored;
+  for (int v : src) mirrored.push_back(mirror[v]);
+  const auto flipped = orientation::votes(s, s, src, mirrored);
+  for (size_t i = 0; i < src.size(); ++i) {
+    CHECK(identity[i] == 1.0);
+    CHECK(rigid[i] == 1.0);
+    CHECK(flipped[i] == -1.0);
+  }
+  CHECK(orientation::agreeing(flipped).size() == src.size());  // all on one side: nothing to drop
+}
+
+TEST_CASE("orientation::agreeing keeps the larger, consistently oriented part of a mixed map") {
+  const Surface s = primitives::icosphere(1.0, 3);
+  const std::vector<int> mirror = mirror_of(s);
+  // Direct where x > -0.3 (the larger part), mirrored elsewhere.
+  std::vector<int> src, tgt;
+  std::vector<char> direct;
+  for (int v = 0; v < s.n_vertices(); v += 5) {
+    src.push_back(v);
+    const bool d = s.positions[v].x() > -0.3;
+    tgt.push_back(d ? v : mirror[v]);
+    direct.push_back(d);
+  }
+  const auto votes = orientation::votes(s, s, src, tgt);
+  const auto keep = orientation::agreeing(votes);
+  int kept_direct = 0, n_direct = 0;
+  for (char d : direct) n_direct += d;
+  for (int i : keep) kept_direct += direct[static_cast<size_t>(i)];
+  MESSAGE(keep.size() << " kept of " << src.size() << ", " << kept_direct << " of the " << n_direct << " direct ones");
+  CHECK(kept_direct >= 0.9 * n_direct);                     // the direct part stays
+  CHECK(keep.size() - kept_direct <= 0.1 * keep.size());   // little of the mirrored part does
+}
+
+TEST_CASE("orientation::votes refuses mismatched or out-of-range input") {
+  const Surface s = primitives::icosphere(1.0, 1);
+  CHECK_THROWS_AS(orientation::votes(s, s, {0, 1}, {0}), std::invalid_argument);
+  CHECK_THROWS_AS(orientation::votes(s, s, {0, 1}, {0, 999}), std::invalid_argument);
+  CHECK_THROWS_AS(orientation::votes(s, s, {-1}, {0}), std::invalid_argument);
+  orientation::Options o;
+  o.neighbours = 1;
+  CHECK_THROWS_AS(orientation::votes(s, s, {0, 1, 2}, {0, 1, 2}, o), std::invalid_argument);
+  CHECK(orientation::votes(s, s, {}, {}).empty());
+  CHECK(orientation::agreeing({}).empty());
+}
+
+TEST_CASE("zoomout node: orientation agreeing starts from the majority part and still recovers the procedural pair") {
+  // A dense but poor start (the votes compare small triangles): the 15 features' matches placed by
+  // trilateration, about half of them far from their true image.
+  const std::string graph = testing::kSmallPairGraph +
+                            "  refine:   {type: refine, in: {correspondences: match.correspondences, source: geo_src.geodesics, "
+                            "target: geo_tgt.geodesics}, params: {spacing: 0.06}}\n"
+                            "  lap_src:  {type: laplacian, in: {mesh: src.mesh}, params: {eigenpairs: 30}}\n"
+                            "  lap_tgt:  {type: laplacian, in: {mesh: tgt.mesh}, params: {eigenpairs: 30}}\n"
+                            "  zoomout:  {type: zoomout, in: {correspondences: refine.correspondences, source: lap_src.basis, "
+                            "target: lap_tgt.basis}, params: {k_end: 30, step: 2, orientation: agreeing}}\n"
+                            "  zo_error: {type: error, in: {correspondences: zoomout.correspondences, geodesics: geo_tgt.geodesics}, "
+                            "params: {truth: identity}}\n";
+  auto run = testing::run_snippet(graph);
+  REQUIRE_MESSAGE(run.result.ok, run.result.error);
+  const auto node = std::find_if(run.result.nodes.begin(), run.result.nodes.end(), [](const auto& n) { return n.id == "zoomout"; });
+  REQUIRE(node != run.result.nodes.end());
+  REQUIRE(node->metrics.contains("orientation_agreeing"));
+  const double agreeing = node->metrics["orientation_agreeing"].get<double>();
+  const double error = run.output<Metrics>("zo_error", "metrics")->values["best_error"].get<double>();
+  MESSAGE("agreeing " << agreeing << ", best_error after zoomout " << error);
+  CHECK(agreeing > 0.2);
+  CHECK(agreeing < 1.0);  // the poor start has a minority that votes against
+  CHECK(error < 0.03);
+}
