@@ -5,6 +5,7 @@
 #include <algorithm>
 #include <memory>
 #include <stdexcept>
+#include <string>
 
 namespace isoring::engine {
 
@@ -17,6 +18,28 @@ std::vector<std::vector<int>> distinct(const std::vector<std::vector<int>>& prod
     p.erase(std::unique(p.begin(), p.end()), p.end());
   }
   return out;
+}
+
+// Kahn's algorithm from the sources: every node is reached exactly when there is no cycle.
+bool acyclic(const std::vector<std::vector<int>>& preds) {
+  std::vector<int> waiting(preds.size());
+  std::vector<std::vector<size_t>> consumers(preds.size());
+  for (size_t i = 0; i < preds.size(); ++i) {
+    waiting[i] = static_cast<int>(preds[i].size());
+    for (int p : preds[i]) consumers[static_cast<size_t>(p)].push_back(i);
+  }
+  std::vector<size_t> ready;
+  for (size_t i = 0; i < preds.size(); ++i)
+    if (waiting[i] == 0) ready.push_back(i);
+  size_t reached = 0;
+  while (!ready.empty()) {
+    const size_t i = ready.back();
+    ready.pop_back();
+    ++reached;
+    for (size_t c : consumers[i])
+      if (--waiting[c] == 0) ready.push_back(c);
+  }
+  return reached == preds.size();
 }
 
 }  // namespace
@@ -51,6 +74,12 @@ void run_dag(const std::vector<std::vector<int>>& producers, const std::function
   const std::vector<std::vector<int>> preds = distinct(producers);
   if (!priorities.empty() && priorities.size() != preds.size())
     throw std::invalid_argument("run_dag: one priority per node, or none");
+  for (size_t i = 0; i < preds.size(); ++i)
+    for (int p : preds[i])
+      if (p < 0 || static_cast<size_t>(p) >= preds.size() || static_cast<size_t>(p) == i)
+        throw std::invalid_argument("run_dag: node " + std::to_string(i) + " has producer " + std::to_string(p) +
+                                    ", not another node of the graph");
+  if (!acyclic(preds)) throw std::invalid_argument("run_dag: the graph has a cycle; its nodes could never run");
   using Node = tbb::flow::continue_node<tbb::flow::continue_msg>;
   tbb::flow::graph g;
   std::vector<std::unique_ptr<Node>> nodes;

@@ -17,7 +17,8 @@ namespace isoring::engine {
 // get 1.
 std::vector<unsigned> chain_priorities(const std::vector<std::vector<int>>& producers);
 
-// Calls task(i) for every node, each after all of its producers' tasks returned. Among ready nodes, a
+// Calls task(i) for every node, each after all of its producers' tasks returned. Throws
+// std::invalid_argument, before running anything, for a producer that is not another node or a cycle. Among ready nodes, a
 // higher `priorities[i]` goes first; empty: no priorities (oneTBB's own order, which finishes a branch
 // it has started before it starts another: what a sweep wants, so that its points end one by one).
 // An exception thrown by a task cancels the nodes not yet started and is rethrown here once the running

@@ -100,8 +100,15 @@ RunResult execute(const Graph& graph, const RunOptions& options) {
   auto body = [&] {
     try {
       run_dag(producers, run_one, chain_priorities(producers));
-    } catch (...) {
+    } catch (const NodeError&) {
       // The failing node recorded itself; the graph is cancelled and the rest does not run.
+    } catch (const std::exception& e) {
+      // Not a node's failure (the scheduler's own, or memory): the run still must not look ok.
+      std::lock_guard lock(mutex);
+      if (result.failed_node.empty()) {
+        result.failed_node = "(engine)";
+        result.error = std::string("the engine stopped: ") + e.what();
+      }
     }
   };
 

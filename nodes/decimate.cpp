@@ -29,6 +29,7 @@ DecimatedMesh decimate_mesh(const std::shared_ptr<const Mesh>& mesh, const decim
   const mesh_io::Topology topo = mesh_io::analyze(out->surface);
   out->components = topo.components;
   out->boundary_loops = topo.boundary_loops;
+  out->inconsistent_edges = topo.inconsistent_edges;
   return {std::move(out), r.refused_faces};
 }
 

@@ -35,6 +35,7 @@ std::shared_ptr<Mesh> load_mesh(const std::string& path, NodeContext* ctx) {
   const mesh_io::Topology topo = mesh_io::analyze(mesh->surface);
   mesh->components = topo.components;
   mesh->boundary_loops = topo.boundary_loops;
+  mesh->inconsistent_edges = topo.inconsistent_edges;
   if (ctx) {
     if (topo.components > 1)
       ctx->warn(fmt::format("{}: {} components; geodesics do not cross between them", path, topo.components));

@@ -30,6 +30,7 @@ struct Mesh {
   std::shared_ptr<const Surface> original_surface;
   int components = 0;
   int boundary_loops = 0;
+  int inconsistent_edges = 0;  // interior edges whose two faces disagree on orientation
 
   int file_index(int v) const { return original_index.empty() ? v : original_index[v]; }
 };

@@ -7,6 +7,8 @@
 #include "nodes/scale.h"
 #include "nodes/types.h"
 
+#include <fmt/ranges.h>
+
 namespace isoring::nodes {
 
 using namespace engine;
@@ -81,28 +83,59 @@ NodeType zoomout_node_type() {
                                     o.k_start));
     const Surface& ss = c->source->surface;
     const Surface& ts = c->target->surface;
+    // Which input map (group label) each start comes from, and whether it is that map's agreeing part.
+    std::vector<int> origin(hypotheses.size());
+    std::vector<char> oriented_part(hypotheses.size(), 0);
+    for (size_t h = 0; h < origin.size(); ++h) origin[h] = static_cast<int>(h);
     const std::string orientation = p.string("orientation");
     if (orientation != "any") {
-      std::vector<std::vector<zoomout::Pair>> oriented;
-      std::string kept;
-      double first_agreeing = 1.0;
-      for (const auto& pairs : hypotheses) {
-        std::vector<int> sv, tv;
-        for (const auto& q : pairs) {
-          sv.push_back(q.source);
-          tv.push_back(q.target);
+      if (c->source->inconsistent_edges > 0 || c->target->inconsistent_edges > 0) {
+        // Vertex normals of a mesh whose faces disagree flip from patch to patch: the votes would be noise.
+        ctx.warn(fmt::format("orientation: {} and {} have {} and {} edges whose faces disagree on orientation; "
+                             "starting from the maps as given",
+                             c->source->name, c->target->name, c->source->inconsistent_edges,
+                             c->target->inconsistent_edges));
+      } else {
+        // Enough pairs left for every start's first fit (k_start + 2 (starts - 1) functions), with room.
+        const size_t enough = static_cast<size_t>(o.k_start + 2 * (o.starts - 1) + 4);
+        std::vector<std::vector<zoomout::Pair>> starts;
+        std::vector<int> start_origin;
+        std::vector<char> start_part;
+        std::vector<std::string> notes;
+        double first_agreeing = 1.0;
+        for (size_t h = 0; h < hypotheses.size(); ++h) {
+          const auto& pairs = hypotheses[h];
+          std::vector<int> sv, tv;
+          for (const auto& q : pairs) {
+            sv.push_back(q.source);
+            tv.push_back(q.target);
+          }
+          std::vector<zoomout::Pair> agree;
+          for (int i : orientation::agreeing(orientation::votes(ss, ts, sv, tv))) agree.push_back(pairs[i]);
+          if (h == 0) first_agreeing = static_cast<double>(agree.size()) / static_cast<double>(pairs.size());
+          const bool usable = agree.size() >= enough;
+          const bool differs = agree.size() < pairs.size();
+          notes.push_back(fmt::format("{} of {}{}", agree.size(), pairs.size(),
+                                      !differs ? "" : usable ? "" : " (too few: not used)"));
+          // The map as given: always with `both`, and with `agreeing` when its agreeing part is unusable.
+          if (orientation == "both" || !usable) {
+            starts.push_back(pairs);
+            start_origin.push_back(static_cast<int>(h));
+            start_part.push_back(0);
+          }
+          // Its agreeing part, unless it is the whole map (already there) or too small.
+          if (usable && (differs || orientation == "agreeing")) {
+            starts.push_back(std::move(agree));
+            start_origin.push_back(static_cast<int>(h));
+            start_part.push_back(1);
+          }
         }
-        std::vector<zoomout::Pair> agree;
-        for (int i : orientation::agreeing(orientation::votes(ss, ts, sv, tv))) agree.push_back(pairs[i]);
-        if (oriented.empty()) first_agreeing = static_cast<double>(agree.size()) / static_cast<double>(pairs.size());
-        kept += fmt::format("{}{} of {}", kept.empty() ? "" : ", ", agree.size(), pairs.size());
-        // Too few left to fit the first map: the map as given.
-        if (orientation == "both") oriented.push_back(pairs);
-        oriented.push_back(static_cast<int>(agree.size()) >= o.k_start ? agree : pairs);
+        ctx.info(fmt::format("orientation: {} matches agree with their map's majority", fmt::join(notes, ", ")));
+        ctx.metric("orientation_agreeing", first_agreeing);
+        hypotheses = std::move(starts);
+        origin = std::move(start_origin);
+        oriented_part = std::move(start_part);
       }
-      ctx.info(fmt::format("orientation: {} matches agree with their map's majority", kept));
-      ctx.metric("orientation_agreeing", first_agreeing);
-      hypotheses = std::move(oriented);
     }
     const std::vector<int> samples = sampling::poisson_sample(ss, to_absolute(p, "spacing", ss));
     std::vector<int> candidates;
@@ -124,14 +157,18 @@ NodeType zoomout_node_type() {
       out->matches.push_back({queries[q], r.targets[q], first[q]->score});
       moved += r.targets[q] != first[q]->target_vertex;
     }
+    const auto winner = static_cast<size_t>(r.winning_hypothesis);
     ctx.info(fmt::format("{} runs, {} iterations up to {} functions over {} samples and {} target vertices; the run from "
-                         "hypothesis {} and {} functions won (residual {:.3f}); {} of {} matches moved",
+                         "hypothesis {}{} and {} functions won (residual {:.3f}); {} of {} matches moved",
                          r.start_residuals.size(), r.iterations, o.k_end, samples.size(), candidates.size(),
-                         r.winning_hypothesis, r.winning_start, r.residual, moved, queries.size()));
+                         origin[winner], oriented_part[winner] ? " (its agreeing part)" : "", r.winning_start, r.residual,
+                         moved, queries.size()));
     ctx.metric("zoomout_residual", r.residual);
     ctx.metric("zoomout_moved", moved);
     ctx.metric("zoomout_start", r.winning_start);
-    ctx.metric("zoomout_hypothesis", r.winning_hypothesis);
+    ctx.metric("zoomout_hypothesis", origin[winner]);
+    ctx.metric("zoomout_oriented", static_cast<int>(oriented_part[winner]));
+    ctx.metric("zoomout_runs", static_cast<int>(r.start_residuals.size()));
     ctx.metric("zoomout_orthogonality", r.orthogonality);
     ctx.out<Correspondences>("correspondences", std::move(out));
   };

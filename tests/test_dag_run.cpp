@@ -54,6 +54,38 @@ TEST_CASE("run_dag: a throwing node stops its consumers and the error reaches th
   CHECK(ran == std::vector<int>{1, 1, 0});
 }
 
+TEST_CASE("run_dag: a throwing node also stops independent nodes that have not started") {
+  // One thread: 0 (the head of the longest chain) runs first and throws; 3, a separate source that was
+  // ready all along, must then never run.
+  const std::vector<std::vector<int>> producers = {{}, {0}, {1}, {}};
+  std::vector<int> ran(4, 0);
+  tbb::task_arena one(1);
+  one.execute([&] {
+    CHECK_THROWS_AS(run_dag(
+                        producers,
+                        [&](size_t i) {
+                          ran[i] = 1;
+                          if (i == 0) throw std::runtime_error("node 0 failed");
+                        },
+                        chain_priorities(producers)),
+                    std::runtime_error);
+  });
+  CHECK(ran == std::vector<int>{1, 0, 0, 0});
+}
+
+TEST_CASE("run_dag refuses producers outside the graph and cycles, before running anything") {
+  int ran = 0;
+  auto count = [&](size_t) { ++ran; };
+  CHECK_THROWS_AS(run_dag({{}, {5}}, count), std::invalid_argument);
+  CHECK_THROWS_AS(run_dag({{}, {-1}}, count), std::invalid_argument);
+  CHECK_THROWS_AS(run_dag({{0}}, count), std::invalid_argument);
+  CHECK_THROWS_AS(run_dag({{}, {2}, {1}}, count), std::invalid_argument);
+  CHECK_THROWS_AS(run_dag({{}, {0}}, count, {1}), std::invalid_argument);
+  CHECK(ran == 0);
+  run_dag({}, count);
+  CHECK(ran == 0);
+}
+
 TEST_CASE("run_dag: with one thread, the longer chain goes first") {
   // 0 -> 2 -> 3 is the long chain; 1 is a lone sink put in after 0. Spawned without priorities, the
   // last source put in would run first (oneTBB runs its own spawns last-in first-out). Nodes of equal

@@ -138,4 +138,17 @@ TEST_CASE("zoomout node: orientation agreeing starts from the majority part and 
   CHECK(agreeing > 0.2);
   CHECK(agreeing < 1.0);  // the poor start has a minority that votes against
   CHECK(error < 0.03);
+  // Only the agreeing part ran (3 starts); with `both` the map as given runs too; with `any` no votes.
+  CHECK(node->metrics["zoomout_runs"].get<int>() == 3);
+  CHECK(node->metrics["zoomout_oriented"].get<int>() == 1);
+  CHECK(node->metrics["zoomout_hypothesis"].get<int>() == 0);
+  auto both = testing::run_snippet(graph, {"zoomout.orientation=both"});
+  REQUIRE_MESSAGE(both.result.ok, both.result.error);
+  const auto& m = std::find_if(both.result.nodes.begin(), both.result.nodes.end(), [](const auto& n) { return n.id == "zoomout"; })->metrics;
+  CHECK(m["zoomout_runs"].get<int>() == 6);
+  auto any = testing::run_snippet(graph, {"zoomout.orientation=any"});
+  REQUIRE_MESSAGE(any.result.ok, any.result.error);
+  const auto& a = std::find_if(any.result.nodes.begin(), any.result.nodes.end(), [](const auto& n) { return n.id == "zoomout"; })->metrics;
+  CHECK(a["zoomout_runs"].get<int>() == 3);
+  CHECK_FALSE(a.contains("orientation_agreeing"));
 }
