@@ -40,7 +40,8 @@ NodeType zoomout_node_type() {
                  "distance between the target vertices the iterations map onto, in `units` (0: every vertex)", 0.0),
       choice_param("orientation", "both", {"any", "agreeing", "both"},
                    "start from each map as given (any), from its matches whose local orientation agrees with the map's "
-                   "majority (agreeing: a map mixing a direct and a left-right flipped part keeps one), or from both"),
+                   "majority (agreeing: a map mixing a direct and a left-right flipped part keeps one), or from both; "
+                   "a part too small for every start is not used, nor are the votes on meshes whose faces disagree"),
       units_param(),
   };
   t.run = [](NodeContext& ctx) {
