@@ -2,6 +2,7 @@
 // reverses it (a mirror symmetry), and the majority part of a mixed map.
 #include "algorithms/orientation.h"
 #include "algorithms/primitives.h"
+#include "algorithms/procedural.h"
 #include "node_runner.h"
 #include "nodes/types.h"
 
@@ -10,6 +11,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <fstream>
 #include <stdexcept>
 #include <vector>
 
@@ -151,4 +153,32 @@ TEST_CASE("zoomout node: orientation agreeing starts from the majority part and 
   const auto& a = std::find_if(any.result.nodes.begin(), any.result.nodes.end(), [](const auto& n) { return n.id == "zoomout"; })->metrics;
   CHECK(a["zoomout_runs"].get<int>() == 3);
   CHECK_FALSE(a.contains("orientation_agreeing"));
+}
+
+TEST_CASE("zoomout node: on a mesh whose faces disagree on orientation the votes are skipped, with a warning") {
+  // The creature with the faces of its x > 0 half turned over: consistent normals cannot be had.
+  const Surface c = procedural::builtin("creature");
+  const auto dir = testing::fresh_dir("orientation-inconsistent");
+  const auto file = dir / "creature-half-flipped.off";
+  {
+    std::ofstream out(file);
+    out << "OFF\n" << c.n_vertices() << " " << c.n_faces() << " 0\n";
+    for (const Vec3& p : c.positions) out << p.x() << " " << p.y() << " " << p.z() << "\n";
+    for (const Face& f : c.faces) {
+      const bool flip = (c.positions[f[0]] + c.positions[f[1]] + c.positions[f[2]]).x() > 0;
+      out << "3 " << f[0] << " " << (flip ? f[2] : f[1]) << " " << (flip ? f[1] : f[2]) << "\n";
+    }
+  }
+  const std::string graph = testing::kSmallPairGraph +
+                            "  lap_src:  {type: laplacian, in: {mesh: src.mesh}, params: {eigenpairs: 30}}\n"
+                            "  lap_tgt:  {type: laplacian, in: {mesh: tgt.mesh}, params: {eigenpairs: 30}}\n"
+                            "  zoomout:  {type: zoomout, in: {correspondences: match.correspondences, source: lap_src.basis, "
+                            "target: lap_tgt.basis}, params: {k_end: 30, step: 2, orientation: both}}\n";
+  auto run = testing::run_snippet(graph, {"src.path=" + file.string()});
+  REQUIRE_MESSAGE(run.result.ok, run.result.error);
+  const auto node = std::find_if(run.result.nodes.begin(), run.result.nodes.end(), [](const auto& n) { return n.id == "zoomout"; });
+  REQUIRE(node != run.result.nodes.end());
+  CHECK_FALSE(node->metrics.contains("orientation_agreeing"));
+  CHECK(node->metrics["zoomout_runs"].get<int>() == 3);
+  CHECK(run.output<Mesh>("src", "mesh")->inconsistent_edges > 0);
 }
