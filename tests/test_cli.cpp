@@ -23,14 +23,16 @@ using isoring::testing::read_text;
 using isoring::testing::spawn;
 using isoring::testing::wait_exit;
 
-// 2 radii x 20 sd1 = 40 points on the procedural pair, one thread: about a second, long enough to stop
-// after the third row (and not too long under the sanitizers).
+// 2 radii x 300 sd1 = 600 points on the procedural pair, one thread. Once the shared feature nodes are
+// done (about 0.6 s) a point takes about 2 ms on a fast build, so the points after the third row leave
+// about a second for the signal to arrive while the sweep still runs (40 points left 60 ms, and CI
+// once finished them all first); under the sanitizers the whole sweep takes a few seconds.
 const std::string kGraph = isoring::testing::kSmallPairGraph + R"(
 sweep:
   radius: [0.05, 0.06]
-  affinity.sd1: {linspace: [0.05, 0.5, 20]}
+  affinity.sd1: {linspace: [0.05, 0.5, 300]}
 )";
-constexpr int kPoints = 40;
+constexpr int kPoints = 600;
 
 int lines_in(const fs::path& p) {
   std::ifstream in(p);
