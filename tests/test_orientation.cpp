@@ -7,6 +7,7 @@
 #include "nodes/types.h"
 
 #include <doctest/doctest.h>
+#include <nlohmann/json.hpp>
 #include <Eigen/Geometry>
 
 #include <algorithm>
@@ -34,6 +35,14 @@ std::vector<int> mirror_of(const Surface& s) {
     }
   }
   return out;
+}
+
+// The zoomout node's metrics of a run through the engine.
+const nlohmann::json& zoomout_metrics(const testing::SnippetRun& run) {
+  const auto node =
+      std::find_if(run.result.nodes.begin(), run.result.nodes.end(), [](const auto& n) { return n.id == "zoomout"; });
+  REQUIRE(node != run.result.nodes.end());
+  return node->metrics;
 }
 
 std::vector<int> all_vertices(const Surface& s) {
@@ -131,26 +140,24 @@ TEST_CASE("zoomout node: orientation agreeing starts from the majority part and 
                             "params: {truth: identity}}\n";
   auto run = testing::run_snippet(graph);
   REQUIRE_MESSAGE(run.result.ok, run.result.error);
-  const auto node = std::find_if(run.result.nodes.begin(), run.result.nodes.end(), [](const auto& n) { return n.id == "zoomout"; });
-  REQUIRE(node != run.result.nodes.end());
-  REQUIRE(node->metrics.contains("orientation_agreeing"));
-  const double agreeing = node->metrics["orientation_agreeing"].get<double>();
+  const auto& metrics = zoomout_metrics(run);
+  REQUIRE(metrics.contains("orientation_agreeing"));
+  const double agreeing = metrics["orientation_agreeing"].get<double>();
   const double error = run.output<Metrics>("zo_error", "metrics")->values["best_error"].get<double>();
   MESSAGE("agreeing " << agreeing << ", best_error after zoomout " << error);
   CHECK(agreeing > 0.2);
   CHECK(agreeing < 1.0);  // the poor start has a minority that votes against
   CHECK(error < 0.03);
   // Only the agreeing part ran (3 starts); with `both` the map as given runs too; with `any` no votes.
-  CHECK(node->metrics["zoomout_runs"].get<int>() == 3);
-  CHECK(node->metrics["zoomout_oriented"].get<int>() == 1);
-  CHECK(node->metrics["zoomout_hypothesis"].get<int>() == 0);
+  CHECK(metrics["zoomout_runs"].get<int>() == 3);
+  CHECK(metrics["zoomout_oriented"].get<int>() == 1);
+  CHECK(metrics["zoomout_hypothesis"].get<int>() == 0);
   auto both = testing::run_snippet(graph, {"zoomout.orientation=both"});
   REQUIRE_MESSAGE(both.result.ok, both.result.error);
-  const auto& m = std::find_if(both.result.nodes.begin(), both.result.nodes.end(), [](const auto& n) { return n.id == "zoomout"; })->metrics;
-  CHECK(m["zoomout_runs"].get<int>() == 6);
+  CHECK(zoomout_metrics(both)["zoomout_runs"].get<int>() == 6);
   auto any = testing::run_snippet(graph, {"zoomout.orientation=any"});
   REQUIRE_MESSAGE(any.result.ok, any.result.error);
-  const auto& a = std::find_if(any.result.nodes.begin(), any.result.nodes.end(), [](const auto& n) { return n.id == "zoomout"; })->metrics;
+  const auto& a = zoomout_metrics(any);
   CHECK(a["zoomout_runs"].get<int>() == 3);
   CHECK_FALSE(a.contains("orientation_agreeing"));
 }
@@ -176,9 +183,8 @@ TEST_CASE("zoomout node: on a mesh whose faces disagree on orientation the votes
                             "target: lap_tgt.basis}, params: {k_end: 30, step: 2, orientation: both}}\n";
   auto run = testing::run_snippet(graph, {"src.path=" + file.string()});
   REQUIRE_MESSAGE(run.result.ok, run.result.error);
-  const auto node = std::find_if(run.result.nodes.begin(), run.result.nodes.end(), [](const auto& n) { return n.id == "zoomout"; });
-  REQUIRE(node != run.result.nodes.end());
-  CHECK_FALSE(node->metrics.contains("orientation_agreeing"));
-  CHECK(node->metrics["zoomout_runs"].get<int>() == 3);
+  const auto& metrics = zoomout_metrics(run);
+  CHECK_FALSE(metrics.contains("orientation_agreeing"));
+  CHECK(metrics["zoomout_runs"].get<int>() == 3);
   CHECK(run.output<Mesh>("src", "mesh")->inconsistent_edges > 0);
 }
