@@ -102,9 +102,13 @@ Nearest nearest_both_ways(const Eigen::MatrixXd& points, const Eigen::MatrixXd& 
 
 Result refine(const Eigen::MatrixXd& phi_s, const Eigen::MatrixXd& phi_t, const std::vector<std::vector<Pair>>& hypotheses,
               const std::vector<int>& samples, const std::vector<int>& candidates, const std::vector<int>& queries,
-              const Options& options, const std::function<void()>& stop) {
+              const Options& options, const std::function<void()>& stop, const std::vector<int>& starts) {
   schedule(options.k_start, options);  // checks the sizes
   if (options.starts < 1) throw std::invalid_argument("zoomout: at least one start");
+  if (!starts.empty() && starts.size() != hypotheses.size())
+    throw std::invalid_argument("zoomout: one number of starts per hypothesis is needed");
+  for (int n : starts)
+    if (n < 1 || n > options.starts) throw std::invalid_argument("zoomout: a hypothesis's starts must be in [1, starts]");
   if (phi_s.cols() < options.k_end || phi_t.cols() < options.k_end)
     throw std::invalid_argument("zoomout: the bases have fewer than k_end = " + std::to_string(options.k_end) +
                                 " functions");
@@ -130,7 +134,8 @@ Result refine(const Eigen::MatrixXd& phi_s, const Eigen::MatrixXd& phi_t, const 
   double best = std::numeric_limits<double>::infinity();
   for (size_t h = 0; h < hypotheses.size(); ++h) {
     const std::vector<int> s = sources_of(hypotheses[h]), t = targets_of(hypotheses[h]);
-    for (int start = 0; start < options.starts; ++start) {
+    const int runs = starts.empty() ? options.starts : starts[h];
+    for (int start = 0; start < runs; ++start) {
       const int first = options.k_start + 2 * start;
       if (first > k || first > static_cast<int>(s.size())) break;
       const std::vector<int> ks = schedule(first, options);

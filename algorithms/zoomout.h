@@ -54,10 +54,12 @@ std::vector<int> schedule(int first, const Options& options);
 // start from (at least one).
 // The iterations map `samples` (source vertices) onto `candidates` (target vertices); at the end each
 // query (a source vertex) goes to its nearest target vertex of all. `stop` is called between iterations.
+// `starts`, when not empty, gives each hypothesis its own number of runs (1 to options.starts), in place
+// of options.starts for all.
 // Throws std::invalid_argument on bad sizes or indices.
 Result refine(const Eigen::MatrixXd& phi_s, const Eigen::MatrixXd& phi_t, const std::vector<std::vector<Pair>>& hypotheses,
               const std::vector<int>& samples, const std::vector<int>& candidates, const std::vector<int>& queries,
-              const Options& options, const std::function<void()>& stop = {});
+              const Options& options, const std::function<void()>& stop = {}, const std::vector<int>& starts = {});
 
 // For each row of `points`, the index of the nearest row of `sites` (Euclidean; ties: the lower index).
 std::vector<int> nearest_rows(const Eigen::MatrixXd& points, const Eigen::MatrixXd& sites);

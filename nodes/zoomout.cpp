@@ -1,5 +1,6 @@
 // zoomout: Correspondences x source and target LaplaceBasis -> Correspondences, the map made smooth and
 // near-isometric by ZoomOut in the Laplace-Beltrami bases (beyond the thesis).
+#include "algorithms/map_regions.h"
 #include "algorithms/orientation.h"
 #include "algorithms/sampling.h"
 #include "algorithms/zoomout.h"
@@ -14,6 +15,88 @@ namespace isoring::nodes {
 using namespace engine;
 
 namespace {
+
+// Which part of which input map (group label) a start is.
+enum class Part { whole, agreeing, region };
+
+struct Start {
+  std::vector<zoomout::Pair> pairs;
+  int origin = 0;
+  Part kind = Part::whole;
+  int runs = 0;  // 0: the starts param
+};
+
+const char* kind_note(Part kind) {
+  return kind == Part::agreeing ? " (its agreeing part)" : kind == Part::region ? " (a region of it)" : "";
+}
+
+// The starts the orientation param asks for: each map as given and/or its matches whose local
+// orientation agrees with the map's majority.
+std::vector<Start> oriented_starts(NodeContext& ctx, const Correspondences& c,
+                                   const std::vector<std::vector<zoomout::Pair>>& hypotheses, const std::string& orientation,
+                                   size_t enough) {
+  std::vector<Start> starts;
+  auto as_given = [&] {
+    for (size_t h = 0; h < hypotheses.size(); ++h) starts.push_back({hypotheses[h], static_cast<int>(h), Part::whole});
+    return starts;
+  };
+  if (orientation == "any") return as_given();
+  if (c.source->inconsistent_edges > 0 || c.target->inconsistent_edges > 0) {
+    // Vertex normals of a mesh whose faces disagree flip from patch to patch: the votes would be noise.
+    ctx.warn(fmt::format("orientation: {} and {} have {} and {} edges whose faces disagree on orientation; "
+                         "starting from the maps as given",
+                         c.source->name, c.target->name, c.source->inconsistent_edges, c.target->inconsistent_edges));
+    return as_given();
+  }
+  std::vector<std::string> notes;
+  double first_agreeing = 1.0;
+  for (size_t h = 0; h < hypotheses.size(); ++h) {
+    const auto& pairs = hypotheses[h];
+    std::vector<int> sv, tv;
+    for (const auto& q : pairs) {
+      sv.push_back(q.source);
+      tv.push_back(q.target);
+    }
+    std::vector<zoomout::Pair> agree;
+    for (int i : orientation::agreeing(orientation::votes(c.source->surface, c.target->surface, sv, tv)))
+      agree.push_back(pairs[i]);
+    if (h == 0) first_agreeing = static_cast<double>(agree.size()) / static_cast<double>(pairs.size());
+    const bool usable = agree.size() >= enough;
+    const bool differs = agree.size() < pairs.size();
+    notes.push_back(fmt::format("{} of {}{}", agree.size(), pairs.size(), !differs || usable ? "" : " (too few: not used)"));
+    // The map as given: always with `both`, and with `agreeing` when its agreeing part is unusable.
+    if (orientation == "both" || !usable) starts.push_back({pairs, static_cast<int>(h), Part::whole});
+    // Its agreeing part, unless it is the whole map (already there) or too small.
+    if (usable && (differs || orientation == "agreeing"))
+      starts.push_back({std::move(agree), static_cast<int>(h), Part::agreeing});
+  }
+  ctx.info(fmt::format("orientation: {} matches agree with their map's majority", fmt::join(notes, ", ")));
+  ctx.metric("orientation_agreeing", first_agreeing);
+  return starts;
+}
+
+// Starts from regions of the first map (map_regions.h): a map that is direct on one part of the shape
+// and flipped on another holds consistent regions.
+int add_region_starts(std::vector<Start>& starts, const std::vector<zoomout::Pair>& first, const LaplaceBasis& source,
+                       int count, double fraction, size_t enough) {
+  if (count == 0) return 0;
+  std::vector<int> vertices;
+  for (const auto& q : first) vertices.push_back(q.source);
+  map_regions::Options ro;
+  ro.count = count;
+  ro.fraction = fraction;
+  const auto regions = map_regions::regions(map_regions::embedding(source.vectors, source.eigenvalues, vertices, ro.dimensions), ro);
+  int added = 0;
+  for (const auto& region : regions) {
+    if (region.size() < enough || region.size() == first.size()) continue;
+    // One run each, from k_start: a consistent region needs no other first basis size, and there are many.
+    Start s{{}, 0, Part::region, 1};
+    for (int i : region) s.pairs.push_back(first[i]);
+    starts.push_back(std::move(s));
+    ++added;
+  }
+  return added;
+}
 
 NodeType zoomout_node_type() {
   NodeType t;
@@ -42,6 +125,12 @@ NodeType zoomout_node_type() {
                    "start from each map as given (any), from its matches whose local orientation agrees with the map's "
                    "majority (agreeing: a map mixing a direct and a left-right flipped part keeps one), or from both; "
                    "a part too small for every start is not used, nor are the votes on meshes whose faces disagree"),
+      int_param("regions", 6,
+                "also start from this many regions of the first map, each the matches nearest to one of as many seeds spread "
+                "over the source (0: none); a map direct on one part of the shape and flipped on another holds "
+                "consistent regions",
+                0, 32),
+      real_param("region_fraction", 0.35, "share of the first map's matches in each region", 0.0, 1.0, true),
       units_param(),
   };
   t.run = [](NodeContext& ctx) {
@@ -84,59 +173,19 @@ NodeType zoomout_node_type() {
                                     o.k_start));
     const Surface& ss = c->source->surface;
     const Surface& ts = c->target->surface;
-    // Which input map (group label) each start comes from, and whether it is that map's agreeing part.
-    std::vector<int> origin(hypotheses.size());
-    std::vector<char> oriented_part(hypotheses.size(), 0);
-    for (size_t h = 0; h < origin.size(); ++h) origin[h] = static_cast<int>(h);
-    const std::string orientation = p.string("orientation");
-    if (orientation != "any") {
-      if (c->source->inconsistent_edges > 0 || c->target->inconsistent_edges > 0) {
-        // Vertex normals of a mesh whose faces disagree flip from patch to patch: the votes would be noise.
-        ctx.warn(fmt::format("orientation: {} and {} have {} and {} edges whose faces disagree on orientation; "
-                             "starting from the maps as given",
-                             c->source->name, c->target->name, c->source->inconsistent_edges,
-                             c->target->inconsistent_edges));
-      } else {
-        // Enough pairs left for every start's first fit (k_start + 2 (starts - 1) functions), with room.
-        const size_t enough = static_cast<size_t>(o.k_start + 2 * (o.starts - 1) + 4);
-        std::vector<std::vector<zoomout::Pair>> starts;
-        std::vector<int> start_origin;
-        std::vector<char> start_part;
-        std::vector<std::string> notes;
-        double first_agreeing = 1.0;
-        for (size_t h = 0; h < hypotheses.size(); ++h) {
-          const auto& pairs = hypotheses[h];
-          std::vector<int> sv, tv;
-          for (const auto& q : pairs) {
-            sv.push_back(q.source);
-            tv.push_back(q.target);
-          }
-          std::vector<zoomout::Pair> agree;
-          for (int i : orientation::agreeing(orientation::votes(ss, ts, sv, tv))) agree.push_back(pairs[i]);
-          if (h == 0) first_agreeing = static_cast<double>(agree.size()) / static_cast<double>(pairs.size());
-          const bool usable = agree.size() >= enough;
-          const bool differs = agree.size() < pairs.size();
-          notes.push_back(fmt::format("{} of {}{}", agree.size(), pairs.size(),
-                                      !differs ? "" : usable ? "" : " (too few: not used)"));
-          // The map as given: always with `both`, and with `agreeing` when its agreeing part is unusable.
-          if (orientation == "both" || !usable) {
-            starts.push_back(pairs);
-            start_origin.push_back(static_cast<int>(h));
-            start_part.push_back(0);
-          }
-          // Its agreeing part, unless it is the whole map (already there) or too small.
-          if (usable && (differs || orientation == "agreeing")) {
-            starts.push_back(std::move(agree));
-            start_origin.push_back(static_cast<int>(h));
-            start_part.push_back(1);
-          }
-        }
-        ctx.info(fmt::format("orientation: {} matches agree with their map's majority", fmt::join(notes, ", ")));
-        ctx.metric("orientation_agreeing", first_agreeing);
-        hypotheses = std::move(starts);
-        origin = std::move(start_origin);
-        oriented_part = std::move(start_part);
-      }
+    // Enough pairs for every start's first fit (k_start + 2 (starts - 1) functions), with room.
+    const size_t enough = static_cast<size_t>(o.k_start + 2 * (o.starts - 1) + 4);
+    std::vector<Start> starts = oriented_starts(ctx, *c, hypotheses, p.string("orientation"), enough);
+    const int regions = add_region_starts(starts, hypotheses.front(), *bs, static_cast<int>(p.integer("regions")),
+                                          p.real("region_fraction"), static_cast<size_t>(o.k_start + 4));
+    if (p.integer("regions") > 0)
+      ctx.info(fmt::format("regions: {} of the {} asked for are starts (the others repeat one or are too small)", regions,
+                           p.integer("regions")));
+    hypotheses.clear();
+    std::vector<int> runs;
+    for (const Start& s : starts) {
+      hypotheses.push_back(s.pairs);
+      runs.push_back(s.runs > 0 ? s.runs : o.starts);
     }
     const std::vector<int> samples = sampling::poisson_sample(ss, to_absolute(p, "spacing", ss));
     std::vector<int> candidates;
@@ -149,7 +198,7 @@ NodeType zoomout_node_type() {
     if (static_cast<int>(samples.size()) < o.k_end)
       throw NodeError(fmt::format("{} source samples at this spacing cannot fit k_end = {} functions; lower the spacing",
                                   samples.size(), o.k_end));
-    auto r = zoomout::refine(bs->vectors, bt->vectors, hypotheses, samples, candidates, queries, o, [&] { ctx.check_stop(); });
+    auto r = zoomout::refine(bs->vectors, bt->vectors, hypotheses, samples, candidates, queries, o, [&] { ctx.check_stop(); }, runs);
     auto out = std::make_shared<Correspondences>();
     out->source = c->source;
     out->target = c->target;
@@ -162,13 +211,14 @@ NodeType zoomout_node_type() {
     ctx.info(fmt::format("{} runs, {} iterations up to {} functions over {} samples and {} target vertices; the run from "
                          "hypothesis {}{} and {} functions won (residual {:.3f}); {} of {} matches moved",
                          r.start_residuals.size(), r.iterations, o.k_end, samples.size(), candidates.size(),
-                         origin[winner], oriented_part[winner] ? " (its agreeing part)" : "", r.winning_start, r.residual,
+                         starts[winner].origin, kind_note(starts[winner].kind), r.winning_start, r.residual,
                          moved, queries.size()));
     ctx.metric("zoomout_residual", r.residual);
     ctx.metric("zoomout_moved", moved);
     ctx.metric("zoomout_start", r.winning_start);
-    ctx.metric("zoomout_hypothesis", origin[winner]);
-    ctx.metric("zoomout_oriented", static_cast<int>(oriented_part[winner]));
+    ctx.metric("zoomout_hypothesis", starts[winner].origin);
+    ctx.metric("zoomout_oriented", static_cast<int>(starts[winner].kind == Part::agreeing));
+    ctx.metric("zoomout_region", static_cast<int>(starts[winner].kind == Part::region));
     ctx.metric("zoomout_runs", static_cast<int>(r.start_residuals.size()));
     ctx.metric("zoomout_orthogonality", r.orthogonality);
     ctx.out<Correspondences>("correspondences", std::move(out));

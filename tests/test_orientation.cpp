@@ -135,7 +135,7 @@ TEST_CASE("zoomout node: orientation agreeing starts from the majority part and 
                             "  lap_src:  {type: laplacian, in: {mesh: src.mesh}, params: {eigenpairs: 30}}\n"
                             "  lap_tgt:  {type: laplacian, in: {mesh: tgt.mesh}, params: {eigenpairs: 30}}\n"
                             "  zoomout:  {type: zoomout, in: {correspondences: refine.correspondences, source: lap_src.basis, "
-                            "target: lap_tgt.basis}, params: {k_end: 30, step: 2, orientation: agreeing}}\n"
+                            "target: lap_tgt.basis}, params: {k_end: 30, step: 2, orientation: agreeing, regions: 0}}\n"
                             "  zo_error: {type: error, in: {correspondences: zoomout.correspondences, geodesics: geo_tgt.geodesics}, "
                             "params: {truth: identity}}\n";
   auto run = testing::run_snippet(graph);

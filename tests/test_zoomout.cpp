@@ -279,6 +279,12 @@ TEST_CASE("zoomout::refine validates its input") {
   bad[0].target = 50;
   CHECK_THROWS_AS(zoomout::refine(phi, phi, {bad}, all, all, all, o), std::invalid_argument);  // out of range
   CHECK_THROWS_AS(zoomout::refine(phi, phi, {}, all, all, all, o), std::invalid_argument);     // no map at all
+  // Runs per hypothesis: one number each, from 1 to options.starts.
+  o.starts = 3;
+  CHECK(zoomout::refine(phi, phi, {pairs, pairs}, all, all, all, o, {}, {1, 3}).start_residuals.size() == 4);
+  CHECK_THROWS_AS(zoomout::refine(phi, phi, {pairs, pairs}, all, all, all, o, {}, {1}), std::invalid_argument);
+  CHECK_THROWS_AS(zoomout::refine(phi, phi, {pairs}, all, all, all, o, {}, {0}), std::invalid_argument);
+  CHECK_THROWS_AS(zoomout::refine(phi, phi, {pairs}, all, all, all, o, {}, {4}), std::invalid_argument);
 }
 
 TEST_CASE("laplacian and zoomout nodes: through the engine, zoomout improves the procedural pair's match") {
