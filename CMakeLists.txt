@@ -124,7 +124,8 @@ file(GLOB ISORING_NODE_SOURCES CONFIGURE_DEPENDS nodes/*.cpp)
 add_library(isoring_nodes OBJECT ${ISORING_NODE_SOURCES})
 target_link_libraries(isoring_nodes PUBLIC isoring_engine PRIVATE isoring_warnings)
 
-add_executable(isoring engine/cli/main.cpp engine/cli/bench_geodesic.cpp engine/cli/bench_descriptor.cpp)
+add_executable(isoring engine/cli/main.cpp engine/cli/process_memory.cpp engine/cli/bench_geodesic.cpp
+                       engine/cli/bench_descriptor.cpp)
 target_link_libraries(isoring PRIVATE isoring_nodes isoring_engine CLI11::CLI11 isoring_warnings)
 
 if(ISORING_BUILD_TESTS)

@@ -150,3 +150,51 @@ TEST_CASE("the binary refuses broken meshes and graphs within a second, with exi
   // Bad usage: exit 2.
   CHECK(wait_exit(spawn({ISORING_BINARY, "run"}, dir / "usage.txt")) == 2);
 }
+
+namespace {
+
+// Whether the running process `pid` has `entry` in its environment, polled for up to `seconds`.
+bool environment_has(pid_t pid, const std::string& entry, double seconds) {
+  const auto until = std::chrono::steady_clock::now() + std::chrono::duration<double>(seconds);
+  do {
+    std::ifstream in("/proc/" + std::to_string(pid) + "/environ", std::ios::binary);
+    std::string item;
+    while (std::getline(in, item, '\0'))
+      if (item.find(entry) != std::string::npos) return true;
+    std::this_thread::sleep_for(std::chrono::milliseconds(5));
+  } while (std::chrono::steady_clock::now() < until);
+  return false;
+}
+
+}  // namespace
+
+TEST_CASE("the binary re-executes itself once with glibc's huge-page heap, unless ISORING_HUGE_PAGES=0") {
+  std::ifstream thp("/sys/kernel/mm/transparent_hugepage/enabled");
+  std::string modes;
+  if (!std::getline(thp, modes) || modes.find("[never]") != std::string::npos) {
+    MESSAGE("skipped: this kernel offers no transparent huge pages");
+    return;
+  }
+  const fs::path dir = isoring::testing::fresh_dir("cli-huge-pages");
+  const fs::path graph = dir / "pair.yaml";
+  std::ofstream(graph) << isoring::testing::kSmallPairGraph;
+  const std::string tunable = "glibc.malloc.hugetlb=1";
+  pid_t pid = spawn({ISORING_BINARY, "run", graph.string(), "--out", (dir / "on").string(), "-q"}, dir / "on.txt");
+  CHECK(environment_has(pid, tunable, 5.0));
+  CHECK(wait_exit(pid) == 0);
+  CHECK(fs::exists(dir / "on" / "metrics.json"));
+  setenv("ISORING_HUGE_PAGES", "0", 1);
+  pid = spawn({ISORING_BINARY, "run", graph.string(), "--out", (dir / "off").string(), "-q"}, dir / "off.txt");
+  unsetenv("ISORING_HUGE_PAGES");
+  CHECK_FALSE(environment_has(pid, tunable, 0.3));
+  CHECK(wait_exit(pid) == 0);
+  // The same results either way (only the times differ).
+  auto results = [&](const char* run) {
+    auto m = nlohmann::json::parse(read_text(dir / run / "metrics.json"));
+    m.erase("timings");
+    m.erase("total_seconds");
+    return m;
+  };
+  CHECK(results("on") == results("off"));
+  CHECK(results("on").contains("best_error"));
+}

@@ -2,6 +2,7 @@
 // Exit codes: 0 success, 1 a user error (bad file, bad graph, a failed node), 2 bad usage.
 #include "engine/cli/bench_descriptor.h"
 #include "engine/cli/bench_geodesic.h"
+#include "engine/cli/process_memory.h"
 #include "engine/describe.h"
 #include "engine/disk_cache.h"
 #include "engine/executor.h"
@@ -21,9 +22,6 @@
 #include <iostream>
 #include <memory>
 #include <unistd.h>
-#ifdef __GLIBC__
-#include <malloc.h>
-#endif
 
 namespace {
 
@@ -142,22 +140,11 @@ int run_sweep_command(const std::string& file, SweepArgs args, const std::string
   return s.failed == 0 && s.unfinished == 0 ? 0 : 1;
 }
 
-// A run allocates and frees many large buffers (distance fields, Krylov bases, framebuffers). By default
-// glibc maps each one fresh from the kernel and gives it back when freed, so every reuse faults its
-// pages in again: 10-15% of a paper-graph run's CPU time on the benchmark machine. Kept in the heap
-// instead, freed memory is reused (michael1 -> michael2: 5.96 -> 5.58 s, docs/performance.md).
-void keep_freed_memory() {
-#ifdef __GLIBC__
-  mallopt(M_MMAP_THRESHOLD, 32 << 20);  // glibc's largest: bigger blocks are still mapped
-  mallopt(M_TRIM_THRESHOLD, 1 << 30);
-  mallopt(M_TOP_PAD, 256 << 20);        // address space only: untouched pages cost no memory
-#endif
-}
-
 }  // namespace
 
 int main(int argc, char** argv) {
-  keep_freed_memory();
+  isoring::cli::use_huge_pages(argv);
+  isoring::cli::keep_freed_memory();
   std::signal(SIGINT, on_signal);
   std::signal(SIGTERM, on_signal);
 
