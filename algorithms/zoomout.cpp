@@ -130,45 +130,63 @@ Result refine(const Eigen::MatrixXd& phi_s, const Eigen::MatrixXd& phi_t, const 
 
   const int k = options.k_end;
   const Eigen::MatrixXd sample_rows = rows_of(phi_s, samples, k), candidate_rows = rows_of(phi_t, candidates, k);
+  // Every run (hypothesis, first basis size) is independent: they run in parallel, and the winner is
+  // picked in their order afterwards, so the result does not depend on the scheduling.
+  struct Run {
+    size_t hypothesis;
+    int first;
+    Eigen::MatrixXd map;
+    double residual = std::numeric_limits<double>::infinity();
+    int iterations = 0;
+  };
+  std::vector<Run> runs;
+  for (size_t h = 0; h < hypotheses.size(); ++h) {
+    const int count = starts.empty() ? options.starts : starts[h];
+    for (int start = 0; start < count; ++start) {
+      const int first = options.k_start + 2 * start;
+      if (first > k || first > static_cast<int>(hypotheses[h].size())) break;
+      runs.push_back({h, first, {}});
+    }
+  }
+  tbb::parallel_for(size_t{0}, runs.size(), [&](size_t r) {
+    Run& run = runs[r];
+    const std::vector<int> s = sources_of(hypotheses[run.hypothesis]), t = targets_of(hypotheses[run.hypothesis]);
+    const std::vector<int> ks = schedule(run.first, options);
+    Eigen::MatrixXd c = fit_map(phi_s, phi_t, s, t, ks.front(), options.orthogonal);
+    for (size_t i = 1; i < ks.size(); ++i) {
+      if (stop) stop();
+      // Map the samples with the current map, then fit the next, larger one to that point map.
+      const int ki = ks[i - 1];
+      const Eigen::MatrixXd moved = sample_rows.leftCols(ki) * c;
+      std::vector<int> from = samples, to;
+      if (options.bijective) {
+        const Nearest both = nearest_both_ways(moved, candidate_rows.leftCols(ki));
+        for (int n : both.of_points) to.push_back(candidates[n]);
+        for (size_t j = 0; j < both.of_sites.size(); ++j) {
+          from.push_back(samples[both.of_sites[j]]);
+          to.push_back(candidates[j]);
+        }
+      } else {
+        for (int n : nearest_rows(moved, candidate_rows.leftCols(ki))) to.push_back(candidates[n]);
+      }
+      c = fit_map(phi_s, phi_t, from, to, ks[i], options.orthogonal);
+      ++run.iterations;
+    }
+    const Eigen::MatrixXd moved = sample_rows * c;
+    run.residual = mean_residual(moved, candidate_rows, nearest_rows(moved, candidate_rows));
+    run.map = std::move(c);
+  });
   Result result;
   double best = std::numeric_limits<double>::infinity();
-  for (size_t h = 0; h < hypotheses.size(); ++h) {
-    const std::vector<int> s = sources_of(hypotheses[h]), t = targets_of(hypotheses[h]);
-    const int runs = starts.empty() ? options.starts : starts[h];
-    for (int start = 0; start < runs; ++start) {
-      const int first = options.k_start + 2 * start;
-      if (first > k || first > static_cast<int>(s.size())) break;
-      const std::vector<int> ks = schedule(first, options);
-      Eigen::MatrixXd c = fit_map(phi_s, phi_t, s, t, ks.front(), options.orthogonal);
-      for (size_t i = 1; i < ks.size(); ++i) {
-        if (stop) stop();
-        // Map the samples with the current map, then fit the next, larger one to that point map.
-        const int ki = ks[i - 1];
-        const Eigen::MatrixXd moved = sample_rows.leftCols(ki) * c;
-        std::vector<int> from = samples, to;
-        if (options.bijective) {
-          const Nearest both = nearest_both_ways(moved, candidate_rows.leftCols(ki));
-          for (int n : both.of_points) to.push_back(candidates[n]);
-          for (size_t j = 0; j < both.of_sites.size(); ++j) {
-            from.push_back(samples[both.of_sites[j]]);
-            to.push_back(candidates[j]);
-          }
-        } else {
-          for (int n : nearest_rows(moved, candidate_rows.leftCols(ki))) to.push_back(candidates[n]);
-        }
-        c = fit_map(phi_s, phi_t, from, to, ks[i], options.orthogonal);
-        ++result.iterations;
-      }
-      const Eigen::MatrixXd moved = sample_rows * c;
-      const double residual = mean_residual(moved, candidate_rows, nearest_rows(moved, candidate_rows));
-      result.start_residuals.push_back(residual);
-      if (residual < best) {
-        best = residual;
-        result.residual = residual;
-        result.winning_start = first;
-        result.winning_hypothesis = static_cast<int>(h);
-        result.map = std::move(c);
-      }
+  for (Run& run : runs) {
+    result.iterations += run.iterations;
+    result.start_residuals.push_back(run.residual);
+    if (run.residual < best) {
+      best = run.residual;
+      result.residual = run.residual;
+      result.winning_start = run.first;
+      result.winning_hypothesis = static_cast<int>(run.hypothesis);
+      result.map = std::move(run.map);
     }
   }
   if (stop) stop();
