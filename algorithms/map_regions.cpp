@@ -7,18 +7,22 @@
 
 namespace isoring::map_regions {
 
-Eigen::MatrixXd embedding(const Eigen::MatrixXd& vectors, const Eigen::VectorXd& eigenvalues, const std::vector<int>& vertices,
-                          int dimensions) {
-  if (eigenvalues.size() != vectors.cols()) throw std::invalid_argument("map_regions: one eigenvalue per eigenfunction is needed");
-  if (dimensions < 1) throw std::invalid_argument("map_regions: at least one dimension");
+Eigen::MatrixXd embedding(const Eigen::MatrixXd& vectors, const Eigen::VectorXd& eigenvalues,
+                          const std::vector<int>& vertices, int dimensions) {
+  if (eigenvalues.size() != vectors.cols())
+    throw std::invalid_argument("map_regions: one eigenvalue per eigenfunction is needed");
+  if (dimensions < 1)
+    throw std::invalid_argument("map_regions: at least one dimension");
   for (int v : vertices)
-    if (v < 0 || v >= vectors.rows()) throw std::invalid_argument("map_regions: vertex out of range");
+    if (v < 0 || v >= vectors.rows())
+      throw std::invalid_argument("map_regions: vertex out of range");
   // A component's constant has eigenvalue 0 up to the solver's tolerance; relative to the largest
   // eigenvalue so that the cut does not depend on how many eigenpairs were computed.
   const double zero = 1e-8 * std::max(1.0, eigenvalues.size() > 0 ? eigenvalues.maxCoeff() : 0.0);
   std::vector<Eigen::Index> used;
   for (Eigen::Index j = 0; j < eigenvalues.size() && static_cast<int>(used.size()) < dimensions; ++j)
-    if (eigenvalues[j] > zero) used.push_back(j);
+    if (eigenvalues[j] > zero)
+      used.push_back(j);
   Eigen::MatrixXd out(static_cast<Eigen::Index>(vertices.size()), static_cast<Eigen::Index>(used.size()));
   for (size_t c = 0; c < used.size(); ++c) {
     const double scale = 1.0 / std::sqrt(eigenvalues[used[c]]);
@@ -29,12 +33,14 @@ Eigen::MatrixXd embedding(const Eigen::MatrixXd& vectors, const Eigen::VectorXd&
 }
 
 std::vector<std::vector<int>> regions(const Eigen::MatrixXd& points, const Options& options) {
-  if (options.count < 0) throw std::invalid_argument("map_regions: a negative count of regions");
+  if (options.count < 0)
+    throw std::invalid_argument("map_regions: a negative count of regions");
   if (!(options.fraction > 0.0 && options.fraction <= 1.0))
     throw std::invalid_argument("map_regions: the fraction of matches in a region must be in (0, 1]");
   const Eigen::Index n = points.rows();
   std::vector<std::vector<int>> out;
-  if (n == 0 || options.count == 0) return out;
+  if (n == 0 || options.count == 0)
+    return out;
   const auto size = static_cast<size_t>(std::max(1.0, std::ceil(options.fraction * static_cast<double>(n))));
   auto distances_to = [&](const Eigen::RowVectorXd& p) -> Eigen::VectorXd {
     return (points.rowwise() - p).rowwise().norm();
@@ -51,9 +57,10 @@ std::vector<std::vector<int>> regions(const Eigen::MatrixXd& points, const Optio
     std::stable_sort(order.begin(), order.end(), [&](int a, int b) { return d[a] < d[b]; });
     order.resize(size);
     std::sort(order.begin(), order.end());
-    if (std::find(out.begin(), out.end(), order) == out.end()) out.push_back(std::move(order));
+    if (std::find(out.begin(), out.end(), order) == out.end())
+      out.push_back(std::move(order));
   }
   return out;
 }
 
-}  // namespace isoring::map_regions
+} // namespace isoring::map_regions

@@ -15,19 +15,19 @@ namespace isoring::map_regions {
 
 struct Options {
   int count = 6;          // seeds, spread apart by farthest-point sampling in the embedding
-  double fraction = 0.35;  // share of the matches in each region (the nearest to its seed)
+  double fraction = 0.35; // share of the matches in each region (the nearest to its seed)
   int dimensions = 20;    // non-constant eigenfunctions in the embedding
 };
 
 // The commute-time embedding of `vertices`: one row each, from `vectors` (#V x k, orthonormal under the
 // mass) and their `eigenvalues`; eigenfunctions with an eigenvalue of (near) 0, the constants of each
 // connected component, are left out.
-Eigen::MatrixXd embedding(const Eigen::MatrixXd& vectors, const Eigen::VectorXd& eigenvalues, const std::vector<int>& vertices,
-                          int dimensions);
+Eigen::MatrixXd embedding(const Eigen::MatrixXd& vectors, const Eigen::VectorXd& eigenvalues,
+                          const std::vector<int>& vertices, int dimensions);
 
 // Up to options.count distinct regions, each the indices (ascending) of the options.fraction nearest
 // rows of `points` (the embedded source vertices of the matches) to one seed row. The first seed is the
 // row farthest from the centroid, each next one the row farthest from the seeds so far.
 std::vector<std::vector<int>> regions(const Eigen::MatrixXd& points, const Options& options);
 
-}  // namespace isoring::map_regions
+} // namespace isoring::map_regions

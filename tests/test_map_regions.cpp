@@ -21,27 +21,30 @@ namespace {
 // Points 0, 1, ..., n - 1 on a line, one per row.
 Eigen::MatrixXd line(int n) {
   Eigen::MatrixXd p(n, 1);
-  for (int i = 0; i < n; ++i) p(i, 0) = i;
+  for (int i = 0; i < n; ++i)
+    p(i, 0) = i;
   return p;
 }
 
 std::vector<int> range(int first, int last) {
   std::vector<int> v;
-  for (int i = first; i <= last; ++i) v.push_back(i);
+  for (int i = first; i <= last; ++i)
+    v.push_back(i);
   return v;
 }
 
-}  // namespace
+} // namespace
 
 TEST_CASE("map_regions::embedding leaves out the constant and scales each eigenfunction by 1 / sqrt(lambda)") {
   const Surface s = primitives::icosphere(1.0, 2);
   const auto basis = laplace::smallest_eigenpairs(s, 9);
   const std::vector<int> vertices = {0, 7, 30, 41};
   const Eigen::MatrixXd e = map_regions::embedding(basis.vectors, basis.eigenvalues, vertices, 20);
-  REQUIRE(e.cols() == 8);  // 9 eigenpairs, the constant left out
+  REQUIRE(e.cols() == 8); // 9 eigenpairs, the constant left out
   REQUIRE(e.rows() == 4);
   for (int r = 0; r < 4; ++r)
-    for (int c = 0; c < 8; ++c) CHECK(e(r, c) == doctest::Approx(basis.vectors(vertices[r], c + 1) / std::sqrt(basis.eigenvalues[c + 1])));
+    for (int c = 0; c < 8; ++c)
+      CHECK(e(r, c) == doctest::Approx(basis.vectors(vertices[r], c + 1) / std::sqrt(basis.eigenvalues[c + 1])));
   // Fewer dimensions: the first non-constant ones.
   const Eigen::MatrixXd three = map_regions::embedding(basis.vectors, basis.eigenvalues, vertices, 3);
   CHECK(three.cols() == 3);
@@ -53,8 +56,10 @@ TEST_CASE("map_regions::embedding leaves out the constant and scales each eigenf
   const double ratio = (all.row(0) - all.row(1)).norm() / (s.positions[0] - s.positions[1]).norm();
   for (int i = 2; i < s.n_vertices(); i += 17) {
     const int j = (i * 7) % s.n_vertices();
-    if (i == j) continue;
-    CHECK((all.row(i) - all.row(j)).norm() / (s.positions[i] - s.positions[j]).norm() == doctest::Approx(ratio).epsilon(0.02));
+    if (i == j)
+      continue;
+    CHECK((all.row(i) - all.row(j)).norm() / (s.positions[i] - s.positions[j]).norm() ==
+          doctest::Approx(ratio).epsilon(0.02));
   }
 }
 
@@ -64,8 +69,10 @@ TEST_CASE("map_regions::embedding leaves out every component's constant") {
   std::vector<Vec3> positions = one.positions;
   std::vector<Face> faces = one.faces;
   const int n = one.n_vertices();
-  for (const Vec3& p : one.positions) positions.push_back(p + Vec3(5, 0, 0));
-  for (const Face& f : one.faces) faces.push_back({f[0] + n, f[1] + n, f[2] + n});
+  for (const Vec3& p : one.positions)
+    positions.push_back(p + Vec3(5, 0, 0));
+  for (const Face& f : one.faces)
+    faces.push_back({f[0] + n, f[1] + n, f[2] + n});
   const Surface two = Surface::build(positions, faces);
   const auto basis = laplace::smallest_eigenpairs(two, 6);
   CHECK(basis.eigenvalues[1] < 1e-6);
@@ -117,21 +124,23 @@ TEST_CASE("map_regions refuses bad input") {
 }
 
 TEST_CASE("zoomout node: each region of the first map is one more run, from k_start") {
-  const std::string graph = testing::kSmallPairGraph +
-                            "  refine:   {type: refine, in: {correspondences: match.correspondences, source: geo_src.geodesics, "
-                            "target: geo_tgt.geodesics}, params: {spacing: 0.06}}\n"
-                            "  lap_src:  {type: laplacian, in: {mesh: src.mesh}, params: {eigenpairs: 30}}\n"
-                            "  lap_tgt:  {type: laplacian, in: {mesh: tgt.mesh}, params: {eigenpairs: 30}}\n"
-                            "  zoomout:  {type: zoomout, in: {correspondences: refine.correspondences, source: lap_src.basis, "
-                            "target: lap_tgt.basis}, params: {k_end: 30, step: 2, orientation: any, regions: 3}}\n"
-                            "  zo_error: {type: error, in: {correspondences: zoomout.correspondences, geodesics: geo_tgt.geodesics}, "
-                            "params: {truth: identity}}\n";
+  const std::string graph =
+      testing::kSmallPairGraph +
+      "  refine:   {type: refine, in: {correspondences: match.correspondences, source: geo_src.geodesics, "
+      "target: geo_tgt.geodesics}, params: {spacing: 0.06}}\n"
+      "  lap_src:  {type: laplacian, in: {mesh: src.mesh}, params: {eigenpairs: 30}}\n"
+      "  lap_tgt:  {type: laplacian, in: {mesh: tgt.mesh}, params: {eigenpairs: 30}}\n"
+      "  zoomout:  {type: zoomout, in: {correspondences: refine.correspondences, source: lap_src.basis, "
+      "target: lap_tgt.basis}, params: {k_end: 30, step: 2, orientation: any, regions: 3}}\n"
+      "  zo_error: {type: error, in: {correspondences: zoomout.correspondences, geodesics: geo_tgt.geodesics}, "
+      "params: {truth: identity}}\n";
   auto run = testing::run_snippet(graph);
   REQUIRE_MESSAGE(run.result.ok, run.result.error);
-  const auto node = std::find_if(run.result.nodes.begin(), run.result.nodes.end(), [](const auto& n) { return n.id == "zoomout"; });
+  const auto node =
+      std::find_if(run.result.nodes.begin(), run.result.nodes.end(), [](const auto& n) { return n.id == "zoomout"; });
   REQUIRE(node != run.result.nodes.end());
   const auto& metrics = node->metrics;
-  CHECK(metrics["zoomout_runs"].get<int>() == 3 + 3);  // the map as given from 3 first sizes, each region once
+  CHECK(metrics["zoomout_runs"].get<int>() == 3 + 3); // the map as given from 3 first sizes, each region once
   CHECK(metrics.contains("zoomout_region"));
   CHECK(run.output<Metrics>("zo_error", "metrics")->values["best_error"].get<double>() < 0.03);
   // Without regions only the map as given runs.
@@ -143,8 +152,8 @@ TEST_CASE("zoomout node: each region of the first map is one more run, from k_st
   CHECK(none_node->metrics["zoomout_runs"].get<int>() == 3);
   CHECK(none_node->metrics["zoomout_region"].get<int>() == 0);
   // Out-of-range params are refused when the graph loads, naming the param.
-  for (const std::string bad : {"zoomout.regions=-1", "zoomout.regions=33", "zoomout.region_fraction=0",
-                                "zoomout.region_fraction=1.5"}) {
+  for (const std::string bad :
+       {"zoomout.regions=-1", "zoomout.regions=33", "zoomout.region_fraction=0", "zoomout.region_fraction=1.5"}) {
     try {
       testing::run_snippet(graph, {bad});
       FAIL("accepted " << bad);

@@ -25,12 +25,12 @@ struct PairRun {
 // graphs/paper.yaml on tosca5k A -> B with the vts ground truth, no pictures.
 PairRun run_pair(const std::string& a, const std::string& b, const std::vector<std::string>& extra = {}) {
   const auto data = testing::shared_data();
-  if (data.empty()) return {};
+  if (data.empty())
+    return {};
   const auto dir = data / "tosca5k";
   const auto corres = dir / "corres";
   std::vector<std::string> overrides = {
-      "source=" + (dir / (a + ".off")).string(),
-      "target=" + (dir / (b + ".off")).string(),
+      "source=" + (dir / (a + ".off")).string(), "target=" + (dir / (b + ".off")).string(),
       "truth=vts:" + (corres / (a + ".vts")).string() + "," + (corres / (b + ".vts")).string(),
       "truth_sym=vts:" + (corres / (a + ".vts")).string() + "," + (corres / (b + ".sym.vts")).string(),
       "pictures=false"};
@@ -43,7 +43,7 @@ PairRun run_pair(const std::string& a, const std::string& b, const std::vector<s
   return r;
 }
 
-}  // namespace
+} // namespace
 
 TEST_CASE("tosca5k: the paper graph meets the target on a pair of each class") {
   if (testing::shared_data().empty()) {

@@ -16,4 +16,4 @@ void keep_freed_memory();
 // transparent huge pages; when the exec fails the run goes on as it is.
 void use_huge_pages(char** argv);
 
-}  // namespace isoring::cli
+} // namespace isoring::cli
