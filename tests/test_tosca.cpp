@@ -52,11 +52,14 @@ TEST_CASE("tosca5k: the paper graph meets the target on a pair of each class") {
   }
   // cat1 -> cat10 is the weakest of the held-out sample (docs/results.md); michael11 -> michael17 needs
   // the orientation starts of the zoomout node.
-  for (const auto& [a, b] : std::vector<std::pair<std::string, std::string>>{
+  // A plain pair, not a structured binding: clang 14 (the sanitizer build) cannot capture bindings in
+  // the lambdas the CHECK macros expand to.
+  for (const auto& pair : std::vector<std::pair<std::string, std::string>>{
            {"cat1", "cat10"}, {"centaur0", "centaur2"}, {"david0", "david1"}, {"michael11", "michael17"}}) {
-    const PairRun r = run_pair(a, b);
-    CHECK_MESSAGE(r.best_error <= 0.10, a << " -> " << b);
-    CHECK_MESSAGE(r.n_matches >= 25, a << " -> " << b);
+    const std::string name = pair.first + " -> " + pair.second;
+    const PairRun r = run_pair(pair.first, pair.second);
+    CHECK_MESSAGE(r.best_error <= 0.10, name);
+    CHECK_MESSAGE(r.n_matches >= 25, name);
   }
 }
 
