@@ -16,12 +16,13 @@ Eigen::MatrixXd embedding(const Eigen::MatrixXd& vectors, const Eigen::VectorXd&
   for (int v : vertices)
     if (v < 0 || v >= vectors.rows())
       throw std::invalid_argument("map_regions: vertex out of range");
-  // A component's constant has eigenvalue 0 up to the solver's tolerance; relative to the largest
-  // eigenvalue so that the cut does not depend on how many eigenpairs were computed.
-  const double zero = 1e-8 * std::max(1.0, eigenvalues.size() > 0 ? eigenvalues.maxCoeff() : 0.0);
+  // A component's constant has eigenvalue 0 up to the solver's tolerance. The eigenvalues are those of
+  // the shape scaled to unit area (laplace::Basis), where the first non-constant one is of order 10
+  // (a sphere's is 8 pi), so one absolute cut fits every mesh.
+  constexpr double kZero = 1e-6;
   std::vector<Eigen::Index> used;
   for (Eigen::Index j = 0; j < eigenvalues.size() && static_cast<int>(used.size()) < dimensions; ++j)
-    if (eigenvalues[j] > zero)
+    if (eigenvalues[j] > kZero)
       used.push_back(j);
   Eigen::MatrixXd out(static_cast<Eigen::Index>(vertices.size()), static_cast<Eigen::Index>(used.size()));
   for (size_t c = 0; c < used.size(); ++c) {
@@ -37,9 +38,12 @@ std::vector<std::vector<int>> regions(const Eigen::MatrixXd& points, const Optio
     throw std::invalid_argument("map_regions: a negative count of regions");
   if (!(options.fraction > 0.0 && options.fraction <= 1.0))
     throw std::invalid_argument("map_regions: the fraction of matches in a region must be in (0, 1]");
+  if (!points.allFinite())
+    throw std::invalid_argument("map_regions: the embedded points must be finite");
   const Eigen::Index n = points.rows();
   std::vector<std::vector<int>> out;
-  if (n == 0 || options.count == 0)
+  // No columns (a basis of constants only) give no distances to tell regions apart by.
+  if (n == 0 || points.cols() == 0 || options.count == 0)
     return out;
   const auto size = static_cast<size_t>(std::max(1.0, std::ceil(options.fraction * static_cast<double>(n))));
   auto distances_to = [&](const Eigen::RowVectorXd& p) -> Eigen::VectorXd {

@@ -160,7 +160,7 @@ void draw_segments(const std::vector<Segment>& segments, double width) {
 }  // namespace
 
 Image render(const Scene& scene, const RenderOptions& options) {
-  if (options.width < 1 || options.height < 0 || options.supersample < 1)
+  if (options.width < 1 || options.height < 0 || options.max_height < 0 || options.supersample < 1)
     throw std::runtime_error("picture size must be positive");
   Box box;
   for (const auto& m : scene.meshes)
@@ -174,14 +174,22 @@ Image render(const Scene& scene, const RenderOptions& options) {
   // Fit the box into the picture's aspect ratio, with a 4% margin.
   Vec3 centre = (box.lo + box.hi) / 2, half = (box.hi - box.lo) / 2 * 1.04;
   half = half.cwiseMax(Vec3::Constant(1e-9 + 1e-6 * half.maxCoeff()));
-  const int height = options.height > 0 ? options.height
-                                        : static_cast<int>(std::lround(std::clamp(half.y() / half.x(), 0.25, 2.0) * options.width));
-  const int w = options.width * options.supersample, h = height * options.supersample;
+  int width = options.width;
+  int height = options.height;
+  if (height == 0) {
+    const double tall = std::clamp(half.y() / half.x(), 0.25, 2.0);
+    height = static_cast<int>(std::lround(tall * width));
+    if (options.max_height > 0 && height > options.max_height) {
+      height = options.max_height;
+      width = std::max(1, static_cast<int>(std::lround(height / tall)));
+    }
+  }
+  const int w = width * options.supersample, h = height * options.supersample;
   // llvmpipe's largest framebuffer; checked before the buffer is allocated.
   constexpr int kMaxSide = 16384;
   if (w > kMaxSide || h > kMaxSide)
     throw std::runtime_error(fmt::format("a {}x{} picture ({}x supersampled) is larger than the renderer's {}x{}",
-                                         options.width, height, options.supersample, kMaxSide, kMaxSide));
+                                         width, height, options.supersample, kMaxSide, kMaxSide));
   const double aspect = static_cast<double>(w) / h;
   if (half.x() / half.y() < aspect) half.x() = half.y() * aspect;
   else half.y() = half.x() / aspect;

@@ -12,6 +12,8 @@ std::vector<ParamSpec> picture_params(const std::string& default_file) {
       string_param("file", default_file, "PNG file name in the run folder"),
       int_param("width", 1600, "picture width in pixels", 64, 4096),
       int_param("height", 0, "picture height in pixels (0: fitted to the shapes)", 0, 4096),
+      int_param("max_height", 1000,
+                "with height 0, a taller fit is drawn this tall and proportionally narrower (0: no limit)", 0, 4096),
       choice_param("up", "z", {"x", "y", "z", "-x", "-y", "-z"}, "the world axis that points up in the picture"),
       real_param("turn", 0.0, "degrees to turn the camera about up, from the side where the shape is widest", -360, 360),
       real_param("tilt", 10.0, "degrees the camera looks down from the horizontal", -90, 90),
@@ -56,6 +58,7 @@ std::string write_picture(NodeContext& ctx, const render::Scene& scene) {
   render::RenderOptions options;
   options.width = static_cast<int>(ctx.params().integer("width"));
   options.height = static_cast<int>(ctx.params().integer("height"));
+  options.max_height = static_cast<int>(ctx.params().integer("max_height"));
   const std::string& file = ctx.params().string("file");
   try {
     ctx.write_file(file, encode_png(render::render(scene, options)));

@@ -11,7 +11,7 @@
 
 namespace isoring::nodes {
 
-// draw, file, width, height, up, turn, tilt.
+// draw, file, width, height, max_height, up, turn, tilt.
 std::vector<engine::ParamSpec> picture_params(const std::string& default_file);
 
 // Two meshes in the camera of the params (fitted to `first`), side by side, left to right.

@@ -35,11 +35,11 @@ const char* kind_note(Part kind) {
 std::vector<Start> oriented_starts(NodeContext& ctx, const Correspondences& c,
                                    const std::vector<std::vector<zoomout::Pair>>& hypotheses,
                                    const std::string& orientation, size_t enough) {
-  std::vector<Start> starts;
   auto as_given = [&] {
+    std::vector<Start> given;
     for (size_t h = 0; h < hypotheses.size(); ++h)
-      starts.push_back({hypotheses[h], static_cast<int>(h), Part::whole});
-    return starts;
+      given.push_back({hypotheses[h], static_cast<int>(h), Part::whole});
+    return given;
   };
   if (orientation == "any")
     return as_given();
@@ -50,6 +50,7 @@ std::vector<Start> oriented_starts(NodeContext& ctx, const Correspondences& c,
                          c.source->name, c.target->name, c.source->inconsistent_edges, c.target->inconsistent_edges));
     return as_given();
   }
+  std::vector<Start> starts;
   std::vector<std::string> notes;
   double first_agreeing = 1.0;
   for (size_t h = 0; h < hypotheses.size(); ++h) {
@@ -183,6 +184,8 @@ NodeType zoomout_node_type() {
         first.push_back(&m);
       }
     }
+    if (hypotheses.empty())
+      throw NodeError("no matches to start from");
     for (size_t h = 0; h < hypotheses.size(); ++h)
       if (static_cast<int>(hypotheses[h].size()) < o.k_start)
         throw NodeError(fmt::format("{} matches{} cannot fit a functional map of k_start = {} functions",

@@ -5,6 +5,7 @@
 #include "engine/graph_loader.h"
 
 #include <filesystem>
+#include <stdexcept>
 #include <string>
 #include <vector>
 
@@ -17,6 +18,13 @@ struct SnippetRun {
   template <class T>
   std::shared_ptr<const T> output(const std::string& node, const std::string& port) const {
     return result.output<T>(graph, node, port);
+  }
+
+  // One node's own metrics; throws (which fails the test) when the run has no such node.
+  const nlohmann::json& metrics_of(const std::string& node) const {
+    for (const auto& n : result.nodes)
+      if (n.id == node) return n.metrics;
+    throw std::runtime_error("the run has no node " + node);
   }
 };
 

@@ -175,18 +175,27 @@ TEST_CASE("the binary re-executes itself once with glibc's huge-page heap, unles
     MESSAGE("skipped: this kernel offers no transparent huge pages");
     return;
   }
+  // The children inherit this environment: none of the variables involved may be set already.
+  for (const char* name : {"GLIBC_TUNABLES", "ISORING_HUGE_PAGES", "ISORING_REEXECUTED"})
+    if (std::getenv(name)) {
+      MESSAGE("skipped: " << name << " is set in the test's environment");
+      return;
+    }
   const fs::path dir = isoring::testing::fresh_dir("cli-huge-pages");
   const fs::path graph = dir / "pair.yaml";
   std::ofstream(graph) << isoring::testing::kSmallPairGraph;
   const std::string tunable = "glibc.malloc.hugetlb=1";
   pid_t pid = spawn({ISORING_BINARY, "run", graph.string(), "--out", (dir / "on").string(), "-q"}, dir / "on.txt");
+  // The environment the image was started with: the re-executed one has the tunable and the marker.
   CHECK(environment_has(pid, tunable, 5.0));
+  CHECK(environment_has(pid, "ISORING_REEXECUTED=1", 0.0));
   CHECK(wait_exit(pid) == 0);
   CHECK(fs::exists(dir / "on" / "metrics.json"));
   setenv("ISORING_HUGE_PAGES", "0", 1);
   pid = spawn({ISORING_BINARY, "run", graph.string(), "--out", (dir / "off").string(), "-q"}, dir / "off.txt");
   unsetenv("ISORING_HUGE_PAGES");
   CHECK_FALSE(environment_has(pid, tunable, 0.3));
+  CHECK_FALSE(environment_has(pid, "ISORING_REEXECUTED", 0.0));
   CHECK(wait_exit(pid) == 0);
   // The same results either way (only the times differ).
   auto results = [&](const char* run) {

@@ -9,7 +9,6 @@
 #include <doctest/doctest.h>
 #include <nlohmann/json.hpp>
 
-#include <algorithm>
 #include <cmath>
 #include <stdexcept>
 #include <vector>
@@ -104,6 +103,7 @@ TEST_CASE("map_regions::regions: seeds by farthest-point sampling, each region i
   REQUIRE(r.size() == 1);
   CHECK(r[0] == std::vector<int>{0});
   CHECK(map_regions::regions(Eigen::MatrixXd(0, 3), o).empty());
+  CHECK(map_regions::regions(Eigen::MatrixXd(5, 0), o).empty());  // no dimensions: no distances
   o.count = 0;
   CHECK(map_regions::regions(line(10), o).empty());
 }
@@ -136,21 +136,14 @@ TEST_CASE("zoomout node: each region of the first map is one more run, from k_st
       "params: {truth: identity}}\n";
   auto run = testing::run_snippet(graph);
   REQUIRE_MESSAGE(run.result.ok, run.result.error);
-  const auto node =
-      std::find_if(run.result.nodes.begin(), run.result.nodes.end(), [](const auto& n) { return n.id == "zoomout"; });
-  REQUIRE(node != run.result.nodes.end());
-  const auto& metrics = node->metrics;
+  const auto& metrics = run.metrics_of("zoomout");
   CHECK(metrics["zoomout_runs"].get<int>() == 3 + 3); // the map as given from 3 first sizes, each region once
-  CHECK(metrics.contains("zoomout_region"));
   CHECK(run.output<Metrics>("zo_error", "metrics")->values["best_error"].get<double>() < 0.03);
   // Without regions only the map as given runs.
   auto none = testing::run_snippet(graph, {"zoomout.regions=0"});
   REQUIRE_MESSAGE(none.result.ok, none.result.error);
-  const auto none_node =
-      std::find_if(none.result.nodes.begin(), none.result.nodes.end(), [](const auto& n) { return n.id == "zoomout"; });
-  REQUIRE(none_node != none.result.nodes.end());
-  CHECK(none_node->metrics["zoomout_runs"].get<int>() == 3);
-  CHECK(none_node->metrics["zoomout_region"].get<int>() == 0);
+  CHECK(none.metrics_of("zoomout")["zoomout_runs"].get<int>() == 3);
+  CHECK(none.metrics_of("zoomout")["zoomout_region"].get<int>() == 0);
   // Out-of-range params are refused when the graph loads, naming the param.
   for (const std::string bad :
        {"zoomout.regions=-1", "zoomout.regions=33", "zoomout.region_fraction=0", "zoomout.region_fraction=1.5"}) {

@@ -38,12 +38,7 @@ std::vector<int> mirror_of(const Surface& s) {
 }
 
 // The zoomout node's metrics of a run through the engine.
-const nlohmann::json& zoomout_metrics(const testing::SnippetRun& run) {
-  const auto node =
-      std::find_if(run.result.nodes.begin(), run.result.nodes.end(), [](const auto& n) { return n.id == "zoomout"; });
-  REQUIRE(node != run.result.nodes.end());
-  return node->metrics;
-}
+const nlohmann::json& zoomout_metrics(const testing::SnippetRun& run) { return run.metrics_of("zoomout"); }
 
 std::vector<int> all_vertices(const Surface& s) {
   std::vector<int> v(s.positions.size());

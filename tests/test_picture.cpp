@@ -116,6 +116,30 @@ TEST_CASE("render: a height of 0 follows the scene's aspect ratio; an impossible
   CHECK_THROWS_AS(render::render(scene, options), std::runtime_error);
 }
 
+TEST_CASE("render: a tall fit over max_height is drawn that tall and proportionally narrower") {
+  render::Scene scene;
+  scene.segments.push_back({Vec3(0, 0, 0), Vec3(1, 2, 0), {0, 0, 0}});  // twice as tall as wide
+  render::RenderOptions options;
+  options.width = 400;
+  options.height = 0;
+  CHECK(render::render(scene, options).height == 800);  // no limit by default
+  options.max_height = 300;
+  const Image im = render::render(scene, options);
+  CHECK(im.height == 300);
+  CHECK(im.width == 150);
+  CHECK(painted(im) > 100);
+  // A fit under the limit, or a height given, is left alone.
+  options.max_height = 1000;
+  CHECK(render::render(scene, options).height == 800);
+  options.height = 500;
+  options.max_height = 300;
+  const Image given = render::render(scene, options);
+  CHECK(given.width == 400);
+  CHECK(given.height == 500);
+  options.max_height = -1;
+  CHECK_THROWS_AS(render::render(scene, options), std::runtime_error);
+}
+
 TEST_CASE("camera: a rotation that keeps up up and looks across the thinnest horizontal direction") {
   // Long in x, tall in z, thin in y.
   std::vector<Vec3> points;

@@ -9,9 +9,11 @@
 #include "tests/node_runner.h"
 
 #include <doctest/doctest.h>
+#include <oneapi/tbb/task_arena.h>
 
 #include <Eigen/Geometry>
 
+#include <atomic>
 #include <cmath>
 #include <numbers>
 #include <random>
@@ -43,6 +45,24 @@ struct BentPair {
   Surface b = procedural::creature({64, 28, 1.2, 0.3});
   laplace::Basis ba = laplace::smallest_eigenpairs(a, 30);
   laplace::Basis bb = laplace::smallest_eigenpairs(b, 30);
+};
+
+// Two maps of every 5th vertex of a BentPair to start from: `noise` sends each to a random vertex,
+// `near` to the next vertex (the identity, slightly off); with the samples and candidates they map.
+struct TwoStarts {
+  std::vector<zoomout::Pair> noise, near;
+  std::vector<int> queries, samples, candidates;
+  TwoStarts(const BentPair& pair, unsigned seed) {
+    std::mt19937 rng(seed);
+    std::uniform_int_distribution<int> any(0, pair.b.n_vertices() - 1);
+    for (int v = 0; v + 1 < pair.a.n_vertices(); v += 5) {
+      noise.push_back({v, any(rng)});
+      near.push_back({v, v + 1});
+      queries.push_back(v);
+    }
+    samples = sampling::poisson_sample(pair.a, 0.04 * std::sqrt(pair.a.area));
+    candidates = sampling::poisson_sample(pair.b, 0.02 * std::sqrt(pair.b.area));
+  }
 };
 
 // Nodes to append to testing::kSmallPairGraph: both bases, zoomout from `start`, and its error.
@@ -234,26 +254,43 @@ TEST_CASE("zoomout::refine: the bijective fit recovers the identity too") {
 TEST_CASE("zoomout::refine: of two starting maps, the run from the better one wins") {
   if (skipped_without_spectra()) return;
   const BentPair pair;
-  const Surface &a = pair.a, &b = pair.b;
-  const laplace::Basis &ba = pair.ba, &bb = pair.bb;
-  // Hypothesis 0: every query sent to a random vertex; hypothesis 1: the identity, slightly off.
-  std::mt19937 rng(5);
-  std::uniform_int_distribution<int> any(0, b.n_vertices() - 1);
-  std::vector<zoomout::Pair> noise, near;
-  std::vector<int> queries;
-  for (int v = 0; v + 1 < a.n_vertices(); v += 5) {
-    noise.push_back({v, any(rng)});
-    near.push_back({v, v + 1});
-    queries.push_back(v);
-  }
+  const TwoStarts t(pair, 5);
   zoomout::Options o;
   o.k_end = 30;
-  const auto samples = sampling::poisson_sample(a, 0.04 * std::sqrt(a.area));
-  const auto candidates = sampling::poisson_sample(b, 0.02 * std::sqrt(b.area));
-  const auto r = zoomout::refine(ba.vectors, bb.vectors, {noise, near}, samples, candidates, queries, o);
+  const auto r = zoomout::refine(pair.ba.vectors, pair.bb.vectors, {t.noise, t.near}, t.samples, t.candidates, t.queries, o);
   CHECK(r.winning_hypothesis == 1);
   CHECK(r.start_residuals.size() == static_cast<size_t>(2 * o.starts));
-  CHECK(hit_rate(b, queries, r.targets, 0.05) >= 0.95);
+  CHECK(hit_rate(pair.b, t.queries, r.targets, 0.05) >= 0.95);
+}
+
+TEST_CASE("zoomout::refine: the runs go in parallel, yet the result is the same at any thread count; a stop ends them") {
+  if (skipped_without_spectra()) return;
+  const BentPair pair;
+  const TwoStarts t(pair, 11);
+  const auto &noise = t.noise, &near = t.near;
+  const auto &queries = t.queries, &samples = t.samples, &candidates = t.candidates;
+  zoomout::Options o;
+  o.k_end = 30;
+  auto run = [&] { return zoomout::refine(pair.ba.vectors, pair.bb.vectors, {noise, near, noise}, samples, candidates, queries, o); };
+  const auto all = run();
+  zoomout::Result one;
+  tbb::task_arena(1).execute([&] { one = run(); });
+  CHECK(one.targets == all.targets);
+  CHECK(one.start_residuals == all.start_residuals);
+  CHECK(one.winning_hypothesis == all.winning_hypothesis);
+  CHECK(one.winning_start == all.winning_start);
+  CHECK(one.iterations == all.iterations);
+  CHECK((one.map - all.map).norm() == 0.0);
+  // Hypotheses 0 and 2 are the same map: their runs give the same residuals, in order.
+  REQUIRE(all.start_residuals.size() == static_cast<size_t>(3 * o.starts));
+  for (int i = 0; i < o.starts; ++i) CHECK(all.start_residuals[i] == all.start_residuals[2 * o.starts + i]);
+  // A stop thrown from inside the runs reaches the caller.
+  std::atomic<int> calls{0};
+  auto stop = [&] {
+    if (++calls == 5) throw std::runtime_error("stopped");
+  };
+  CHECK_THROWS_WITH_AS(zoomout::refine(pair.ba.vectors, pair.bb.vectors, {noise, near}, samples, candidates, queries, o, stop),
+                       "stopped", std::runtime_error);
 }
 
 TEST_CASE("zoomout::refine validates its input") {

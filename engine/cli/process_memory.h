@@ -11,9 +11,11 @@ void keep_freed_memory();
 
 // Transparent huge pages for the heap (glibc's tunable glibc.malloc.hugetlb=1: 2 MiB pages, so 512
 // times fewer faults). Tunables are read when a process starts, so this re-executes the program once
-// with the tunable added to GLIBC_TUNABLES; the process (and its pid) stays the same. It does nothing
-// when the tunable is already set, when ISORING_HUGE_PAGES=0, off glibc, or when the kernel offers no
-// transparent huge pages; when the exec fails the run goes on as it is.
+// with the tunable added to GLIBC_TUNABLES; the process (and its pid) stays the same, and a marker in
+// the environment stops the new image from doing it again. It does nothing when the user set the
+// tunable, when ISORING_HUGE_PAGES is 0, off, false or no, in a setuid (secure-mode) process, off
+// glibc, or when the kernel offers no transparent huge pages; when the exec fails the run goes on as
+// it is.
 void use_huge_pages(char** argv);
 
 } // namespace isoring::cli
