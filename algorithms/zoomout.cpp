@@ -3,6 +3,7 @@
 #include <Eigen/QR>
 #include <Eigen/SVD>
 #include <oneapi/tbb/parallel_for.h>
+#include <oneapi/tbb/task_group.h>
 
 #include <algorithm>
 #include <cmath>
@@ -74,6 +75,9 @@ std::vector<int> nearest_rows(const Eigen::MatrixXd& points, const Eigen::Matrix
   std::vector<int> nearest(static_cast<size_t>(points.rows()), -1);
   constexpr Eigen::Index kBlock = 256;  // rows per product: a block of distances stays in a few MiB
   const Eigen::Index blocks = (points.rows() + kBlock - 1) / kBlock;
+  // Its own task group: when this runs inside one of refine's parallel runs and another run throws (a
+  // stop), the cancellation would otherwise skip blocks here and leave -1 in `nearest`.
+  tbb::task_group_context own(tbb::task_group_context::isolated);
   tbb::parallel_for(Eigen::Index{0}, blocks, [&](Eigen::Index b) {
     const Eigen::Index first = b * kBlock, rows = std::min(kBlock, points.rows() - first);
     // |p - s|^2 = |s|^2 - 2 p.s + |p|^2; the last term does not change the argmin. Sites x points, so
@@ -92,7 +96,7 @@ std::vector<int> nearest_rows(const Eigen::MatrixXd& points, const Eigen::Matrix
       }
       nearest[static_cast<size_t>(first + r)] = static_cast<int>(best);
     }
-  });
+  }, own);
   return nearest;
 }
 
