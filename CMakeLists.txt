@@ -46,6 +46,8 @@ find_package(fmt REQUIRED)
 find_package(CLI11 REQUIRED)
 find_package(nlohmann_json 3 REQUIRED)
 find_package(PNG REQUIRED)
+# The k-d tree of the dense maps' nearest neighbours (header only).
+find_package(nanoflann REQUIRED)
 # Pictures render offscreen through Mesa's OSMesa (software OpenGL: no display, no GPU).
 find_path(OSMESA_INCLUDE_DIR GL/osmesa.h)
 find_library(OSMESA_LIBRARY OSMesa)
@@ -98,7 +100,7 @@ file(GLOB ISORING_ALGORITHM_SOURCES CONFIGURE_DEPENDS algorithms/*.cpp)
 list(FILTER ISORING_ALGORITHM_SOURCES EXCLUDE REGEX "geodesic_exact\\.cpp$")
 add_library(isoring_algorithms STATIC ${ISORING_ALGORITHM_SOURCES})
 target_include_directories(isoring_algorithms PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
-target_link_libraries(isoring_algorithms PUBLIC Eigen3::Eigen TBB::tbb OpenMeshCore OpenMeshTools fmt::fmt
+target_link_libraries(isoring_algorithms PUBLIC Eigen3::Eigen TBB::tbb OpenMeshCore OpenMeshTools fmt::fmt nanoflann::nanoflann
                                           PRIVATE isoring_warnings PNG::PNG ${OSMESA_LIBRARY})
 target_include_directories(isoring_algorithms PRIVATE ${OSMESA_INCLUDE_DIR})
 if(ISORING_HAVE_CGAL)

@@ -73,6 +73,7 @@ Map parse(const std::string& spec, const Surface& source, int n_target) {
     std::vector<int> nearest = sampling::nearest_labelled(source, labelled);
     map.target_of.resize(n_source);
     for (int v = 0; v < n_source; ++v) map.target_of[v] = nearest[v] >= 0 ? partner[nearest[v]] : -1;
+    map.listed = std::move(labelled);
     map.description = spec;
     return map;
   }

@@ -18,8 +18,12 @@ class TruthError : public std::runtime_error {
 
 struct Map {
   std::vector<int> target_of;  // one entry per source vertex (file indices), -1 where unknown
+  // vts: 1 for the source vertices A.vts names, whose target is given rather than filled from the
+  // nearest named vertex (the dense protocol scores only these); empty for the other forms.
+  std::vector<char> listed;
   std::string description;
   bool empty() const { return target_of.empty(); }
+  bool is_listed(int v) const { return listed.empty() || listed[static_cast<size_t>(v)] != 0; }
 };
 
 // Parses a spec: "identity", "sym:FILE", "vts:A.vts,B.vts", or "" (no ground truth, an empty Map).

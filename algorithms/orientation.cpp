@@ -70,6 +70,14 @@ std::vector<double> votes(const Surface& source, const Surface& target, const st
   return out;
 }
 
+double mean_vote(const Surface& source, const Surface& target, const std::vector<int>& source_vertices,
+                 const std::vector<int>& target_vertices, const Options& options) {
+  const std::vector<double> v = votes(source, target, source_vertices, target_vertices, options);
+  double sum = 0;
+  for (double x : v) sum += x;
+  return v.empty() ? 0.0 : sum / static_cast<double>(v.size());
+}
+
 std::vector<int> agreeing(const std::vector<double>& votes) {
   double sum = 0;
   for (double v : votes) sum += v;

@@ -26,6 +26,11 @@ std::vector<Vec3> vertex_normals(const Surface& surface);
 std::vector<double> votes(const Surface& source, const Surface& target, const std::vector<int>& source_vertices,
                           const std::vector<int>& target_vertices, const Options& options = {});
 
+// The mean of votes(): +1 for a map direct everywhere, -1 for one mirrored everywhere, near 0 for one
+// that mixes a direct and a mirrored part (0 for no matches).
+double mean_vote(const Surface& source, const Surface& target, const std::vector<int>& source_vertices,
+                 const std::vector<int>& target_vertices, const Options& options = {});
+
 // The indices of the matches that do not vote against the majority (the sign of the votes' sum): the
 // consistently oriented part of a mixed map. All of them when the votes sum to 0.
 std::vector<int> agreeing(const std::vector<double>& votes);

@@ -26,13 +26,16 @@ constexpr Bump kBumps[] = {
     {0.50, 0.9, 0.12, 0.20},
 };
 
-double radius_at(double s, double theta) {
+double radius_at(double s, double theta, bool symmetric) {
   double r = kRadius * std::pow(std::sin(std::numbers::pi * s), 0.6);
-  for (const Bump& b : kBumps) {
-    double ds = (s - b.s) * kLength;
-    double dt = std::remainder(theta - b.theta, 2 * std::numbers::pi) * kRadius;
-    r += b.height * std::pow(std::sin(std::numbers::pi * s), 0.6) * std::exp(-(ds * ds + dt * dt) / (2 * b.width * b.width));
-  }
+  for (const Bump& b : kBumps)
+    for (int side = 0; side < (symmetric ? 2 : 1); ++side) {
+      const double bump_theta = side == 0 ? b.theta : -b.theta;
+      double ds = (s - b.s) * kLength;
+      double dt = std::remainder(theta - bump_theta, 2 * std::numbers::pi) * kRadius;
+      r += b.height * std::pow(std::sin(std::numbers::pi * s), 0.6) *
+           std::exp(-(ds * ds + dt * dt) / (2 * b.width * b.width));
+    }
   return r;
 }
 
@@ -62,7 +65,7 @@ Surface creature(const CreatureOptions& o) {
     const double s = 0.5 - 0.5 * std::cos(std::numbers::pi * t);
     for (int j = 0; j < around; ++j) {
       const double theta = 2 * std::numbers::pi * (j + 0.5 * (i % 2)) / around;
-      const double r = radius_at(s, theta);
+      const double r = radius_at(s, theta, o.symmetric);
       positions.push_back(pose(kLength * (s - 0.5), r * std::cos(theta), r * std::sin(theta), o));
     }
   }
@@ -86,10 +89,33 @@ Surface creature(const CreatureOptions& o) {
   return Surface::build(std::move(positions), std::move(faces));
 }
 
-std::vector<std::string> builtin_names() { return {"creature", "creature-bent", "creature-fine", "creature-fine-bent"}; }
+std::vector<int> mirror_partner(const CreatureOptions& o) {
+  const int rings = std::max(3, o.segments);
+  const int around = std::max(3, o.around);
+  std::vector<int> partner(static_cast<size_t>(rings * around + 2));
+  partner[0] = 0;
+  partner.back() = static_cast<int>(partner.size()) - 1;
+  for (int i = 1; i <= rings; ++i)
+    for (int j = 0; j < around; ++j) {
+      // theta = 2 pi (j + h) / around with h = 0 or 1/2; its mirror -theta is step -j - 2h.
+      const int mirrored = (((-j - (i % 2)) % around) + around) % around;
+      partner[static_cast<size_t>(1 + (i - 1) * around + j)] = 1 + (i - 1) * around + mirrored;
+    }
+  return partner;
+}
+
+std::vector<std::string> builtin_names() {
+  return {"creature", "creature-bent", "creature-fine", "creature-fine-bent", "creature-symmetric",
+          "creature-symmetric-bent"};
+}
 
 Surface builtin(const std::string& name) {
   CreatureOptions o;
+  if (name.rfind("creature-symmetric", 0) == 0) {
+    o.symmetric = true;
+    if (name == "creature-symmetric-bent") o.bend = 0.6;
+    if (name == "creature-symmetric" || name == "creature-symmetric-bent") return creature(o);
+  }
   if (name.rfind("creature-fine", 0) == 0) {
     o.segments = 160;
     o.around = 64;

@@ -1,5 +1,7 @@
 #include "algorithms/zoomout.h"
 
+#include "algorithms/kd_tree.h"
+
 #include <Eigen/QR>
 #include <Eigen/SVD>
 #include <oneapi/tbb/parallel_for.h>
@@ -137,11 +139,13 @@ Result refine(const Eigen::MatrixXd& phi_s, const Eigen::MatrixXd& phi_t, const 
   // Every run (hypothesis, first basis size) is independent: they run in parallel, and the winner is
   // picked in their order afterwards, so the result does not depend on the scheduling.
   struct Run {
-    size_t hypothesis;
-    int first;
+    size_t hypothesis = 0;
+    int first = 0;
     Eigen::MatrixXd map;
     double residual = std::numeric_limits<double>::infinity();
     int iterations = 0;
+    std::vector<int> sample_targets;
+    bool admissible = true;
   };
   std::vector<Run> runs;
   for (size_t h = 0; h < hypotheses.size(); ++h) {
@@ -149,7 +153,10 @@ Result refine(const Eigen::MatrixXd& phi_s, const Eigen::MatrixXd& phi_t, const 
     for (int start = 0; start < count; ++start) {
       const int first = options.k_start + 2 * start;
       if (first > k || first > static_cast<int>(hypotheses[h].size())) break;
-      runs.push_back({h, first, {}});
+      Run run;
+      run.hypothesis = h;
+      run.first = first;
+      runs.push_back(std::move(run));
     }
   }
   tbb::parallel_for(size_t{0}, runs.size(), [&](size_t r) {
@@ -177,26 +184,34 @@ Result refine(const Eigen::MatrixXd& phi_s, const Eigen::MatrixXd& phi_t, const 
       ++run.iterations;
     }
     const Eigen::MatrixXd moved = sample_rows * c;
-    run.residual = mean_residual(moved, candidate_rows, nearest_rows(moved, candidate_rows));
+    const std::vector<int> nearest = nearest_rows(moved, candidate_rows);
+    run.residual = mean_residual(moved, candidate_rows, nearest);
+    for (int n : nearest) run.sample_targets.push_back(candidates[n]);
+    if (options.admissible) run.admissible = options.admissible(run.sample_targets);
     run.map = std::move(c);
   });
   Result result;
+  result.admissible_found = std::any_of(runs.begin(), runs.end(), [](const Run& r) { return r.admissible; });
   double best = std::numeric_limits<double>::infinity();
   for (Run& run : runs) {
     result.iterations += run.iterations;
     result.start_residuals.push_back(run.residual);
-    if (run.residual < best) {
+    result.start_admissible.push_back(run.admissible);
+    result.start_hypothesis.push_back(static_cast<int>(run.hypothesis));
+    result.start_sample_targets.push_back(run.sample_targets);
+    if ((run.admissible || !result.admissible_found) && run.residual < best) {
       best = run.residual;
       result.residual = run.residual;
       result.winning_start = run.first;
       result.winning_hypothesis = static_cast<int>(run.hypothesis);
-      result.map = std::move(run.map);
+      result.map = run.map;
+      result.sample_targets = run.sample_targets;
     }
   }
   if (stop) stop();
   if (result.map.size() == 0) throw std::runtime_error("zoomout: no run gave a finite residual (a basis with NaN?)");
-  const Eigen::MatrixXd sites = phi_t.leftCols(k);
-  result.targets = nearest_rows(rows_of(phi_s, queries, k) * result.map, sites);
+  if (!queries.empty())
+    result.targets = kd_tree::Index(phi_t.leftCols(k)).nearest(rows_of(phi_s, queries, k) * result.map);
   result.orthogonality =
       (result.map.transpose() * result.map - Eigen::MatrixXd::Identity(k, k)).norm() / std::sqrt(static_cast<double>(k));
   return result;

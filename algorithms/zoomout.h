@@ -32,6 +32,9 @@ struct Options {
   // Also fit C to the map back: each candidate paired with its nearest sample, so that a map folding
   // many samples onto one part of the target is pulled back by the parts it misses.
   bool bijective = false;
+  // When set, the winner is the best-fitting run whose final map of the samples (one target vertex per
+  // sample) it accepts, such as a map of the asked-for orientation; the best of all when it accepts none.
+  std::function<bool(const std::vector<int>& sample_targets)> admissible;
 };
 
 struct Result {
@@ -43,6 +46,11 @@ struct Result {
   // Mean || PhiS(s) C - PhiT(t(s)) || over the samples in the final basis, one per run and the winner's.
   std::vector<double> start_residuals;
   double residual = 0;
+  std::vector<int> start_hypothesis;   // per run, the hypothesis it started from
+  std::vector<std::vector<int>> start_sample_targets;  // per run, its final map of the samples
+  std::vector<char> start_admissible;  // per run, as options.admissible judged it (all 1 without it)
+  bool admissible_found = true;        // false: no run was admissible, the best of all won
+  std::vector<int> sample_targets;     // the winner's final map of the samples (target vertex ids)
   // || C^T C - I ||_F / sqrt(k_end) of the winner: near 0 for an area-preserving map.
   double orthogonality = 0;
 };
@@ -53,7 +61,8 @@ std::vector<int> schedule(int first, const Options& options);
 // phi_s, phi_t: the bases (one row per vertex, at least k_end columns). Each set of pairs is a map to
 // start from (at least one).
 // The iterations map `samples` (source vertices) onto `candidates` (target vertices); at the end each
-// query (a source vertex) goes to its nearest target vertex of all. `stop` is called between iterations.
+// query (a source vertex) goes to its nearest target vertex of all (through a k-d tree, so every source
+// vertex can be a query: a dense map). `stop` is called between iterations.
 // `starts`, when not empty, gives each hypothesis its own number of runs (1 to options.starts), in place
 // of options.starts for all.
 // Throws std::invalid_argument on bad sizes or indices.

@@ -2,6 +2,7 @@
 // (thesis 5.4; the field's protocol of BENCHMARK.md: errors over sqrt(target area), best of direct and
 // left-right flipped ground truth per map).
 #include "algorithms/ground_truth.h"
+#include "algorithms/pair_distances.h"
 #include "algorithms/sampling.h"
 #include "engine/context.h"
 #include "nodes/types.h"
@@ -41,23 +42,44 @@ std::vector<int> file_to_vertex(const Mesh& mesh) {
 struct MapErrors {
   std::vector<double> errors;  // mesh units; NaN where the source vertex has no ground truth
   double mean = NAN;
+  int estimated = 0;  // errors beyond exact_within, from landmark bounds (pair_distances.h)
+};
+
+struct Scoring {
+  bool listed_only = false;  // only source vertices a .vts file names (the dense protocol)
+  double exact_within = 0;   // mesh units; 0: every error measured
 };
 
 MapErrors errors_for(const Correspondences& c, const Geodesics& target, const ground_truth::Map& map,
-                     const std::vector<int>& target_vertex_of_file) {
+                     const std::vector<int>& target_vertex_of_file, const Scoring& scoring,
+                     const std::function<void()>& poll) {
   MapErrors out;
   out.errors.assign(c.matches.size(), NAN);
-  tbb::parallel_for(0, static_cast<int>(c.matches.size()), [&](int k) {
-    if (!c.preferred(k)) return;  // only the preferred hypothesis is a map
+  std::vector<pair_distances::Pair> pairs;
+  std::vector<size_t> slot;
+  for (size_t k = 0; k < c.matches.size(); ++k) {
+    if (!c.preferred(k)) continue;  // only the preferred hypothesis is a map
     const Match& m = c.matches[k];
     const int file_source = c.source->file_index(m.source_vertex);
-    if (file_source >= static_cast<int>(map.target_of.size())) return;
+    if (file_source >= static_cast<int>(map.target_of.size())) continue;
+    if (scoring.listed_only && !map.is_listed(file_source)) continue;
     const int file_target = map.target_of[file_source];
-    if (file_target < 0 || file_target >= static_cast<int>(target_vertex_of_file.size())) return;
+    if (file_target < 0 || file_target >= static_cast<int>(target_vertex_of_file.size())) continue;
     const int truth = target_vertex_of_file[file_target];
-    if (truth < 0) return;
-    out.errors[k] = target.between(m.target_vertex, truth);
-  });
+    if (truth < 0) continue;
+    pairs.push_back({m.target_vertex, truth});
+    slot.push_back(k);
+  }
+  if (scoring.exact_within > 0) {
+    pair_distances::Options po;
+    po.exact_within = scoring.exact_within;
+    const auto measured = pair_distances::measure(*target.oracle, target.mesh->surface.positions, pairs, po, poll);
+    for (size_t i = 0; i < pairs.size(); ++i) out.errors[slot[i]] = measured.distances[i];
+    out.estimated = measured.n_estimated;
+  } else {
+    // Through the geodesics themselves: their all-pairs table or memo where they have one.
+    tbb::parallel_for(size_t{0}, pairs.size(), [&](size_t i) { out.errors[slot[i]] = target.between(pairs[i].a, pairs[i].b); });
+  }
   double sum = 0;
   int n = 0;
   for (double e : out.errors)
@@ -80,6 +102,14 @@ NodeType error_node_type() {
   t.params = {
       string_param("truth", "", "direct ground truth: identity, sym:FILE, vts:A.vts,B.vts, or empty"),
       string_param("truth_sym", "", "left-right flipped ground truth, same forms (empty: none)"),
+      string_param("prefix", "", "put before every metric name (dense_ for a dense map's error node)"),
+      bool_param("listed_only", false,
+                 "score only the source vertices a .vts file names, not those filled from the nearest named one (the "
+                 "dense protocol)"),
+      real_param("exact_within", 0.0,
+                 "errors up to this many sqrt(target area) are measured; larger ones come from landmark bounds (the "
+                 "middle of them), so a dense map's far errors cost no propagation each (0: every error measured)",
+                 0.0),
   };
   t.run = [](NodeContext& ctx) {
     auto c = ctx.in<Correspondences>("correspondences");
@@ -107,8 +137,11 @@ NodeType error_node_type() {
       ctx.info("no ground truth: only the matches are reported");
     } else {
       const std::vector<int> vertex_of = file_to_vertex(*c->target);
-      MapErrors d = errors_for(*c, *g, direct, vertex_of);
-      MapErrors s = flipped.empty() ? MapErrors{} : errors_for(*c, *g, flipped, vertex_of);
+      const Scoring scoring{ctx.params().boolean("listed_only"), ctx.params().real("exact_within") * scale};
+      const auto poll = [&] { ctx.check_stop(); };
+      MapErrors d = errors_for(*c, *g, direct, vertex_of, scoring, poll);
+      MapErrors s = flipped.empty() ? MapErrors{} : errors_for(*c, *g, flipped, vertex_of, scoring, poll);
+      if (scoring.exact_within > 0) m["errors_estimated"] = d.estimated + s.estimated;
       const bool use_sym = std::isfinite(s.mean) && s.mean < d.mean;
       const MapErrors& best = use_sym ? s : d;
       m["mean_error"] = d.mean / scale;
@@ -134,9 +167,15 @@ NodeType error_node_type() {
       ctx.info(fmt::format("{} matches: mean_error {:.4f}, best_error {:.4f}{}, hit@0.10 {:.2f}", c->matches.size(),
                            d.mean / scale, best.mean / scale, use_sym ? " (flipped)" : "", fraction_within(0.10)));
     }
+    const std::string& prefix = ctx.params().string("prefix");
+    if (!prefix.empty()) {
+      nlohmann::json named = nlohmann::json::object();
+      for (const auto& [k, v] : m.items()) named[prefix + k] = v;
+      m = std::move(named);
+    }
     for (const auto& [k, v] : m.items())
       if (!v.is_array()) ctx.metric(k, v);
-    ctx.metric("curve", m.contains("curve") ? m["curve"] : nlohmann::json::array());
+    ctx.metric(prefix + "curve", m.contains(prefix + "curve") ? m[prefix + "curve"] : nlohmann::json::array());
     ctx.out<Metrics>("metrics", std::move(metrics));
   };
   return t;

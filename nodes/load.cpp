@@ -2,6 +2,7 @@
 #include "nodes/load.h"
 
 #include "algorithms/mesh_io.h"
+#include "algorithms/outward_orientation.h"
 #include "algorithms/procedural.h"
 #include "engine/context.h"
 #include <filesystem>
@@ -30,6 +31,12 @@ std::shared_ptr<Mesh> load_mesh(const std::string& path, NodeContext* ctx) {
     for (const auto& w : raw.warnings)
       if (ctx) ctx->warn(path + ": " + w);
     mesh->name = std::filesystem::path(path).stem().string();
+    // Left and right are told apart by the faces' turning sense: make it consistent, and outward.
+    const auto oriented = outward_orientation::orient(raw.positions, raw.faces);
+    if (oriented.flipped > 0 && ctx)
+      ctx->warn(fmt::format("{}: {} of {} faces re-oriented (made to agree with their neighbours, each of the {} parts "
+                            "outward by signed volume)",
+                            path, oriented.flipped, raw.faces.size(), oriented.components));
     mesh->surface = Surface::build(std::move(raw.positions), std::move(raw.faces));
   }
   const mesh_io::Topology topo = mesh_io::analyze(mesh->surface);
@@ -42,7 +49,8 @@ std::shared_ptr<Mesh> load_mesh(const std::string& path, NodeContext* ctx) {
     if (topo.boundary_loops > 0) ctx->warn(fmt::format("{}: {} boundary loops", path, topo.boundary_loops));
     if (topo.nonmanifold_edges > 0) ctx->warn(fmt::format("{}: {} non-manifold edges", path, topo.nonmanifold_edges));
     if (topo.inconsistent_edges > 0)
-      ctx->warn(fmt::format("{}: {} edges where faces disagree on orientation (kept: geodesics ignore orientation)",
+      ctx->warn(fmt::format("{}: {} edges where faces disagree on orientation even after re-orienting (a "
+                            "non-orientable part): left cannot be told from right",
                             path, topo.inconsistent_edges));
     if (topo.isolated_vertices > 0)
       ctx->warn(fmt::format("{}: {} vertices in no face (kept, unreachable)", path, topo.isolated_vertices));

@@ -1,6 +1,9 @@
 // zoomout: Correspondences x source and target LaplaceBasis -> Correspondences, the map made smooth and
 // near-isometric by ZoomOut in the Laplace-Beltrami bases (beyond the thesis).
 #include "algorithms/zoomout.h"
+#include "algorithms/functional_map.h"
+#include "algorithms/intrinsic_symmetry.h"
+#include "algorithms/kd_tree.h"
 #include "algorithms/map_regions.h"
 #include "algorithms/orientation.h"
 #include "algorithms/sampling.h"
@@ -16,8 +19,8 @@ using namespace engine;
 
 namespace {
 
-// Which part of which input map (group label) a start is.
-enum class Part { whole, agreeing, region };
+// Which part of which input map (group label) a start is, or a start of the node's own.
+enum class Part { whole, agreeing, region, descriptors, flipped, twice_flipped };
 
 struct Start {
   std::vector<zoomout::Pair> pairs;
@@ -27,7 +30,34 @@ struct Start {
 };
 
 const char* kind_note(Part kind) {
-  return kind == Part::agreeing ? " (its agreeing part)" : kind == Part::region ? " (a region of it)" : "";
+  switch (kind) {
+    case Part::agreeing: return " (its agreeing part)";
+    case Part::region: return " (a region of it)";
+    case Part::descriptors: return " (the descriptors' functional map)";
+    case Part::flipped: return " (composed with the source's symmetry)";
+    case Part::twice_flipped: return " (a mirrored run composed with the source's symmetry)";
+    default: return "";
+  }
+}
+
+enum class Direction { direct, mirrored, either };
+
+Direction direction_of(const std::string& s) {
+  if (s == "direct") return Direction::direct;
+  if (s == "mirrored") return Direction::mirrored;
+  if (s == "either") return Direction::either;
+  throw NodeError("direction must be direct, mirrored or either, got \"" + s + "\"");
+}
+
+functional_map::Shape shape_of(const LaplaceBasis& b) { return {&b.mesh->surface, b.eigenvalues, b.vectors}; }
+
+// A functional map's point map of the samples, as pairs for a start.
+std::vector<zoomout::Pair> pairs_of_map(const Eigen::MatrixXd& c, const LaplaceBasis& s, const LaplaceBasis& t,
+                                        const std::vector<int>& samples, const std::vector<int>& candidates) {
+  const std::vector<int> images = functional_map::pointwise(c, s.vectors, t.vectors, samples, candidates);
+  std::vector<zoomout::Pair> pairs;
+  for (size_t i = 0; i < samples.size(); ++i) pairs.push_back({samples[i], images[i]});
+  return pairs;
 }
 
 // The starts the orientation param asks for: each map as given and/or its matches whose local
@@ -119,7 +149,8 @@ NodeType zoomout_node_type() {
                                     "the map to start from, or several labelled as hypotheses (an alternatives node)"),
               port<LaplaceBasis>("source", "the source mesh's basis"),
               port<LaplaceBasis>("target", "the target mesh's basis")};
-  t.outputs = {port<Correspondences>("correspondences", "the (first hypothesis's) source vertices, placed again")};
+  t.outputs = {port<Correspondences>("correspondences", "the (first hypothesis's) source vertices, placed again"),
+               port<Correspondences>("dense_map", "every source vertex, in vertex order, with its target vertex")};
   t.params = {
       int_param("k_start", 4, "basis size of the first functional map, fitted to the input's matches", 1),
       int_param("k_end", 60, "basis size of the last (at most the bases' eigenpairs)", 1),
@@ -146,6 +177,24 @@ NodeType zoomout_node_type() {
           "consistent regions",
           0, 32),
       real_param("region_fraction", 0.35, "share of the first map's matches in each region", 0.0, 1.0, true),
+      choice_param("direction", "direct", {"direct", "mirrored", "either"},
+                   "which map wins: the best-fitting run that keeps the faces' orientation (direct), that reverses it "
+                   "(mirrored: the left-right flip), or the best-fitting of all (either); meshes whose faces disagree "
+                   "on orientation fall back to either, with a warning"),
+      bool_param("descriptor_start", true,
+                 "also start from a functional map of the wave kernel signatures with Ren et al.'s orientation term "
+                 "for the direction: a start that does not descend from the feature matching"),
+      bool_param("flipped_starts", true,
+                 "also start from each input map composed with the source's left-right intrinsic symmetry (an "
+                 "orientation-reversing functional map of the source onto itself), so a mirrored map has a direct twin"),
+      real_param("min_vote", 0.3,
+                 "a run counts for the direction when its mean orientation vote (+1 direct, -1 mirrored) is beyond "
+                 "this on that side; maps mixing a direct and a mirrored part vote near 0",
+                 0.0, 1.0),
+      int_param("dense_k", 40,
+                "target functions the final map is read in, for the dense map and the placed matches (at most k_end)",
+                1),
+      int_param("fmap_k", 40, "basis size of those two functional maps (at most the bases' eigenpairs - 1; fewer when the bases have fewer)", 2, 200),
       units_param(),
   };
   t.run = [](NodeContext& ctx) {
@@ -201,12 +250,6 @@ NodeType zoomout_node_type() {
     if (p.integer("regions") > 0)
       ctx.info(fmt::format("regions: {} of the {} asked for are starts (the others repeat one or are too small)",
                            regions, p.integer("regions")));
-    hypotheses.clear();
-    std::vector<int> runs;
-    for (const Start& s : starts) {
-      hypotheses.push_back(s.pairs);
-      runs.push_back(s.runs > 0 ? s.runs : o.starts);
-    }
     const std::vector<int> samples = sampling::poisson_sample(ss, to_absolute(p, "spacing", ss));
     std::vector<int> candidates;
     if (p.real("target_spacing") > 0) {
@@ -220,30 +263,157 @@ NodeType zoomout_node_type() {
       throw NodeError(
           fmt::format("{} source samples at this spacing cannot fit k_end = {} functions; lower the spacing",
                       samples.size(), o.k_end));
+
+    // Left from right: only the faces' turning sense tells them apart, so it must be consistent.
+    Direction direction = direction_of(p.string("direction"));
+    const bool trusted = c->source->inconsistent_edges == 0 && c->target->inconsistent_edges == 0;
+    if (!trusted && direction != Direction::either) {
+      ctx.warn(fmt::format("direction {}: {} and {} keep {} and {} edges whose faces disagree on orientation (not "
+                           "orientable as loaded); choosing among the maps as if direction were either",
+                           p.string("direction"), c->source->name, c->target->name, c->source->inconsistent_edges,
+                           c->target->inconsistent_edges));
+      direction = Direction::either;
+    }
+    functional_map::Options fo;
+    fo.k = static_cast<int>(p.integer("fmap_k"));
+    if (!trusted) fo.orientation = 0;
+    const bool want_fmaps = p.boolean("descriptor_start") || (p.boolean("flipped_starts") && trusted);
+    if (want_fmaps && fo.k + 1 > k_have) {
+      // The default suits the paper graph's 60 eigenpairs; a smaller basis takes what it has.
+      if (k_have < 3)
+        throw NodeError(fmt::format("the functional maps need at least 3 eigenpairs; the bases have {}", k_have));
+      ctx.info(fmt::format("fmap_k = {} needs {} eigenpairs; the bases have {}: using {}", fo.k, fo.k + 1, k_have,
+                           k_have - 1));
+      fo.k = k_have - 1;
+    }
+    // Each shape prepared once (descriptors and their operators), for both functional maps.
+    functional_map::Prepared source_prepared, target_prepared;
+    if (want_fmaps) {
+      source_prepared = functional_map::prepare(shape_of(*bs), fo);
+      if (p.boolean("descriptor_start")) target_prepared = functional_map::prepare(shape_of(*bt), fo);
+    }
+    if (p.boolean("descriptor_start")) {
+      functional_map::Options d = fo;
+      d.sign = direction == Direction::mirrored ? -1 : 1;
+      const auto fm = functional_map::solve(source_prepared, target_prepared, d);
+      ctx.info(fmt::format("descriptors' functional map: descriptor residual {:.3f}, orientation residual {:.3f}",
+                           fm.descriptor_residual, fm.orientation_residual));
+      starts.push_back({pairs_of_map(fm.map, *bs, *bt, samples, candidates), -1, Part::descriptors});
+    }
+    // The source's symmetry, over every vertex: each input map as given gets a twin with its sources
+    // replaced by their mirror images, (sym(s), t), which reverses the twin's orientation.
+    std::vector<int> sym;
+    if (p.boolean("flipped_starts") && trusted) {
+      const auto found = intrinsic_symmetry::find(ss, source_prepared, bs->vectors, samples, fo);
+      ctx.info(fmt::format("the source's left-right symmetry: orientation vote {:+.2f}", found.vote));
+      sym = found.partner;
+      const size_t before = starts.size();
+      for (size_t i = 0; i < before; ++i) {
+        if (starts[i].kind != Part::whole) continue;
+        Start twin{{}, starts[i].origin, Part::flipped};
+        for (const auto& q : starts[i].pairs) twin.pairs.push_back({sym[static_cast<size_t>(q.source)], q.target});
+        starts.push_back(std::move(twin));
+      }
+    }
+    // A run counts for the direction when its orientation vote is clearly on that side: a map that is
+    // direct on one part and mirrored on another votes near 0.
+    const double want = direction == Direction::direct ? 1.0 : -1.0;
+    const double margin = p.real("min_vote");
+    if (direction != Direction::either)
+      o.admissible = [&, want, margin](const std::vector<int>& t) { return want * orientation::mean_vote(ss, ts, samples, t) > margin; };
+
+    hypotheses.clear();
+    std::vector<int> runs;
+    for (const Start& s : starts) {
+      hypotheses.push_back(s.pairs);
+      runs.push_back(s.runs > 0 ? s.runs : o.starts);
+    }
+    // Every source vertex is a query: the dense map; the first hypothesis's sources are the sparse one.
+    std::vector<int> every(static_cast<size_t>(ss.n_vertices()));
+    for (int v = 0; v < ss.n_vertices(); ++v) every[v] = v;
+    // The runs place no queries: the winner's map is read at every vertex once, at the end.
     auto r = zoomout::refine(
-        bs->vectors, bt->vectors, hypotheses, samples, candidates, queries, o, [&] { ctx.check_stop(); }, runs);
+        bs->vectors, bt->vectors, hypotheses, samples, candidates, {}, o, [&] { ctx.check_stop(); }, runs);
+    Part winner_kind = starts[static_cast<size_t>(r.winning_hypothesis)].kind;
+    int winner_origin = starts[static_cast<size_t>(r.winning_hypothesis)].origin;
+    // Second round: the best-fitting runs that ended on the other side are refined maps of the mirror
+    // image; composed with the symmetry, they start direct runs far closer than any input map.
+    if (!sym.empty() && direction != Direction::either) {
+      std::vector<size_t> wrong_side;
+      for (size_t i = 0; i < r.start_residuals.size(); ++i)
+        if (want * orientation::mean_vote(ss, ts, samples, r.start_sample_targets[i]) < -margin) wrong_side.push_back(i);
+      std::sort(wrong_side.begin(), wrong_side.end(),
+                [&](size_t a, size_t b) { return r.start_residuals[a] < r.start_residuals[b]; });
+      std::vector<std::vector<zoomout::Pair>> twins;
+      for (size_t i = 0; i < std::min<size_t>(wrong_side.size(), 2); ++i) {
+        std::vector<zoomout::Pair> twin;
+        const auto& t = r.start_sample_targets[wrong_side[i]];
+        for (size_t k = 0; k < samples.size(); ++k) twin.push_back({sym[static_cast<size_t>(samples[k])], t[k]});
+        twins.push_back(std::move(twin));
+      }
+      if (!twins.empty()) {
+        auto r2 = zoomout::refine(bs->vectors, bt->vectors, twins, samples, candidates, {}, o,
+                                  [&] { ctx.check_stop(); });
+        const int first_round = static_cast<int>(r.start_residuals.size());
+        ctx.info(fmt::format("second round: {} mirrored runs composed with the symmetry; best residual {:.3f}{}",
+                             twins.size(), r2.residual, r2.admissible_found ? "" : " (none on the asked-for side)"));
+        if (r2.admissible_found && (!r.admissible_found || r2.residual < r.residual)) {
+          r2.iterations += r.iterations;
+          r2.start_residuals.insert(r2.start_residuals.begin(), r.start_residuals.begin(), r.start_residuals.end());
+          r = std::move(r2);
+          winner_kind = Part::twice_flipped;
+          winner_origin = first_round;
+        } else {
+          r.iterations += r2.iterations;
+          r.start_residuals.insert(r.start_residuals.end(), r2.start_residuals.begin(), r2.start_residuals.end());
+        }
+      }
+    }
+    if (!r.admissible_found)
+      ctx.warn(fmt::format("no run gave a {} map (by the orientation votes); the best-fitting of all is kept",
+                           p.string("direction")));
+    // The dense map: every source vertex's row of PhiS C, nearest among all target vertices' rows.
+    // In the first dense_k target functions: nearest-neighbour search in 60 dimensions costs ten times
+    // that in 40 on these embeddings.
+    const int dense_k = std::min(static_cast<int>(p.integer("dense_k")), o.k_end);
+    r.targets = kd_tree::Index(bt->vectors.leftCols(dense_k)).nearest(bs->vectors.leftCols(o.k_end) * r.map.leftCols(dense_k));
     auto out = std::make_shared<Correspondences>();
     out->source = c->source;
     out->target = c->target;
     int moved = 0;
     for (size_t q = 0; q < queries.size(); ++q) {
-      out->matches.push_back({queries[q], r.targets[q], first[q]->score});
-      moved += r.targets[q] != first[q]->target_vertex;
+      const int target = r.targets[static_cast<size_t>(queries[q])];
+      out->matches.push_back({queries[q], target, first[q]->score});
+      moved += target != first[q]->target_vertex;
     }
-    const auto winner = static_cast<size_t>(r.winning_hypothesis);
+    auto dense = std::make_shared<Correspondences>();
+    dense->source = c->source;
+    dense->target = c->target;
+    dense->matches.reserve(every.size());
+    for (int v : every) dense->matches.push_back({v, r.targets[static_cast<size_t>(v)], 1.0});
+    const double orientation_vote = orientation::mean_vote(ss, ts, samples, r.sample_targets);
     ctx.info(fmt::format(
         "{} runs, {} iterations up to {} functions over {} samples and {} target vertices; the run from "
-        "hypothesis {}{} and {} functions won (residual {:.3f}); {} of {} matches moved",
-        r.start_residuals.size(), r.iterations, o.k_end, samples.size(), candidates.size(), starts[winner].origin,
-        kind_note(starts[winner].kind), r.winning_start, r.residual, moved, queries.size()));
+        "hypothesis {}{} and {} functions won (residual {:.3f}, orientation vote {:+.2f}); {} of {} matches moved",
+        r.start_residuals.size(), r.iterations, o.k_end, samples.size(), candidates.size(), winner_origin,
+        kind_note(winner_kind), r.winning_start, r.residual, orientation_vote, moved, queries.size()));
     ctx.metric("zoomout_residual", r.residual);
     ctx.metric("zoomout_moved", moved);
     ctx.metric("zoomout_start", r.winning_start);
-    ctx.metric("zoomout_hypothesis", starts[winner].origin);
-    ctx.metric("zoomout_oriented", static_cast<int>(starts[winner].kind == Part::agreeing));
-    ctx.metric("zoomout_region", static_cast<int>(starts[winner].kind == Part::region));
+    ctx.metric("zoomout_hypothesis", winner_origin);
+    ctx.metric("zoomout_oriented", static_cast<int>(winner_kind == Part::agreeing));
+    ctx.metric("zoomout_region", static_cast<int>(winner_kind == Part::region));
+    ctx.metric("zoomout_descriptors", static_cast<int>(winner_kind == Part::descriptors));
+    ctx.metric("zoomout_flipped", static_cast<int>(winner_kind == Part::flipped || winner_kind == Part::twice_flipped));
     ctx.metric("zoomout_runs", static_cast<int>(r.start_residuals.size()));
     ctx.metric("zoomout_orthogonality", r.orthogonality);
+    // What a user without ground truth can read off the map: how well it fits (lower is better), and
+    // its orientation (+1 direct, -1 mirrored).
+    ctx.metric("map_residual", r.residual);
+    ctx.metric("map_orientation", orientation_vote);
+    ctx.metric("orientation_trusted", static_cast<int>(trusted));
+    ctx.metric("direction_met", static_cast<int>(r.admissible_found));
+    ctx.out<Correspondences>("dense_map", std::move(dense));
     ctx.out<Correspondences>("correspondences", std::move(out));
   };
   return t;

@@ -56,6 +56,7 @@ def main():
     ap.add_argument("--out", default=os.path.join(ROOT, "runs", "results"))
     ap.add_argument("--binary", default=os.path.join(ROOT, "build", "isoring"))
     ap.add_argument("--quick", action="store_true")
+    ap.add_argument("--sets", default="tosca,tosca5k,cactus", help="comma-separated sets to run (tosca, tosca5k, cactus)")
     ap.add_argument("overrides", nargs="*")
     args = ap.parse_args()
     if not os.path.isdir(args.data):
@@ -63,10 +64,10 @@ def main():
 
     print("graph `{}` {}\n".format(os.path.relpath(args.graph, ROOT), " ".join(args.overrides)))
     print("| set | pair | n_matches | best_error | mean_error | hit_0.05 | hit_0.10 | hit_0.25 | error (units) "
-          "| thesis / sqrt(area) | wall s | peak MiB |")
-    print("|---|---|---|---|---|---|---|---|---|---|---|---|")
+          "| dense direct | dense best | dense hit_0.10 | thesis / sqrt(area) | wall s | peak MiB |")
+    print("|---|---|---|---|---|---|---|---|---|---|---|---|---|---|---|")
     best = []
-    for pair in pairs(args.data, args.quick):
+    for pair in [p for p in pairs(args.data, args.quick) if p[0] in args.sets.split(",")]:
         # Peak memory per pair: each run is measured alone by a fresh interpreter child.
         probe = [sys.executable, "-c",
                  "import json,os,resource,subprocess,sys,time;t=time.time();"
@@ -88,9 +89,11 @@ def main():
             continue
         cls = a.rstrip("0123456789")
         best.append(m["best_error"])
-        print("| {} | {} -> {} | {} | {:.3f} | {:.3f} | {:.2f} | {:.2f} | {:.2f} | {:.3g} | {} | {:.2f} | {:.0f} |".format(
+        dense = lambda k, f: f.format(m[k]) if k in m else ""  # graphs without a dense map leave these empty
+        print("| {} | {} -> {} | {} | {:.3f} | {:.3f} | {:.2f} | {:.2f} | {:.2f} | {:.3g} | {} | {} | {} | {} | {:.2f} | {:.0f} |".format(
             kind, a, b, m["n_matches"], m["best_error"], m["mean_error"], m["hit_0.05"], m["hit_0.10"],
             m["hit_0.25"], m["mean_error_units"] * m["best_error"] / m["mean_error"] if m["mean_error"] else 0.0,
+            dense("dense_mean_error", "{:.3f}"), dense("dense_best_error", "{:.3f}"), dense("dense_hit_0.10", "{:.2f}"),
             THESIS.get(cls, "") if kind != "cactus" else "", info["wall"], info["rss"] / 1024.0))
         sys.stdout.flush()
     if best:

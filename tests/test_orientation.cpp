@@ -130,7 +130,8 @@ TEST_CASE("zoomout node: orientation agreeing starts from the majority part and 
                             "  lap_src:  {type: laplacian, in: {mesh: src.mesh}, params: {eigenpairs: 30}}\n"
                             "  lap_tgt:  {type: laplacian, in: {mesh: tgt.mesh}, params: {eigenpairs: 30}}\n"
                             "  zoomout:  {type: zoomout, in: {correspondences: refine.correspondences, source: lap_src.basis, "
-                            "target: lap_tgt.basis}, params: {k_end: 30, step: 2, orientation: agreeing, regions: 0}}\n"
+                            "target: lap_tgt.basis}, params: {k_end: 30, step: 2, orientation: agreeing, regions: 0, "
+                            "descriptor_start: false, flipped_starts: false, direction: either}}\n"
                             "  zo_error: {type: error, in: {correspondences: zoomout.correspondences, geodesics: geo_tgt.geodesics}, "
                             "params: {truth: identity}}\n";
   auto run = testing::run_snippet(graph);
@@ -157,13 +158,14 @@ TEST_CASE("zoomout node: orientation agreeing starts from the majority part and 
   CHECK_FALSE(a.contains("orientation_agreeing"));
 }
 
-TEST_CASE("zoomout node: on a mesh whose faces disagree on orientation the votes are skipped, with a warning") {
-  // The creature with the faces of its x > 0 half turned over: consistent normals cannot be had.
+TEST_CASE("zoomout node: a mesh with half its faces turned over is re-oriented and gives the clean mesh's map") {
+  // The creature with the faces of its x > 0 half turned over: the load node makes them agree again.
   const Surface c = procedural::builtin("creature");
   const auto dir = testing::fresh_dir("orientation-inconsistent");
   const auto file = dir / "creature-half-flipped.off";
   {
     std::ofstream out(file);
+    out.precision(17);
     out << "OFF\n" << c.n_vertices() << " " << c.n_faces() << " 0\n";
     for (const Vec3& p : c.positions) out << p.x() << " " << p.y() << " " << p.z() << "\n";
     for (const Face& f : c.faces) {
@@ -176,10 +178,17 @@ TEST_CASE("zoomout node: on a mesh whose faces disagree on orientation the votes
                             "  lap_tgt:  {type: laplacian, in: {mesh: tgt.mesh}, params: {eigenpairs: 30}}\n"
                             "  zoomout:  {type: zoomout, in: {correspondences: match.correspondences, source: lap_src.basis, "
                             "target: lap_tgt.basis}, params: {k_end: 30, step: 2, orientation: both}}\n";
-  auto run = testing::run_snippet(graph, {"src.path=" + file.string()});
-  REQUIRE_MESSAGE(run.result.ok, run.result.error);
-  const auto& metrics = zoomout_metrics(run);
-  CHECK_FALSE(metrics.contains("orientation_agreeing"));
-  CHECK(metrics["zoomout_runs"].get<int>() == 3);
-  CHECK(run.output<Mesh>("src", "mesh")->inconsistent_edges > 0);
+  auto flipped = testing::run_snippet(graph, {"src.path=" + file.string()});
+  REQUIRE_MESSAGE(flipped.result.ok, flipped.result.error);
+  auto clean = testing::run_snippet(graph);
+  REQUIRE_MESSAGE(clean.result.ok, clean.result.error);
+  CHECK(flipped.output<Mesh>("src", "mesh")->inconsistent_edges == 0);
+  CHECK(flipped.output<Mesh>("src", "mesh")->surface.faces == c.faces);
+  CHECK(zoomout_metrics(flipped)["orientation_trusted"].get<int>() == 1);
+  const auto a = flipped.output<Correspondences>("zoomout", "dense_map");
+  const auto b = clean.output<Correspondences>("zoomout", "dense_map");
+  REQUIRE(a->matches.size() == b->matches.size());
+  bool same = true;
+  for (size_t v = 0; v < a->matches.size(); ++v) same &= a->matches[v].target_vertex == b->matches[v].target_vertex;
+  CHECK_MESSAGE(same, "the re-oriented mesh's dense map is the clean mesh's");
 }

@@ -62,13 +62,15 @@ TEST_CASE("tosca5k: the paper graph meets the target on a pair of each of the fo
   }
 }
 
-TEST_CASE("tosca5k david1 -> david6: a region of the map mends its flipped arms") {
+TEST_CASE("tosca5k david1 -> david6: a map with flipped arms and direct legs is mended into the direct map") {
   if (!have_data())
     return;
-  // Without regions (zoomout.regions=0) ZoomOut keeps the legs and head direct and the arms flipped
-  // from every start: best_error 0.214 (docs/results.md).
+  // From the input maps alone (zoomout.regions=0, no mirror twins or descriptor start) ZoomOut keeps the
+  // legs and head direct and the arms flipped: best_error 0.214 (docs/results.md). Regions of the map
+  // and the mirror twins give starts that are consistent throughout.
   const auto m = run_pair("david1", "david6");
   CHECK(m.value("best_error", 1.0) < 0.05);
-  CHECK(m.value("zoomout_region", 0) == 1);
+  CHECK(m.value("dense_mean_error", 1.0) < 0.05);  // the direct map, every listed vertex
+  CHECK(m.value("direction_met", 0) == 1);
   CHECK(m.value("n_matches", 0) >= 25);
 }

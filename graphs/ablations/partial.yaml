@@ -25,6 +25,8 @@ nodes:
   lap_tgt:  {type: laplacian, in: {mesh: tgt.mesh}, params: {eigenpairs: 60}}
   zoomout:  {type: zoomout, in: {correspondences: starts.correspondences, source: lap_src.basis, target: lap_tgt.basis}, params: {k_end: 60}}
   error:    {type: error, in: {correspondences: zoomout.correspondences, geodesics: geo_tgt.geodesics}, params: {truth: "${truth}", truth_sym: "${truth_sym}"}}
+  dense_error: {type: error, in: {correspondences: zoomout.dense_map, geodesics: geo_tgt.geodesics}, params: {truth: "${truth}", truth_sym: "${truth_sym}", prefix: dense_, listed_only: true, exact_within: 0.1}}
+  dense_export: {type: export_dense_map, in: {map: zoomout.dense_map}}
   export:   {type: export_correspondences, in: {correspondences: zoomout.correspondences, metrics: error.metrics}}
   picture:  {type: picture_matches, in: {correspondences: zoomout.correspondences, source: feat_src.features, target: feat_tgt.features}, params: {draw: "${pictures}"}}
   heatmap:  {type: picture_descriptor, in: {source: desc_src.descriptor, target: desc_tgt.descriptor}, params: {draw: "${pictures}"}}

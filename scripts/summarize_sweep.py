@@ -1,0 +1,63 @@
+#!/usr/bin/env python3
+"""Summarizes a pairs sweep of graphs/paper.yaml (results.csv) as Markdown: the sparse and dense error
+figures over all its pairs, per class, and the pairs above 0.10.
+
+    scripts/summarize_sweep.py SWEEP_DIR [--held-out FILE]
+
+--held-out names a pairs file (lines `A B`) whose pairs are summarized apart, as the ones no setting
+was chosen on.
+"""
+import argparse
+import csv
+import os
+import statistics
+
+COLUMNS = [("best_error", "sparse best"), ("mean_error", "sparse direct"), ("dense_best_error", "dense best"),
+           ("dense_mean_error", "dense direct")]
+
+
+def figures(rows, key):
+    v = [float(r[key]) for r in rows if r.get(key)]
+    if not v:
+        return "-"
+    return "{:.3f} / {:.3f} / {} of {} / {:.2f}".format(statistics.median(v), statistics.mean(v),
+                                                       sum(x <= 0.10 for x in v), len(v), max(v))
+
+
+def table(title, rows):
+    print("\n{} ({} pairs): median / mean / at or under 0.10 / worst\n".format(title, len(rows)))
+    print("| " + " | ".join(["class"] + [c[1] for c in COLUMNS] + ["seconds (median)"]) + " |")
+    print("|" + "---|" * (len(COLUMNS) + 2))
+    classes = sorted({r["pairs"].split("->")[0].rstrip("0123456789") for r in rows})
+    for cls in classes + ["all"]:
+        part = [r for r in rows if cls == "all" or r["pairs"].split("->")[0].rstrip("0123456789") == cls]
+        secs = [float(r["seconds"]) for r in part if r.get("seconds")]
+        print("| " + " | ".join([cls] + [figures(part, k) for k, _ in COLUMNS] +
+                                ["{:.2f}".format(statistics.median(secs)) if secs else "-"]) + " |")
+
+
+def main():
+    ap = argparse.ArgumentParser(description=__doc__, formatter_class=argparse.RawDescriptionHelpFormatter)
+    ap.add_argument("sweep")
+    ap.add_argument("--held-out")
+    args = ap.parse_args()
+    with open(os.path.join(args.sweep, "results.csv")) as fh:
+        rows = [r for r in csv.DictReader(fh) if r.get("status") == "ok"]
+    table("All pairs", rows)
+    if args.held_out:
+        with open(args.held_out) as fh:
+            held = {"->".join(line.split()[:2]) for line in fh if line.strip() and not line.startswith("#")}
+        table("Pairs no setting was chosen on", [r for r in rows if r["pairs"] not in held])
+        table("Pairs the settings were chosen on", [r for r in rows if r["pairs"] in held])
+    bad = sorted((r for r in rows if float(r.get("dense_mean_error") or 0) > 0.10),
+                 key=lambda r: -float(r["dense_mean_error"]))
+    print("\nPairs whose dense direct error is above 0.10 ({}):\n".format(len(bad)))
+    for r in bad:
+        print("- {}: dense direct {:.3f}, dense best {:.3f}, sparse best {:.3f}, map_residual {:.2f}, "
+              "map_orientation {:+.2f}".format(r["pairs"], float(r["dense_mean_error"]), float(r["dense_best_error"]),
+                                               float(r["best_error"]), float(r["map_residual"]),
+                                               float(r["map_orientation"])))
+
+
+if __name__ == "__main__":
+    main()

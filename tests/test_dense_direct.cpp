@@ -1,0 +1,315 @@
+// Dense, direct maps: consistent outward faces, the k-d tree, the functional maps of descriptors (with
+// the orientation term), far geodesic pairs by landmark bounds, and through the engine a symmetric
+// creature matched to its bent copy, where only the faces' orientation tells the direct map (the
+// identity) from its mirror.
+#include "algorithms/functional_map.h"
+#include "algorithms/kd_tree.h"
+#include "algorithms/laplace_basis.h"
+#include "algorithms/outward_orientation.h"
+#include "algorithms/pair_distances.h"
+#include "algorithms/procedural.h"
+#include "algorithms/sampling.h"
+#include "algorithms/zoomout.h"
+#include "nodes/load.h"
+#include "nodes/types.h"
+#include "tests/node_runner.h"
+
+#include <doctest/doctest.h>
+#include <Eigen/Geometry>
+
+#include <cmath>
+#include <filesystem>
+#include <fstream>
+#include <random>
+#include <unistd.h>
+
+using namespace isoring;
+
+namespace {
+
+// The fraction of vertices v whose image lies within `tolerance` sqrt(area) (Euclidean) of truth[v].
+double hit_rate(const Surface& target, const std::vector<int>& images, const std::vector<int>& truth, double tolerance) {
+  int hits = 0;
+  for (size_t v = 0; v < images.size(); ++v)
+    hits += (target.positions[images[v]] - target.positions[truth[v]]).norm() <= tolerance * std::sqrt(target.area);
+  return images.empty() ? 0.0 : static_cast<double>(hits) / images.size();
+}
+
+std::filesystem::path temp_dir(const std::string& name) {
+  auto dir = std::filesystem::temp_directory_path() / ("isoring-dense-" + name + "-" + std::to_string(::getpid()));
+  std::filesystem::remove_all(dir);
+  std::filesystem::create_directories(dir);
+  return dir;
+}
+
+}  // namespace
+
+TEST_CASE("outward_orientation: half the faces flipped, or all of them, come back as the clean mesh") {
+  const Surface clean = procedural::creature({32, 16, 0.0, 0.0});
+  // The procedural creature is consistent and outward already: nothing to do.
+  std::vector<Face> faces = clean.faces;
+  auto r = outward_orientation::orient(clean.positions, faces);
+  CHECK(r.flipped == 0);
+  CHECK(r.components == 1);
+  CHECK(outward_orientation::signed_volume6(clean.positions, faces, [&] {
+          std::vector<int> all(faces.size());
+          for (size_t f = 0; f < all.size(); ++f) all[f] = static_cast<int>(f);
+          return all;
+        }(), Vec3::Zero()) > 0);
+  // Every other face flipped: they agree with their neighbours again, outward.
+  std::vector<Face> half = clean.faces;
+  for (size_t f = 0; f < half.size(); f += 2) std::swap(half[f][1], half[f][2]);
+  r = outward_orientation::orient(clean.positions, half);
+  CHECK(r.flipped == static_cast<int>((clean.faces.size() + 1) / 2));
+  CHECK(half == clean.faces);
+  // All flipped (inward normals): the part is turned whole.
+  std::vector<Face> inward = clean.faces;
+  for (Face& f : inward) std::swap(f[1], f[2]);
+  r = outward_orientation::orient(clean.positions, inward);
+  CHECK(r.turned == 1);
+  CHECK(inward == clean.faces);
+}
+
+TEST_CASE("load node: a mesh file with half its faces flipped is re-oriented, with a warning, to the clean mesh") {
+  const Surface clean = procedural::creature({32, 16, 0.0, 0.0});
+  const auto dir = temp_dir("flipped");
+  const auto path = dir / "half-flipped.off";
+  {
+    std::ofstream out(path);
+    out << "OFF\n" << clean.n_vertices() << " " << clean.n_faces() << " 0\n";
+    out.precision(17);
+    for (const Vec3& p : clean.positions) out << p.x() << " " << p.y() << " " << p.z() << "\n";
+    for (int f = 0; f < clean.n_faces(); ++f) {
+      const Face& t = clean.faces[f];
+      if (f % 2 == 0) out << "3 " << t[0] << " " << t[2] << " " << t[1] << "\n";
+      else out << "3 " << t[0] << " " << t[1] << " " << t[2] << "\n";
+    }
+  }
+  auto run = testing::run_snippet("  m: {type: load, params: {path: \"" + path.string() + "\"}}\n", {}, 0, dir / "run");
+  REQUIRE_MESSAGE(run.result.ok, run.result.error);
+  const auto mesh = run.output<Mesh>("m", "mesh");
+  CHECK(mesh->surface.faces == clean.faces);
+  CHECK(mesh->inconsistent_edges == 0);
+  std::ifstream log(dir / "run" / "run.log");
+  const std::string text((std::istreambuf_iterator<char>(log)), std::istreambuf_iterator<char>());
+  CHECK_MESSAGE(text.find(std::to_string(clean.n_faces() / 2) + " of " + std::to_string(clean.n_faces()) +
+                          " faces re-oriented") != std::string::npos,
+                "the load node says that it re-oriented faces: " << text);
+  std::filesystem::remove_all(dir);
+}
+
+TEST_CASE("kd_tree::Index: the same nearest rows as brute force, in a high-dimensional embedding") {
+  std::mt19937 rng(7);
+  std::normal_distribution<double> g;
+  Eigen::MatrixXd sites(3000, 40), points(1500, 40);
+  for (Eigen::Index i = 0; i < sites.size(); ++i) sites.data()[i] = g(rng);
+  for (Eigen::Index i = 0; i < points.size(); ++i) points.data()[i] = g(rng);
+  const auto tree = kd_tree::Index(sites).nearest(points);
+  const auto brute = zoomout::nearest_rows(points, sites);
+  CHECK(tree == brute);
+  CHECK_THROWS_AS(kd_tree::Index(sites).nearest(Eigen::MatrixXd(3, 5)), std::invalid_argument);
+  CHECK_THROWS_AS(kd_tree::Index(Eigen::MatrixXd(0, 5)), std::invalid_argument);
+}
+
+TEST_CASE("functional_map: the wave kernel signature ignores rigid motion and is positive") {
+  if (!laplace::available()) {
+    MESSAGE("skipped: this build has no Spectra, which the Laplace-Beltrami basis needs");
+    return;
+  }
+  const Surface a = procedural::creature({32, 16, 0.0, 0.0});
+  std::vector<Vec3> moved;
+  const Eigen::Matrix3d rot = Eigen::AngleAxisd(0.7, Vec3(1, 2, 3).normalized()).toRotationMatrix();
+  for (const Vec3& p : a.positions) moved.push_back(rot * p + Vec3(5, -2, 1));
+  const Surface b = Surface::build(moved, a.faces);
+  const auto ba = laplace::smallest_eigenpairs(a, 20), bb = laplace::smallest_eigenpairs(b, 20);
+  const Eigen::MatrixXd wa = functional_map::wave_kernel_signature(ba.eigenvalues, ba.vectors, 10);
+  const Eigen::MatrixXd wb = functional_map::wave_kernel_signature(bb.eigenvalues, bb.vectors, 10);
+  CHECK(wa.rows() == a.n_vertices());
+  CHECK(wa.cols() == 10);
+  CHECK(wa.minCoeff() >= 0);
+  CHECK((wa - wb).norm() / wa.norm() < 1e-4);
+  CHECK(functional_map::unit_area_mass(a).sum() == doctest::Approx(1.0));
+}
+
+TEST_CASE("functional_map::solve: the direct map of a symmetric creature onto its bent copy is the identity, the "
+          "mirrored one its left-right symmetry") {
+  if (!laplace::available()) {
+    MESSAGE("skipped: this build has no Spectra, which the Laplace-Beltrami basis needs");
+    return;
+  }
+  procedural::CreatureOptions o{64, 28, 0.0, 0.0};
+  o.symmetric = true;
+  const Surface a = procedural::creature(o);
+  o.bend = 0.6;
+  const Surface b = procedural::creature(o);
+  const std::vector<int> partner = procedural::mirror_partner(o);
+  const auto ba = laplace::smallest_eigenpairs(a, 41), bb = laplace::smallest_eigenpairs(b, 41);
+  functional_map::Options fo;
+  fo.k = 20;
+  std::vector<int> identity(a.n_vertices());
+  for (int v = 0; v < a.n_vertices(); ++v) identity[v] = v;
+  auto pointwise = [&](const Eigen::MatrixXd& c) {
+    return kd_tree::Index(bb.vectors.leftCols(fo.k)).nearest(ba.vectors.leftCols(fo.k) * c);
+  };
+  for (int sign : {1, -1}) {
+    fo.sign = sign;
+    const auto r = functional_map::solve({&a, ba.eigenvalues, ba.vectors}, {&b, bb.eigenvalues, bb.vectors}, fo);
+    const auto map = pointwise(r.map);
+    const double direct = hit_rate(b, map, identity, 0.1), mirrored = hit_rate(b, map, partner, 0.1);
+    MESSAGE("sign " << sign << ": " << direct << " of the vertices near the identity, " << mirrored
+                    << " near the mirror image");
+    // Alone it is a rough start (ZoomOut refines it), but on the asked-for side of the symmetry.
+    CHECK((sign > 0 ? direct : mirrored) >= 0.15);
+    CHECK((sign > 0 ? direct : mirrored) > 4 * (sign > 0 ? mirrored : direct));
+  }
+  fo.k = 50;
+  CHECK_THROWS_AS(functional_map::solve({&a, ba.eigenvalues, ba.vectors}, {&b, bb.eigenvalues, bb.vectors}, fo),
+                  std::invalid_argument);
+}
+
+TEST_CASE("pair_distances::measure: exact up to exact_within, beyond it estimates that are known to be farther") {
+  const Surface s = procedural::creature({48, 20, 0.0, 0.0});
+  const auto oracle = geodesic::make_propagation_oracle(s, geodesic::Method::fmm);
+  std::mt19937 rng(3);
+  std::uniform_int_distribution<int> any(0, s.n_vertices() - 1);
+  std::vector<pair_distances::Pair> pairs;
+  for (int i = 0; i < 300; ++i) pairs.push_back({any(rng), any(rng)});
+  pair_distances::Options o;
+  o.exact_within = 0.25 * std::sqrt(s.area);
+  const auto r = pair_distances::measure(*oracle, s.positions, pairs, o);
+  CHECK(r.n_estimated > 0);
+  CHECK(r.n_estimated < static_cast<int>(pairs.size()));
+  for (size_t i = 0; i < pairs.size(); ++i) {
+    const double exact = oracle->between(pairs[i].a, pairs[i].b);
+    if (r.estimated[i]) {
+      CHECK(exact > o.exact_within);
+      CHECK(r.distances[i] == doctest::Approx(exact).epsilon(0.25));
+    } else {
+      CHECK(r.distances[i] == doctest::Approx(exact));
+    }
+  }
+  // Without a bound every pair is measured.
+  const auto all = pair_distances::measure(*oracle, s.positions, pairs, {});
+  CHECK(all.n_estimated == 0);
+}
+
+TEST_CASE("zoomout::refine: with an orientation test, the admissible start wins even when it fits worse") {
+  if (!laplace::available()) {
+    MESSAGE("skipped: this build has no Spectra, which the Laplace-Beltrami basis needs");
+    return;
+  }
+  const Surface a = procedural::creature({48, 20, 0.0, 0.0});
+  const Surface b = procedural::creature({48, 20, 0.8, 0.2});
+  const auto ba = laplace::smallest_eigenpairs(a, 20), bb = laplace::smallest_eigenpairs(b, 20);
+  std::mt19937 rng(11);
+  std::uniform_int_distribution<int> any(0, b.n_vertices() - 1);
+  std::vector<zoomout::Pair> right, wrong;
+  std::vector<int> queries;
+  for (int v = 0; v < a.n_vertices(); v += 4) {
+    right.push_back({v, v});
+    wrong.push_back({v, any(rng)});
+    queries.push_back(v);
+  }
+  const auto samples = sampling::poisson_sample(a, 0.05 * std::sqrt(a.area));
+  const auto candidates = sampling::poisson_sample(b, 0.03 * std::sqrt(b.area));
+  zoomout::Options o;
+  o.k_end = 20;
+  auto r = zoomout::refine(ba.vectors, bb.vectors, {wrong, right}, samples, candidates, queries, o);
+  CHECK(r.winning_hypothesis == 1);  // the planted right start fits best
+  CHECK(r.admissible_found);
+  CHECK(r.sample_targets.size() == samples.size());
+  // Accept only maps that send the first sample far from itself: the right start's runs are refused.
+  o.admissible = [&](const std::vector<int>& t) {
+    return (b.positions[t[0]] - b.positions[samples[0]]).norm() > 0.1 * std::sqrt(b.area);
+  };
+  r = zoomout::refine(ba.vectors, bb.vectors, {wrong, right}, samples, candidates, queries, o);
+  CHECK(r.winning_hypothesis == 0);
+  // Accept none: the best of all wins, and the result says so.
+  o.admissible = [](const std::vector<int>&) { return false; };
+  r = zoomout::refine(ba.vectors, bb.vectors, {wrong, right}, samples, candidates, queries, o);
+  CHECK_FALSE(r.admissible_found);
+  CHECK(r.winning_hypothesis == 1);
+}
+
+namespace {
+
+// graphs/paper.yaml on the symmetric creature and its bent copy, with the mirrored ground truth.
+testing::SnippetRun run_symmetric(const std::string& sym_file, const std::string& direction, int threads) {
+  std::ifstream in(std::string(ISORING_SOURCE_DIR) + "/graphs/paper.yaml");
+  const std::string text((std::istreambuf_iterator<char>(in)), std::istreambuf_iterator<char>());
+  return testing::run_snippet(text,
+                              {"source=builtin:creature-symmetric", "target=builtin:creature-symmetric-bent",
+                               "truth_sym=sym:" + sym_file, "pictures=false", "zoomout.direction=" + direction},
+                              threads);
+}
+
+}  // namespace
+
+TEST_CASE("zoomout node: on a left-right symmetric pair, direct gives the identity, mirrored the mirror image; the "
+          "dense map covers every vertex once and is the same at 1 and 2 threads") {
+  if (!laplace::available()) {
+    MESSAGE("skipped: this build has no Spectra, which the Laplace-Beltrami basis needs");
+    return;
+  }
+  const auto dir = temp_dir("symmetric");
+  const auto sym = dir / "creature.sym";
+  {
+    procedural::CreatureOptions o;
+    o.symmetric = true;
+    std::ofstream out(sym);
+    for (int p : procedural::mirror_partner(o)) out << p + 1 << "\n";
+  }
+  for (const std::string direction : {"direct", "mirrored"}) {
+    auto run = run_symmetric(sym.string(), direction, 2);
+    REQUIRE_MESSAGE(run.result.ok, run.result.error);
+    const auto& m = run.metrics_of("dense_error");
+    const double direct = m["dense_mean_error"].get<double>(), mirrored = m["dense_mean_error_sym"].get<double>();
+    MESSAGE(direction << ": dense error " << direct << " against the identity, " << mirrored << " against the mirror");
+    CHECK((direction == "direct" ? direct : mirrored) < 0.03);
+    CHECK((direction == "direct" ? mirrored : direct) > 0.1);
+    const double vote = run.metrics_of("zoomout")["map_orientation"].get<double>();
+    CHECK((direction == "direct" ? vote > 0.5 : vote < -0.5));
+    CHECK(run.metrics_of("zoomout")["direction_met"].get<int>() == 1);
+    const auto map = run.output<Correspondences>("zoomout", "dense_map");
+    const auto src = run.output<Mesh>("src", "mesh");
+    REQUIRE(static_cast<int>(map->matches.size()) == src->surface.n_vertices());
+    for (int v = 0; v < src->surface.n_vertices(); ++v) CHECK(map->matches[v].source_vertex == v);
+    if (direction == "direct") {
+      auto one = run_symmetric(sym.string(), direction, 1);
+      REQUIRE_MESSAGE(one.result.ok, one.result.error);
+      const auto map1 = one.output<Correspondences>("zoomout", "dense_map");
+      bool same = map1->matches.size() == map->matches.size();
+      for (size_t v = 0; same && v < map->matches.size(); ++v) same = map1->matches[v].target_vertex == map->matches[v].target_vertex;
+      CHECK_MESSAGE(same, "the dense map is the same at 1 and 2 threads");
+    }
+  }
+  std::filesystem::remove_all(dir);
+}
+
+TEST_CASE("export_dense_map: header source,target, one row per source vertex in vertex order") {
+  if (!laplace::available()) {
+    MESSAGE("skipped: this build has no Spectra, which the Laplace-Beltrami basis needs");
+    return;
+  }
+  const auto dir = temp_dir("export");
+  const std::string graph = testing::kSmallPairGraph +
+                            "  lap_src:  {type: laplacian, in: {mesh: src.mesh}, params: {eigenpairs: 41}}\n"
+                            "  lap_tgt:  {type: laplacian, in: {mesh: tgt.mesh}, params: {eigenpairs: 41}}\n"
+                            "  zoomout:  {type: zoomout, in: {correspondences: match.correspondences, source: "
+                            "lap_src.basis, target: lap_tgt.basis}, params: {k_end: 30, step: 3, fmap_k: 20}}\n"
+                            "  export:   {type: export_dense_map, in: {map: zoomout.dense_map}}\n";
+  auto run = testing::run_snippet(graph, {}, 0, dir / "run");
+  REQUIRE_MESSAGE(run.result.ok, run.result.error);
+  std::ifstream in(dir / "run" / "dense_map.csv");
+  std::string line;
+  std::getline(in, line);
+  CHECK(line == "source,target");
+  int rows = 0;
+  const auto n = run.output<Mesh>("src", "mesh")->surface.n_vertices();
+  while (std::getline(in, line)) {
+    CHECK(line.rfind(std::to_string(rows) + ",", 0) == 0);
+    ++rows;
+  }
+  CHECK(rows == n);
+  std::filesystem::remove_all(dir);
+}
