@@ -3,6 +3,7 @@
 #include <oneapi/tbb/enumerable_thread_specific.h>
 #include <oneapi/tbb/parallel_for.h>
 
+#include <limits>
 #include <stdexcept>
 
 namespace isoring::geodesic {
@@ -10,6 +11,11 @@ namespace isoring::geodesic {
 double DistanceOracle::between(int a, int b) const {
   const int sources[1] = {a};
   return from(sources)[b];
+}
+
+double DistanceOracle::between_within(int a, int b, double within) const {
+  const double d = between(a, b);
+  return d <= within ? d : std::numeric_limits<double>::infinity();
 }
 
 namespace {
@@ -27,6 +33,9 @@ class PropagationOracle : public DistanceOracle {
     propagator_.propagate(sources, radius, scratch_.local(), out);
   }
   double between(int a, int b) const override { return propagator_.distance(a, b, scratch_.local()); }
+  double between_within(int a, int b, double within) const override {
+    return propagator_.distance(a, b, scratch_.local(), within);
+  }
   Method method() const override { return propagator_.method(); }
 
  private:

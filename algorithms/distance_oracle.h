@@ -22,6 +22,8 @@ class DistanceOracle {
   virtual void ball(int center, double radius, std::vector<Reached>& out) const = 0;
   // Distance between two vertices; implementations may stop early.
   virtual double between(int a, int b) const;
+  // The same when it is at most `within`, else +inf (a propagation stops at that radius).
+  virtual double between_within(int a, int b, double within) const;
   virtual Method method() const = 0;
 };
 

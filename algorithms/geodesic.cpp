@@ -387,10 +387,10 @@ std::vector<double> Propagator::distances_from(std::span<const int> sources, Scr
   return result;
 }
 
-double Propagator::distance(int a, int b, Scratch& scratch) const {
+double Propagator::distance(int a, int b, Scratch& scratch, double within) const {
   if (b < 0 || b >= surface_.n_vertices()) throw std::out_of_range("geodesic::Propagator: target vertex");
   const int sources[] = {a};
-  run(sources, kInf, b, scratch, nullptr);
+  run(sources, within, b, scratch, nullptr);
   const double d = scratch.state[b] == kFinal ? scratch.distance[b] : kInf;
   reset(scratch);
   return d;

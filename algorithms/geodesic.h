@@ -69,8 +69,9 @@ class Propagator {
   // Distances from `sources` to every vertex (+inf where unreachable, e.g. another component).
   std::vector<double> distances_from(std::span<const int> sources, Scratch& scratch) const;
 
-  // Distance from a to b, stopping the propagation as soon as b is final.
-  double distance(int a, int b, Scratch& scratch) const;
+  // Distance from a to b, stopping the propagation as soon as b is final, or (+inf) once the front
+  // passes `within`.
+  double distance(int a, int b, Scratch& scratch, double within = std::numeric_limits<double>::infinity()) const;
 
   const Surface& surface() const { return surface_; }
   Method method() const { return method_; }

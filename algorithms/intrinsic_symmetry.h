@@ -19,14 +19,15 @@
 namespace isoring::intrinsic_symmetry {
 
 struct Result {
-  std::vector<int> partner;  // per vertex, its mirror image
+  std::vector<int> partner;  // per vertex, its mirror image (-1 for vertices not asked for)
   double vote = 0;           // mean orientation vote over the samples (near -1 for a clean symmetry)
 };
 
 // shape: the surface prepared for functional maps with `options` (functional_map::prepare); vectors:
-// its basis (at least options.k columns). `samples` are the vertices the orientation vote is taken on.
-// options.sign is set to -1.
+// its basis (at least options.k columns). The partner is found for the vertices `at` and for the
+// `samples`, on which the orientation vote is taken (a whole large mesh would cost a nearest-neighbour
+// search per vertex). options.sign is set to -1.
 Result find(const Surface& surface, const functional_map::Prepared& shape, const Eigen::MatrixXd& vectors,
-            const std::vector<int>& samples, const functional_map::Options& options);
+            const std::vector<int>& samples, const std::vector<int>& at, const functional_map::Options& options);
 
 }  // namespace isoring::intrinsic_symmetry

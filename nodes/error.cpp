@@ -10,6 +10,7 @@
 #include <oneapi/tbb/parallel_for.h>
 
 #include <algorithm>
+#include <tuple>
 #include <cmath>
 
 namespace isoring::nodes {
@@ -50,36 +51,36 @@ struct Scoring {
   double exact_within = 0;   // mesh units; 0: every error measured
 };
 
-MapErrors errors_for(const Correspondences& c, const Geodesics& target, const ground_truth::Map& map,
-                     const std::vector<int>& target_vertex_of_file, const Scoring& scoring,
-                     const std::function<void()>& poll) {
-  MapErrors out;
-  out.errors.assign(c.matches.size(), NAN);
+// The (image, true image) pairs of a map, and the match each belongs to.
+struct TruthPairs {
   std::vector<pair_distances::Pair> pairs;
   std::vector<size_t> slot;
+};
+
+TruthPairs truth_pairs(const Correspondences& c, const ground_truth::Map& map, const std::vector<int>& target_vertex_of_file,
+                       bool listed_only) {
+  TruthPairs out;
   for (size_t k = 0; k < c.matches.size(); ++k) {
     if (!c.preferred(k)) continue;  // only the preferred hypothesis is a map
     const Match& m = c.matches[k];
     const int file_source = c.source->file_index(m.source_vertex);
     if (file_source >= static_cast<int>(map.target_of.size())) continue;
-    if (scoring.listed_only && !map.is_listed(file_source)) continue;
+    if (listed_only && !map.is_listed(file_source)) continue;
     const int file_target = map.target_of[file_source];
     if (file_target < 0 || file_target >= static_cast<int>(target_vertex_of_file.size())) continue;
     const int truth = target_vertex_of_file[file_target];
     if (truth < 0) continue;
-    pairs.push_back({m.target_vertex, truth});
-    slot.push_back(k);
+    out.pairs.push_back({m.target_vertex, truth});
+    out.slot.push_back(k);
   }
-  if (scoring.exact_within > 0) {
-    pair_distances::Options po;
-    po.exact_within = scoring.exact_within;
-    const auto measured = pair_distances::measure(*target.oracle, target.mesh->surface.positions, pairs, po, poll);
-    for (size_t i = 0; i < pairs.size(); ++i) out.errors[slot[i]] = measured.distances[i];
-    out.estimated = measured.n_estimated;
-  } else {
-    // Through the geodesics themselves: their all-pairs table or memo where they have one.
-    tbb::parallel_for(size_t{0}, pairs.size(), [&](size_t i) { out.errors[slot[i]] = target.between(pairs[i].a, pairs[i].b); });
-  }
+  return out;
+}
+
+MapErrors assemble(size_t n_matches, const TruthPairs& t, const std::vector<double>& distances, int estimated) {
+  MapErrors out;
+  out.errors.assign(n_matches, NAN);
+  for (size_t i = 0; i < t.pairs.size(); ++i) out.errors[t.slot[i]] = distances[i];
+  out.estimated = estimated;
   double sum = 0;
   int n = 0;
   for (double e : out.errors)
@@ -89,6 +90,36 @@ MapErrors errors_for(const Correspondences& c, const Geodesics& target, const gr
     }
   if (n > 0) out.mean = sum / n;
   return out;
+}
+
+// Through the geodesics themselves: their all-pairs table or memo where they have one.
+MapErrors measured_errors(const Correspondences& c, const Geodesics& g, const TruthPairs& t) {
+  std::vector<double> d(t.pairs.size());
+  tbb::parallel_for(size_t{0}, t.pairs.size(), [&](size_t i) { d[i] = g.between(t.pairs[i].a, t.pairs[i].b); });
+  return assemble(c.matches.size(), t, d, 0);
+}
+
+// A dense map's errors (Scoring::exact_within > 0): both sides bounded by landmarks first; the side that
+// cannot be the better one keeps its estimates, the other is measured up to exact_within.
+std::pair<MapErrors, MapErrors> bounded_errors(const Correspondences& c, const Geodesics& g, const TruthPairs& direct,
+                                               const TruthPairs* flipped, double exact_within,
+                                               const std::function<void()>& poll) {
+  const auto landmarks = pair_distances::make_landmarks(*g.oracle, g.mesh->surface.positions, 24);
+  pair_distances::Options bounds_only{exact_within, false}, measured{exact_within, true};
+  auto mean = [](double sum, const TruthPairs& t) { return t.pairs.empty() ? 0.0 : sum / static_cast<double>(t.pairs.size()); };
+  bool measure_direct = true, measure_flipped = flipped != nullptr;
+  pair_distances::Result bd, bf;
+  if (flipped) {
+    bd = pair_distances::measure(*g.oracle, landmarks, direct.pairs, bounds_only, poll);
+    bf = pair_distances::measure(*g.oracle, landmarks, flipped->pairs, bounds_only, poll);
+    if (mean(bd.upper_sum, direct) < mean(bf.lower_sum, *flipped)) measure_flipped = false;
+    else if (mean(bf.upper_sum, *flipped) < mean(bd.lower_sum, direct)) measure_direct = false;
+  }
+  if (measure_direct) bd = pair_distances::measure(*g.oracle, landmarks, direct.pairs, measured, poll);
+  if (measure_flipped) bf = pair_distances::measure(*g.oracle, landmarks, flipped->pairs, measured, poll);
+  MapErrors d = assemble(c.matches.size(), direct, bd.distances, bd.n_estimated);
+  MapErrors s = flipped ? assemble(c.matches.size(), *flipped, bf.distances, bf.n_estimated) : MapErrors{};
+  return {std::move(d), std::move(s)};
 }
 
 NodeType error_node_type() {
@@ -139,8 +170,17 @@ NodeType error_node_type() {
       const std::vector<int> vertex_of = file_to_vertex(*c->target);
       const Scoring scoring{ctx.params().boolean("listed_only"), ctx.params().real("exact_within") * scale};
       const auto poll = [&] { ctx.check_stop(); };
-      MapErrors d = errors_for(*c, *g, direct, vertex_of, scoring, poll);
-      MapErrors s = flipped.empty() ? MapErrors{} : errors_for(*c, *g, flipped, vertex_of, scoring, poll);
+      const TruthPairs direct_pairs = truth_pairs(*c, direct, vertex_of, scoring.listed_only);
+      const TruthPairs flipped_pairs =
+          flipped.empty() ? TruthPairs{} : truth_pairs(*c, flipped, vertex_of, scoring.listed_only);
+      MapErrors d, s;
+      if (scoring.exact_within > 0) {
+        std::tie(d, s) = bounded_errors(*c, *g, direct_pairs, flipped.empty() ? nullptr : &flipped_pairs,
+                                        scoring.exact_within, poll);
+      } else {
+        d = measured_errors(*c, *g, direct_pairs);
+        if (!flipped.empty()) s = measured_errors(*c, *g, flipped_pairs);
+      }
       if (scoring.exact_within > 0) m["errors_estimated"] = d.estimated + s.estimated;
       const bool use_sym = std::isfinite(s.mean) && s.mean < d.mean;
       const MapErrors& best = use_sym ? s : d;

@@ -42,6 +42,11 @@ const char* kind_note(Part kind) {
 
 enum class Direction { direct, mirrored, either };
 
+// The second round's first basis size: from 4 functions its twins returned to the mirrored map on most
+// pairs where it mattered; from 6 they stay direct (10 and more lock in the symmetry's errors). Chosen
+// on 48 tosca5k pairs (docs/results.md).
+constexpr int kSecondRoundFirstBasis = 6;
+
 Direction direction_of(const std::string& s) {
   if (s == "direct") return Direction::direct;
   if (s == "mirrored") return Direction::mirrored;
@@ -290,7 +295,8 @@ NodeType zoomout_node_type() {
     functional_map::Prepared source_prepared, target_prepared;
     if (want_fmaps) {
       source_prepared = functional_map::prepare(shape_of(*bs), fo);
-      if (p.boolean("descriptor_start")) target_prepared = functional_map::prepare(shape_of(*bt), fo);
+      if (p.boolean("descriptor_start") || p.boolean("flipped_starts"))
+        target_prepared = functional_map::prepare(shape_of(*bt), fo);
     }
     if (p.boolean("descriptor_start")) {
       functional_map::Options d = fo;
@@ -302,11 +308,21 @@ NodeType zoomout_node_type() {
     }
     // The source's symmetry, over every vertex: each input map as given gets a twin with its sources
     // replaced by their mirror images, (sym(s), t), which reverses the twin's orientation.
-    std::vector<int> sym;
+    // The target's symmetry too, for the second round: where one shape's symmetry is poorly found,
+    // the other's may not be.
+    std::vector<int> sym, target_sym;
     if (p.boolean("flipped_starts") && trusted) {
-      const auto found = intrinsic_symmetry::find(ss, source_prepared, bs->vectors, samples, fo);
-      ctx.info(fmt::format("the source's left-right symmetry: orientation vote {:+.2f}", found.vote));
+      // Needed at the input maps' sources (their twins) and at the samples and candidates (the second round).
+      std::vector<int> at;
+      for (const Start& st : starts)
+        if (st.kind == Part::whole)
+          for (const auto& q : st.pairs) at.push_back(q.source);
+      const auto found = intrinsic_symmetry::find(ss, source_prepared, bs->vectors, samples, at, fo);
+      const auto found_t = intrinsic_symmetry::find(ts, target_prepared, bt->vectors, candidates, {}, fo);
+      ctx.info(fmt::format("left-right symmetries: orientation vote {:+.2f} on the source, {:+.2f} on the target",
+                           found.vote, found_t.vote));
       sym = found.partner;
+      target_sym = found_t.partner;
       const size_t before = starts.size();
       for (size_t i = 0; i < before; ++i) {
         if (starts[i].kind != Part::whole) continue;
@@ -348,15 +364,25 @@ NodeType zoomout_node_type() {
       for (size_t i = 0; i < std::min<size_t>(wrong_side.size(), 2); ++i) {
         std::vector<zoomout::Pair> twin;
         const auto& t = r.start_sample_targets[wrong_side[i]];
-        for (size_t k = 0; k < samples.size(); ++k) twin.push_back({sym[static_cast<size_t>(samples[k])], t[k]});
+        std::vector<zoomout::Pair> target_twin;
+        for (size_t k = 0; k < samples.size(); ++k) {
+          twin.push_back({sym[static_cast<size_t>(samples[k])], t[k]});
+          target_twin.push_back({samples[k], target_sym[static_cast<size_t>(t[k])]});
+        }
         twins.push_back(std::move(twin));
+        twins.push_back(std::move(target_twin));
       }
       if (!twins.empty()) {
-        auto r2 = zoomout::refine(bs->vectors, bt->vectors, twins, samples, candidates, {}, o,
+        // From a larger first basis: the first few eigenfunctions are even under the symmetry, so a
+        // fit in them is the same for a map and its mirror image, and ZoomOut from there forgets which
+        // side it started on.
+        zoomout::Options o2 = o;
+        o2.k_start = std::min(o.k_end, std::max(o.k_start, kSecondRoundFirstBasis));
+        auto r2 = zoomout::refine(bs->vectors, bt->vectors, twins, samples, candidates, {}, o2,
                                   [&] { ctx.check_stop(); });
         const int first_round = static_cast<int>(r.start_residuals.size());
-        ctx.info(fmt::format("second round: {} mirrored runs composed with the symmetry; best residual {:.3f}{}",
-                             twins.size(), r2.residual, r2.admissible_found ? "" : " (none on the asked-for side)"));
+        ctx.info(fmt::format("second round: {} mirrored runs composed with either symmetry; best residual {:.3f}{}",
+                             twins.size() / 2, r2.residual, r2.admissible_found ? "" : " (none on the asked-for side)"));
         if (r2.admissible_found && (!r.admissible_found || r2.residual < r.residual)) {
           r2.iterations += r.iterations;
           r2.start_residuals.insert(r2.start_residuals.begin(), r.start_residuals.begin(), r.start_residuals.end());

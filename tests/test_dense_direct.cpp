@@ -176,7 +176,8 @@ TEST_CASE("pair_distances::measure: exact up to exact_within, beyond it estimate
   for (int i = 0; i < 300; ++i) pairs.push_back({any(rng), any(rng)});
   pair_distances::Options o;
   o.exact_within = 0.25 * std::sqrt(s.area);
-  const auto r = pair_distances::measure(*oracle, s.positions, pairs, o);
+  const auto landmarks = pair_distances::make_landmarks(*oracle, s.positions, 24);
+  const auto r = pair_distances::measure(*oracle, landmarks, pairs, o);
   CHECK(r.n_estimated > 0);
   CHECK(r.n_estimated < static_cast<int>(pairs.size()));
   for (size_t i = 0; i < pairs.size(); ++i) {
@@ -188,9 +189,16 @@ TEST_CASE("pair_distances::measure: exact up to exact_within, beyond it estimate
       CHECK(r.distances[i] == doctest::Approx(exact));
     }
   }
-  // Without a bound every pair is measured.
-  const auto all = pair_distances::measure(*oracle, s.positions, pairs, {});
+  // Without landmarks every pair is measured; from the bounds alone, every bounded one is estimated, and
+  // the bounds hold the measured distances.
+  const auto all = pair_distances::measure(*oracle, {}, pairs, o);
   CHECK(all.n_estimated == 0);
+  const auto bounds = pair_distances::measure(*oracle, landmarks, pairs, {o.exact_within, false});
+  CHECK(bounds.n_estimated == static_cast<int>(pairs.size()));
+  double sum = 0;
+  for (const auto& p : pairs) sum += oracle->between(p.a, p.b);
+  CHECK(bounds.lower_sum <= sum * (1 + 1e-9));
+  CHECK(bounds.upper_sum >= sum * (1 - 1e-9));
 }
 
 TEST_CASE("zoomout::refine: with an orientation test, the admissible start wins even when it fits worse") {
