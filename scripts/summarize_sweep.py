@@ -2,10 +2,10 @@
 """Summarizes a pairs sweep of graphs/paper.yaml (results.csv) as Markdown: the sparse and dense error
 figures over all its pairs, per class, and the pairs above 0.10.
 
-    scripts/summarize_sweep.py SWEEP_DIR [--held-out FILE]
+    scripts/summarize_sweep.py SWEEP_DIR [--tuned FILE]
 
---held-out names a pairs file (lines `A B`) whose pairs are summarized apart, as the ones no setting
-was chosen on.
+--tuned names a pairs file (lines `A B`, `#` comments) of the pairs settings were chosen on: they and
+the others (held out) are also summarized apart.
 """
 import argparse
 import csv
@@ -39,16 +39,16 @@ def table(title, rows):
 def main():
     ap = argparse.ArgumentParser(description=__doc__, formatter_class=argparse.RawDescriptionHelpFormatter)
     ap.add_argument("sweep")
-    ap.add_argument("--held-out")
+    ap.add_argument("--tuned")
     args = ap.parse_args()
     with open(os.path.join(args.sweep, "results.csv")) as fh:
         rows = [r for r in csv.DictReader(fh) if r.get("status") == "ok"]
     table("All pairs", rows)
-    if args.held_out:
-        with open(args.held_out) as fh:
-            held = {"->".join(line.split()[:2]) for line in fh if line.strip() and not line.startswith("#")}
-        table("Pairs no setting was chosen on", [r for r in rows if r["pairs"] not in held])
-        table("Pairs the settings were chosen on", [r for r in rows if r["pairs"] in held])
+    if args.tuned:
+        with open(args.tuned) as fh:
+            tuned = {"->".join(line.split()[:2]) for line in fh if line.strip() and not line.startswith("#")}
+        table("Pairs no setting was chosen on", [r for r in rows if r["pairs"] not in tuned])
+        table("Pairs the settings were chosen on", [r for r in rows if r["pairs"] in tuned])
     bad = sorted((r for r in rows if float(r.get("dense_mean_error") or 0) > 0.10),
                  key=lambda r: -float(r["dense_mean_error"]))
     print("\nPairs whose dense direct error is above 0.10 ({}):\n".format(len(bad)))

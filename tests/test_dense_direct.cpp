@@ -5,6 +5,7 @@
 #include "algorithms/functional_map.h"
 #include "algorithms/kd_tree.h"
 #include "algorithms/laplace_basis.h"
+#include "algorithms/mesh_io.h"
 #include "algorithms/outward_orientation.h"
 #include "algorithms/pair_distances.h"
 #include "algorithms/procedural.h"
@@ -320,4 +321,33 @@ TEST_CASE("export_dense_map: header source,target, one row per source vertex in 
   }
   CHECK(rows == n);
   std::filesystem::remove_all(dir);
+}
+
+TEST_CASE("outward_orientation: a Moebius strip cannot be oriented; its disagreeing edges stay for the load node to report") {
+  // A band of 24 x 3 quads, its ends glued with a half twist.
+  const int around = 24, across = 4;
+  std::vector<Vec3> positions;
+  for (int i = 0; i < around; ++i) {
+    const double t = 2 * 3.141592653589793 * i / around;
+    for (int j = 0; j < across; ++j) {
+      const double w = (j / double(across - 1) - 0.5) * 0.6;
+      positions.emplace_back((1 + w * std::cos(t / 2)) * std::cos(t), (1 + w * std::cos(t / 2)) * std::sin(t),
+                             w * std::sin(t / 2));
+    }
+  }
+  std::vector<Face> faces;
+  for (int i = 0; i < around; ++i)
+    for (int j = 0; j + 1 < across; ++j) {
+      const bool last = i + 1 == around;
+      // Across the seam the strip comes back upside down: row j meets row across - 1 - j.
+      const int a = i * across + j, b = i * across + j + 1;
+      const int c = last ? across - 1 - j : (i + 1) * across + j;
+      const int d = last ? across - 2 - j : (i + 1) * across + j + 1;
+      faces.push_back({a, c, b});
+      faces.push_back({b, c, d});
+    }
+  outward_orientation::orient(positions, faces);
+  const auto topo = mesh_io::analyze(Surface::build(positions, faces));
+  CHECK(topo.inconsistent_edges > 0);
+  CHECK(topo.components == 1);
 }
