@@ -3,19 +3,57 @@
 #include "engine/json_dump.h"
 
 #include "engine/atomic_file.h"
+#include "engine/sha256.h"
 
 #include <fmt/format.h>
 
 #include <chrono>
 #include <fstream>
 #include <sstream>
+#include <string_view>
 
 namespace isoring::engine {
 
 namespace {
-// The first line of an entry; a different format, type, version or key is a miss.
+// The first line of an entry; a different format, type, version or key is a miss. The second line is
+// "sha256 DIGEST BYTES" of everything after it (the metrics line and the body), so a flipped bit or a
+// body spliced in from another entry is caught before any of it is used.
 std::string header(const GraphNode& node, const std::string& key) {
-  return fmt::format("isoring-cache 1 {} {} {}", node.type->name, node.type->version, key);
+  return fmt::format("isoring-cache 2 {} {} {}", node.type->name, node.type->version, key);
+}
+
+std::string read_all(const std::filesystem::path& path) {
+  std::ifstream in(path, std::ios::binary);
+  std::ostringstream text;
+  text << in.rdbuf();
+  if (in.bad()) throw std::runtime_error("cannot read it");
+  return text.str();
+}
+
+// The payload (metrics line and body) of `text` once its header and checksum are right; throws saying
+// what is wrong.
+std::string_view verified_payload(const std::string& text, const std::string& expected_header) {
+  if (text.empty()) throw std::runtime_error("the file is empty (a write cut short, or truncated)");
+  const size_t first = text.find('\n');
+  if (first == std::string::npos) throw std::runtime_error("the file is truncated: it ends inside its header");
+  const std::string_view head(text.data(), first);
+  if (head != expected_header) {
+    if (head.rfind("isoring-cache ", 0) != 0) throw std::runtime_error("not an isoring cache entry");
+    if (head.rfind("isoring-cache 2 ", 0) != 0) throw std::runtime_error("written by another isoring version");
+    throw std::runtime_error("written for another node or version");
+  }
+  const size_t second = text.find('\n', first + 1);
+  if (second == std::string::npos) throw std::runtime_error("the file is truncated: it ends before its checksum");
+  std::istringstream line(text.substr(first + 1, second - first - 1));
+  std::string word, digest;
+  unsigned long long bytes = 0;
+  if (!(line >> word >> digest >> bytes) || word != "sha256") throw std::runtime_error("its checksum line is garbled");
+  const std::string_view payload(text.data() + second + 1, text.size() - second - 1);
+  if (payload.size() != bytes)
+    throw std::runtime_error(fmt::format("the file is truncated or extended: {} bytes after the checksum, {} written",
+                                         payload.size(), bytes));
+  if (sha256_hex(payload) != digest) throw std::runtime_error("its checksum does not match: the entry is corrupt");
+  return payload;
 }
 }  // namespace
 
@@ -27,13 +65,15 @@ std::optional<NodeOutcome> DiskCache::load(const GraphNode& node, const std::str
                                            const std::vector<Value>& inputs, Log& log) const {
   if (!node.type->persistence) return std::nullopt;
   const auto path = path_of(key);
-  std::ifstream in(path, std::ios::binary);
-  if (!in) return std::nullopt;
+  std::error_code ec;
+  if (!std::filesystem::exists(std::filesystem::symlink_status(path, ec))) return std::nullopt;
   const auto start = std::chrono::steady_clock::now();
   try {
-    std::string first, metrics;
-    std::getline(in, first);
-    if (first != header(node, key)) throw std::runtime_error("written for another node or version");
+    if (!std::filesystem::is_regular_file(std::filesystem::symlink_status(path, ec)))
+      throw std::runtime_error("not a regular file");
+    const std::string text = read_all(path);
+    std::istringstream in{std::string(verified_payload(text, header(node, key)))};
+    std::string metrics;
     std::getline(in, metrics);
     NodeOutcome outcome;
     outcome.metrics = nlohmann::json::parse(metrics);
@@ -44,7 +84,8 @@ std::optional<NodeOutcome> DiskCache::load(const GraphNode& node, const std::str
     outcome.seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
     return outcome;
   } catch (const std::exception& e) {
-    log.line(fmt::format("[{}] warning: ignoring cache entry {}: {}", node.id, path.string(), e.what()));
+    log.line(fmt::format("[{}] warning: ignoring cache entry {} and computing it again: {}", node.id, path.string(),
+                         e.what()));
     return std::nullopt;
   }
 }
@@ -52,9 +93,12 @@ std::optional<NodeOutcome> DiskCache::load(const GraphNode& node, const std::str
 void DiskCache::save(const GraphNode& node, const std::string& key, const NodeOutcome& outcome, Log& log) const {
   if (!node.type->persistence || !outcome.ok) return;
   try {
+    std::ostringstream payload;
+    payload << dump_json(outcome.metrics) << "\n";
+    node.type->persistence->save(outcome.outputs, payload);
+    const std::string body = std::move(payload).str();
     AtomicFile file(path_of(key));
-    file.stream() << header(node, key) << "\n" << dump_json(outcome.metrics) << "\n";
-    node.type->persistence->save(outcome.outputs, file.stream());
+    file.stream() << header(node, key) << "\n" << "sha256 " << sha256_hex(body) << " " << body.size() << "\n" << body;
     file.commit();
   } catch (const std::exception& e) {
     log.line(fmt::format("[{}] warning: cannot keep it in the cache: {}", node.id, e.what()));

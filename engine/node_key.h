@@ -1,7 +1,7 @@
 // Cache keys: a node's output is identified by its type, the type's code version, its resolved params
 // and the keys of its inputs, so two nodes with the same key compute the same thing. A string param
-// that names an existing file also contributes the file's size and modification time, so an edited
-// mesh is not mistaken for the one cached.
+// that names existing files (a mesh, "sym:FILE", "vts:A,B") also contributes their contents' SHA-256,
+// so an edited mesh is never mistaken for the one cached, even with its size and mtime kept.
 #pragma once
 
 #include "engine/graph.h"

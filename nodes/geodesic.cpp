@@ -9,6 +9,7 @@
 
 #include <oneapi/tbb/parallel_for.h>
 
+#include <cmath>
 #include <numbers>
 
 namespace isoring::nodes {
@@ -53,7 +54,14 @@ std::vector<Value> load_geodesics(std::istream& in, const std::vector<Value>& in
   g->mesh = mesh;
   g->balls.radius = binary::read<double>(in);
   g->balls.n_vertices = binary::read<int>(in);
-  if (static_cast<std::uint64_t>(g->balls.n_vertices) != n) throw std::runtime_error("the mesh has changed");
+  // An entry for another mesh (a body copied in whole, checksum and all) is the cache's fault, not the
+  // graph's: said so here, where it becomes a recomputation, rather than by a later node.
+  if (static_cast<std::uint64_t>(g->balls.n_vertices) != n)
+    throw std::runtime_error(fmt::format("it holds {} vertices, the mesh has {}", g->balls.n_vertices, n));
+  const double radius = to_absolute(params, "radius", mesh->surface);
+  if (radius > 0 && !(std::abs(g->balls.radius - radius) <= 1e-9 * radius))
+    throw std::runtime_error(fmt::format("it holds vicinities of radius {:.6g}, this node's is {:.6g}", g->balls.radius,
+                                         radius));
   g->balls.centres = binary::read_vector<int>(in, n);
   g->balls.offsets = binary::read_vector<std::int64_t>(in, n + 1);
   g->balls.items = binary::read_vector<geodesic::Reached>(in, n * n);

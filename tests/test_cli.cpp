@@ -207,3 +207,93 @@ TEST_CASE("the binary re-executes itself once with glibc's huge-page heap, unles
   CHECK(results("on") == results("off"));
   CHECK(results("on").contains("best_error"));
 }
+
+namespace {
+
+// A bumpy 12 x 12 grid as OFF, each coordinate written with three decimals (so one can be edited in
+// place without changing the file's size).
+std::string grid_off() {
+  std::string off = "OFF\n144 242 0\n";
+  for (int j = 0; j < 12; ++j)
+    for (int i = 0; i < 12; ++i) off += fmt::format("{:.3f} {:.3f} {:.3f}\n", i * 0.1, j * 0.1, 0.02 * ((i * j) % 3));
+  for (int j = 0; j + 1 < 12; ++j)
+    for (int i = 0; i + 1 < 12; ++i) {
+      const int a = j * 12 + i, b = a + 1, c = a + 12, d = c + 1;
+      off += fmt::format("3 {} {} {}\n3 {} {} {}\n", a, b, d, a, d, c);
+    }
+  return off;
+}
+
+// Whether node `id` of the run in `out` was read from a cache.
+bool reused(const fs::path& out, const std::string& id) {
+  for (const auto& n : nlohmann::json::parse(read_text(out / "nodes.json")))
+    if (n["id"] == id) return n.contains("reused");
+  throw std::runtime_error("no node " + id + " in " + out.string());
+}
+
+std::vector<fs::path> entries(const fs::path& cache) {
+  std::vector<fs::path> out;
+  for (const auto& e : fs::directory_iterator(cache)) out.push_back(e.path());
+  std::sort(out.begin(), out.end(), [](const fs::path& a, const fs::path& b) {
+    return fs::last_write_time(a) < fs::last_write_time(b);
+  });
+  return out;
+}
+
+}  // namespace
+
+TEST_CASE("the disk cache reuses only what it can verify: corrupt, stale, foreign and empty entries are recomputed") {
+  const fs::path dir = isoring::testing::fresh_dir("cli-cache");
+  const fs::path mesh = dir / "grid.off", graph = dir / "g.yaml", cache = dir / "cache";
+  std::ofstream(mesh, std::ios::binary) << grid_off();
+  std::ofstream(graph) << "nodes:\n  src: {type: load, params: {path: \"" << mesh.string()
+                       << "\"}}\n  geo: {type: geodesic, in: {mesh: src.mesh}, params: {radius: 0.3}}\n";
+  int runs = 0;
+  auto run = [&] {
+    const fs::path out = dir / ("run" + std::to_string(++runs));
+    CHECK(wait_exit(spawn({ISORING_BINARY, "run", graph.string(), "--out", out.string(), "--cache", cache.string(), "-q"},
+                          dir / ("run" + std::to_string(runs) + ".txt"))) == 0);
+    return out;
+  };
+  CHECK_FALSE(reused(run(), "geo"));
+  CHECK(reused(run(), "geo"));
+  REQUIRE(entries(cache).size() == 1);
+
+  // A few flipped bits in the body: the checksum catches them, the node runs again and keeps a good entry.
+  const fs::path entry = entries(cache)[0];
+  std::string bytes = read_text(entry);
+  for (size_t k = bytes.size() - 40; k < bytes.size(); k += 8) bytes[k] = static_cast<char>(bytes[k] ^ 0x10);
+  std::ofstream(entry, std::ios::binary) << bytes;
+  fs::path out = run();
+  CHECK_FALSE(reused(out, "geo"));
+  CHECK(read_text(out / "run.log").find("checksum does not match") != std::string::npos);
+  CHECK(reused(run(), "geo"));
+
+  // The mesh edited in place, its size and modification time kept: a new key, not the stale entry.
+  const auto when = fs::last_write_time(mesh);
+  std::string off = read_text(mesh);
+  const size_t at = off.find("0.100 0.000");
+  REQUIRE(at != std::string::npos);
+  off.replace(at, 5, "0.130");
+  std::ofstream(mesh, std::ios::binary) << off;
+  fs::last_write_time(mesh, when);
+  CHECK_FALSE(reused(run(), "geo"));
+  REQUIRE(entries(cache).size() == 2);
+
+  // The old mesh's entry under the new mesh's header: its checksum holds, but it is not this mesh's.
+  const auto both = entries(cache);
+  const std::string old_entry = read_text(both[0]), new_entry = read_text(both[1]);
+  std::ofstream(both[1], std::ios::binary)
+      << new_entry.substr(0, new_entry.find('\n')) + old_entry.substr(old_entry.find('\n'));
+  out = run();
+  CHECK_FALSE(reused(out, "geo"));
+  const std::string log = read_text(out / "run.log");
+  CHECK(log.find("ignoring cache entry") != std::string::npos);
+  CHECK(log.find("it holds vicinities of radius") != std::string::npos);
+
+  // An empty entry (a write cut short) says so.
+  for (const auto& e : entries(cache)) fs::resize_file(e, 0);
+  out = run();
+  CHECK_FALSE(reused(out, "geo"));
+  CHECK(read_text(out / "run.log").find("the file is empty") != std::string::npos);
+}
