@@ -1,5 +1,8 @@
 #include "algorithms/mesh_io.h"
 
+#include "algorithms/off_reader.h"
+#include "algorithms/openmesh_messages.h"
+
 #include <OpenMesh/Core/IO/IOManager.hh>
 #include <OpenMesh/Core/IO/MeshIO.hh>
 #include <OpenMesh/Core/IO/importer/BaseImporter.hh>
@@ -16,11 +19,9 @@
 
 namespace isoring::mesh_io {
 
-namespace {
-
-// A piece of the file for an error message: at most `n` bytes, anything not printable ASCII as \xNN,
-// so a binary file's bytes neither garble the terminal nor break the JSON the run folder holds.
-std::string quoted(const std::string& text, size_t n) {
+// At most `n` bytes, anything not printable ASCII as \xNN, so a binary file's bytes neither garble the
+// terminal nor break the JSON the run folder holds.
+std::string printable(const std::string& text, size_t n) {
   std::string out;
   for (unsigned char c : text.substr(0, n)) {
     if (c >= 32 && c < 127)
@@ -30,6 +31,18 @@ std::string quoted(const std::string& text, size_t n) {
   }
   return out;
 }
+
+std::string coordinate_problem(double magnitude) {
+  if (!std::isfinite(magnitude)) return "a coordinate that is not finite";
+  return fmt::format("a coordinate of magnitude {:.3g}, beyond the {:.0e} isoring computes with (the distance maps are "
+                     "single precision); scale the mesh down",
+                     magnitude, kMaxCoordinate);
+}
+
+namespace {
+
+std::string quoted(const std::string& text, size_t n) { return printable(text, n); }
+
 
 // Collects what OpenMesh's readers parse into plain arrays; no halfedge structure is built, so
 // nothing is split or dropped. Problems are remembered and reported after the read.
@@ -130,19 +143,6 @@ std::string lower_extension(const std::string& path) {
   return ext;
 }
 
-// Lines with content, skipping blank lines and '#' comments.
-std::vector<std::string> content_lines(std::istream& in, size_t max_lines) {
-  std::vector<std::string> out;
-  std::string line;
-  while (out.size() < max_lines && std::getline(in, line)) {
-    size_t hash = line.find('#');
-    if (hash != std::string::npos) line.resize(hash);
-    if (line.find_first_not_of(" \t\r") == std::string::npos) continue;
-    out.push_back(line);
-  }
-  return out;
-}
-
 bool is_number_token(const std::string& t) {
   if (t.empty()) return false;
   char* end = nullptr;
@@ -155,8 +155,8 @@ struct Counts {
   long long faces = -1;
   bool binary = false;
   long long data_lines = -1;       // ascii: content lines after the header; -1 when unknown
-  long long header_lines = 0;      // ascii OFF: lines holding header and counts
   long long min_bytes = 0;         // smallest file that could hold the announced elements
+  std::vector<Vec3> positions;     // OBJ and ASCII PLY: the vertices in double precision, as the file has them
 };
 
 // OBJ has no header: every line is checked here, since OpenMesh's OBJ reader aborts the process on
@@ -182,6 +182,12 @@ void check_obj(const std::string& path, std::istream& in, Counts& c) {
       if (words.size() < 3 || words.size() > 4) throw fail("a vertex is \"v x y z\"");
       for (const auto& w : words)
         if (!is_number_token(w)) throw fail(fmt::format("\"{}\" is not a number", quoted(w, 20)));
+      c.positions.emplace_back(std::strtod(words[0].c_str(), nullptr), std::strtod(words[1].c_str(), nullptr),
+                               std::strtod(words[2].c_str(), nullptr));
+      // Said here: OpenMesh's reader drops a vertex whose coordinate overflows a float, and the faces
+      // after it would then be blamed for a vertex index.
+      if (const double m = c.positions.back().cwiseAbs().maxCoeff(); !(m <= kMaxCoordinate))
+        throw fail(coordinate_problem(m));
       ++vertices;
     } else if (key == "f") {
       if (words.size() < 3) throw fail("a face needs at least 3 corners");
@@ -217,47 +223,15 @@ Counts announced_counts(const std::string& path, const std::string& ext, long lo
   Counts c;
   std::ifstream in(path, std::ios::binary);
   if (ext == ".off") {
-    std::string first;
-    std::getline(in, first);
-    if (!first.empty() && first.back() == '\r') first.pop_back();
-    std::istringstream fl(first);
-    std::string magic;
-    fl >> magic;
-    if (magic.size() < 3 || magic.substr(magic.size() - 3) != "OFF")
-      throw MeshError(path, fmt::format("not an OFF file: the first line is \"{}\", expected \"OFF\"", quoted(first, 40)));
-    std::string rest;
-    std::getline(fl, rest);
-    c.binary = rest.find("BINARY") != std::string::npos;
-    if (c.binary) return c;  // binary OFF: left to the reader and the count check after it
-    std::vector<std::string> tokens;
-    std::string t;
-    while (fl >> t) tokens.push_back(t);
-    c.header_lines = 1;
-    if (tokens.empty()) {
-      auto lines = content_lines(in, 1);
-      if (lines.empty()) throw MeshError(path, "the OFF header has no vertex and face counts (the file ends early)");
-      std::istringstream cl(lines[0]);
-      while (cl >> t) tokens.push_back(t);
-      c.header_lines = 2;
-    }
-    if (tokens.size() < 2 || !is_number_token(tokens[0]) || !is_number_token(tokens[1]))
-      throw MeshError(path, "the OFF counts line should be \"VERTICES FACES EDGES\"");
-    double nv = std::strtod(tokens[0].c_str(), nullptr), nf = std::strtod(tokens[1].c_str(), nullptr);
-    if (nv < 0 || nf < 0 || nv != std::floor(nv) || nf != std::floor(nf))
-      throw MeshError(path, fmt::format("the OFF header's counts ({} vertices, {} faces) are not whole non-negative numbers",
-                                        tokens[0], tokens[1]));
-    // Clamped before the conversion (a count beyond long long is undefined behaviour, found by
-    // fuzzing); anything this large is refused by the element limit afterwards.
-    constexpr double kHuge = 1e15;
-    c.vertices = static_cast<long long>(std::min(nv, kHuge));
-    c.faces = static_cast<long long>(std::min(nf, kHuge));
-    c.min_bytes = c.vertices * 6 + c.faces * 8;
+    c.binary = true;  // ASCII OFF is read by read_ascii_off, before this
   } else if (ext == ".ply") {
     std::string line;
     std::getline(in, line);
     if (line.rfind("ply", 0) != 0) throw MeshError(path, "not a PLY file: it does not start with \"ply\"");
     std::string element;
     long long vertex_bytes = 0;
+    long long data_lines_before = 0, vertex_first_line = -1;  // ASCII: one line per element
+    std::vector<std::string> vertex_properties;
     bool saw_end = false;
     // The header is checked strictly here: OpenMesh's PLY reader loops forever on some malformed
     // headers (found by fuzzing), so nothing it could stumble on reaches it.
@@ -291,8 +265,10 @@ Counts announced_counts(const std::string& path, const std::string& ext, long lo
             (n = std::strtoll(words[2].c_str(), nullptr, 10)) < 0)
           throw header_error(line_no, "expected \"element NAME COUNT\" with a count of zero or more");
         element = words[1];
-        if (element == "vertex") c.vertices = n;
+        if (element == "vertex") c.vertices = n, vertex_first_line = data_lines_before;
         if (element == "face") c.faces = n;
+        data_lines_before += n;
+        if (element == "vertex") vertex_properties.clear();
       } else if (word == "property") {
         if (element.empty()) throw header_error(line_no, "a property before any element");
         const bool list = words.size() > 1 && words[1] == "list";
@@ -303,6 +279,7 @@ Counts announced_counts(const std::string& path, const std::string& ext, long lo
         if (element == "vertex") {
           if (list) throw header_error(line_no, "a list property on vertices is not supported");
           vertex_bytes += sizes.at(words[1]);
+          vertex_properties.push_back(words[2]);
         }
       } else if (word == "end_header") {
         saw_end = true;
@@ -318,14 +295,35 @@ Counts announced_counts(const std::string& path, const std::string& ext, long lo
     c.min_bytes = c.binary ? c.vertices * vertex_bytes + c.faces * 13 : c.vertices * 6 + c.faces * 8;
     if (!c.binary) {
       // Every token of the data must be a number: OpenMesh's ASCII reader loops on some that are not.
+      // The vertices' x, y and z are kept as parsed here, in double precision (OpenMesh's reader
+      // narrows them to float).
+      const auto column = [&](const char* name) {
+        auto it = std::find(vertex_properties.begin(), vertex_properties.end(), name);
+        return it == vertex_properties.end() ? -1 : static_cast<int>(it - vertex_properties.begin());
+      };
+      const int xyz[3] = {column("x"), column("y"), column("z")};
+      const bool keep = vertex_first_line >= 0 && xyz[0] >= 0 && xyz[1] >= 0 && xyz[2] >= 0;
       long long n = 0;
+      std::vector<std::string> words;
       for (long long line_no = header_line_count + 1; std::getline(in, line); ++line_no) {
         if (line.find_first_not_of(" \t\r") == std::string::npos) continue;
-        ++n;
         std::istringstream ls(line);
-        for (std::string w; ls >> w;)
+        words.clear();
+        for (std::string w; ls >> w;) {
           if (!is_number_token(w))
             throw MeshError(path, fmt::format("line {}: \"{}\" is not a number", line_no, quoted(w, 20)));
+          words.push_back(std::move(w));
+        }
+        if (keep && n >= vertex_first_line && n < vertex_first_line + c.vertices) {
+          Vec3 p = Vec3::Zero();
+          for (int k = 0; k < 3; ++k)
+            if (xyz[k] < static_cast<int>(words.size())) p[k] = std::strtod(words[xyz[k]].c_str(), nullptr);
+          if (const double m = p.cwiseAbs().maxCoeff(); !(m <= kMaxCoordinate))
+            throw MeshError(path, fmt::format("line {}: vertex {}: {}", line_no, n - vertex_first_line,
+                                              coordinate_problem(m)));
+          c.positions.push_back(p);
+        }
+        ++n;
       }
       c.data_lines = n;
     }
@@ -338,11 +336,78 @@ Counts announced_counts(const std::string& path, const std::string& ext, long lo
 
 }  // namespace
 
+namespace {
+
+// PLY and OBJ (and binary OFF), through OpenMesh's readers after the checks above.
+RawMesh read_with_openmesh(const std::string& path, const std::string& ext, long long size,
+                           const LoadOptions& options) {
+  Counts counts = announced_counts(path, ext, size);
+  if (counts.vertices > options.max_elements || counts.faces > options.max_elements)
+    throw MeshError(path, fmt::format("the header announces {} vertices and {} faces, more than the limit of {}",
+                                      counts.vertices, counts.faces, options.max_elements));
+  if (counts.min_bytes > size)
+    throw MeshError(path, fmt::format("the header announces {} vertices and {} faces, but the file has only {} bytes "
+                                      "(truncated, or the counts are wrong)",
+                                      counts.vertices, counts.faces, size));
+  if (ext == ".ply" && !counts.binary && counts.data_lines >= 0 && counts.data_lines < counts.vertices + counts.faces)
+    throw MeshError(path, fmt::format("the header announces {} vertices and {} faces, but the file holds only {} lines "
+                                      "of data (truncated, or the counts are wrong)",
+                                      counts.vertices, counts.faces, counts.data_lines));
+
+  ArrayImporter importer;
+  OpenMesh::IO::Options opt;
+  bool ok = false;
+  std::vector<std::string> messages;
+  try {
+    // OpenMesh's readers are process-wide singletons that keep parse state in members (the PLY reader
+    // does): two loads at once, as the source and target branches do, would corrupt each other.
+    static std::mutex reader_mutex;
+    std::lock_guard lock(reader_mutex);
+    start_collecting_openmesh_messages();
+    ok = OpenMesh::IO::IOManager().read(path, importer, opt);
+    messages = take_openmesh_messages();
+  } catch (const std::exception& e) {
+    throw MeshError(path, std::string("the reader failed: ") + e.what());
+  }
+  if (!importer.problem.empty()) throw MeshError(path, importer.problem);
+  if (!ok)
+    throw MeshError(path, "OpenMesh's reader could not parse the file (garbled or truncated data)" +
+                              (messages.empty() ? std::string() : ": " + messages.back()));
+
+  RawMesh raw;
+  raw.positions = std::move(importer.positions);
+  raw.faces = std::move(importer.faces);
+  for (auto& m : messages) raw.warnings.push_back("OpenMesh: " + m);
+  if (counts.vertices >= 0 && static_cast<long long>(raw.positions.size()) != counts.vertices)
+    throw MeshError(path, fmt::format("the header announces {} vertices, but {} were read (truncated?)", counts.vertices,
+                                      raw.positions.size()));
+  if (counts.faces >= 0 && importer.polygons != counts.faces)
+    throw MeshError(path, fmt::format("the header announces {} faces, but {} were read (truncated?)", counts.faces,
+                                      importer.polygons));
+  if (!counts.positions.empty() && counts.positions.size() == raw.positions.size())
+    raw.positions = std::move(counts.positions);
+  return raw;
+}
+
+std::string read_text(const std::string& path) {
+  std::ifstream in(path, std::ios::binary);
+  std::ostringstream text;
+  text << in.rdbuf();
+  if (in.bad()) throw MeshError(path, "cannot read the file");
+  return text.str();
+}
+
+}  // namespace
+
 RawMesh read_mesh(const std::string& path, const LoadOptions& options) {
   namespace fs = std::filesystem;
   std::error_code ec;
   if (!fs::exists(path, ec)) throw MeshError(path, "no such file");
   if (fs::is_directory(path, ec)) throw MeshError(path, "is a directory, not a mesh file");
+  // Never opened: a FIFO blocks until someone writes, a device may never end.
+  if (fs::is_fifo(path, ec)) throw MeshError(path, "is a FIFO (named pipe), not a mesh file; give a regular file");
+  if (!fs::is_regular_file(path, ec))
+    throw MeshError(path, "is not a regular file (a device or a socket), not a mesh file");
   const std::string ext = lower_extension(path);
   if (ext != ".off" && ext != ".ply" && ext != ".obj")
     throw MeshError(path, fmt::format("unknown mesh format \"{}\"; expected .off, .ply or .obj", ext));
@@ -354,92 +419,43 @@ RawMesh read_mesh(const std::string& path, const LoadOptions& options) {
     if (!probe) throw MeshError(path, "cannot open the file (permissions?)");
   }
 
-  Counts counts = announced_counts(path, ext, size);
-  if (counts.vertices > options.max_elements || counts.faces > options.max_elements)
-    throw MeshError(path, fmt::format("the header announces {} vertices and {} faces, more than the limit of {}",
-                                      counts.vertices, counts.faces, options.max_elements));
-  if (counts.min_bytes > size)
-    throw MeshError(path, fmt::format("the header announces {} vertices and {} faces, but the file has only {} bytes "
-                                      "(truncated, or the counts are wrong)",
-                                      counts.vertices, counts.faces, size));
-  if (ext == ".off" && !counts.binary) {
-    std::ifstream in(path, std::ios::binary);
-    auto lines = content_lines(in, static_cast<size_t>(counts.header_lines + counts.vertices + counts.faces + 1));
-    long long body = static_cast<long long>(lines.size()) - counts.header_lines;
-    if (body < counts.vertices + counts.faces)
-      throw MeshError(path, fmt::format("the header announces {} vertices and {} faces, but the file holds only {} "
-                                        "lines of data (truncated, or the counts are wrong)",
-                                        counts.vertices, counts.faces, body));
-    if (body > counts.vertices + counts.faces)
-      throw MeshError(path, fmt::format("the header announces {} vertices and {} faces, but the file holds more lines "
-                                        "of data (the counts are wrong)",
-                                        counts.vertices, counts.faces));
-    for (long long i = 0; i < counts.vertices; ++i) {
-      std::istringstream ls(lines[counts.header_lines + i]);
-      std::string t;
-      int k = 0;
-      while (ls >> t) {
-        if (!is_number_token(t))
-          throw MeshError(path, fmt::format("vertex {}: \"{}\" is not a number", i, quoted(t, 20)));
-        if (k < 3 && !std::isfinite(std::strtod(t.c_str(), nullptr)))
-          throw MeshError(path, fmt::format("vertex {} has a coordinate that is not finite (\"{}\")", i, quoted(t, 20)));
-        ++k;
-      }
-      if (k < 3) throw MeshError(path, fmt::format("vertex {} has {} coordinates, expected 3", i, k));
-    }
-    for (long long i = 0; i < counts.faces; ++i) {
-      std::istringstream ls(lines[counts.header_lines + counts.vertices + i]);
-      std::vector<std::string> t;
-      std::string w;
-      while (ls >> w) t.push_back(w);
-      for (const auto& x : t)
-        if (!is_number_token(x)) throw MeshError(path, fmt::format("face {}: \"{}\" is not a number", i, quoted(x, 20)));
-      long long n = t.empty() ? 0 : std::strtoll(t[0].c_str(), nullptr, 10);
-      if (n < 3 || n > static_cast<long long>(t.size()) - 1)  // not n + 1: n may be LLONG_MAX (fuzzing)
-        throw MeshError(path, fmt::format("face {} should list its vertex count and that many indices", i));
-      for (long long k = 1; k <= n; ++k) {
-        long long idx = std::strtoll(t[k].c_str(), nullptr, 10);
-        if (idx < 0 || idx >= counts.vertices)
-          throw MeshError(path, fmt::format("face {} uses vertex index {}, but the file has {} vertices (valid: 0..{})",
-                                            i, t[k], counts.vertices, counts.vertices - 1));
-      }
-    }
-  }
-  if (ext == ".ply" && !counts.binary && counts.data_lines >= 0 && counts.data_lines < counts.vertices + counts.faces)
-    throw MeshError(path, fmt::format("the header announces {} vertices and {} faces, but the file holds only {} lines "
-                                      "of data (truncated, or the counts are wrong)",
-                                      counts.vertices, counts.faces, counts.data_lines));
-
-  ArrayImporter importer;
-  OpenMesh::IO::Options opt;
-  bool ok = false;
-  try {
-    // OpenMesh's readers are process-wide singletons that keep parse state in members (the PLY reader
-    // does): two loads at once, as the source and target branches do, would corrupt each other.
-    static std::mutex reader_mutex;
-    std::lock_guard lock(reader_mutex);
-    ok = OpenMesh::IO::IOManager().read(path, importer, opt);
-  } catch (const std::exception& e) {
-    throw MeshError(path, std::string("the reader failed: ") + e.what());
-  }
-  if (!importer.problem.empty()) throw MeshError(path, importer.problem);
-  if (!ok) throw MeshError(path, "OpenMesh's reader could not parse the file (garbled or truncated data)");
-
   RawMesh raw;
-  raw.positions = std::move(importer.positions);
-  raw.faces = std::move(importer.faces);
-  if (counts.vertices >= 0 && static_cast<long long>(raw.positions.size()) != counts.vertices)
-    throw MeshError(path, fmt::format("the header announces {} vertices, but {} were read (truncated?)", counts.vertices,
-                                      raw.positions.size()));
-  if (counts.faces >= 0 && importer.polygons != counts.faces)
-    throw MeshError(path, fmt::format("the header announces {} faces, but {} were read (truncated?)", counts.faces,
-                                      importer.polygons));
+  if (ext == ".off") {
+    std::string text = read_text(path);
+    const OffKeyword keyword = read_off_keyword(path, text);
+    if (!keyword.binary) {
+      raw = read_ascii_off(path, text, options.max_elements);
+    } else {
+      if (keyword.texcoords || keyword.colours || keyword.normals || keyword.homogeneous || keyword.dimension_line)
+        throw MeshError(path, "binary OFF variants (NOFF, COFF, ... BINARY) are not read; only \"OFF BINARY\"");
+      text.clear();
+      raw = read_with_openmesh(path, ext, size, options);
+    }
+  } else {
+    raw = read_with_openmesh(path, ext, size, options);
+  }
+
   if (raw.positions.empty()) throw MeshError(path, "the mesh has no vertices");
   if (raw.faces.empty()) throw MeshError(path, "the mesh has no faces");
-  for (size_t i = 0; i < raw.positions.size(); ++i)
-    if (!raw.positions[i].allFinite())
-      throw MeshError(path, fmt::format("vertex {} has a coordinate that is not finite ({}, {}, {})", i,
-                                        raw.positions[i].x(), raw.positions[i].y(), raw.positions[i].z()));
+  double largest = 0;
+  Vec3 low = raw.positions[0], high = raw.positions[0];
+  for (size_t i = 0; i < raw.positions.size(); ++i) {
+    const Vec3& p = raw.positions[i];
+    if (!p.allFinite())
+      throw MeshError(path, fmt::format("vertex {} has a coordinate that is not finite ({}, {}, {}), or one beyond the "
+                                        "range of the file's number type",
+                                        i, p.x(), p.y(), p.z()));
+    if (p.cwiseAbs().maxCoeff() > kMaxCoordinate)
+      throw MeshError(path, fmt::format("vertex {} has {}", i, coordinate_problem(p.cwiseAbs().maxCoeff())));
+    largest = std::max(largest, p.cwiseAbs().maxCoeff());
+    low = low.cwiseMin(p), high = high.cwiseMax(p);
+  }
+  // In double precision a shape far from the origin keeps about 16 - log10(offset / size) digits.
+  const double extent = (high - low).norm();
+  if (extent > 0 && largest / extent > 1e8)
+    raw.warnings.push_back(fmt::format("the mesh lies {:.3g} from the origin, {:.2g} times its size: its shape keeps "
+                                       "only about {:.0f} significant digits; translate it towards the origin",
+                                       largest, largest / extent, std::max(0.0, 16 - std::log10(largest / extent))));
 
   // Degenerate (zero-area) faces: a few are tolerated, a mesh of nothing else is not.
   double total = 0.0;

@@ -18,6 +18,16 @@ class MeshError : public std::runtime_error {
   MeshError(const std::string& file, const std::string& problem) : std::runtime_error(file + ": " + problem) {}
 };
 
+// Coordinates past this are refused: distances are kept in single precision, whose range ends at 3.4e38,
+// and no mesh unit needs more.
+constexpr double kMaxCoordinate = 1e30;
+
+// "a coordinate of magnitude M, beyond ..." (or "... not finite") for an error message.
+std::string coordinate_problem(double magnitude);
+
+// A piece of a file for an error message: at most `n` bytes, anything not printable ASCII as \xNN.
+std::string printable(const std::string& text, size_t n);
+
 struct RawMesh {
   std::vector<Vec3> positions;
   std::vector<Face> faces;  // polygons are fan-triangulated
@@ -29,9 +39,13 @@ struct LoadOptions {
   long long max_elements = 50'000'000;
 };
 
-// Reads and validates: unreadable or unknown files, counts that lie, NaN/inf coordinates, indices out
-// of range, faces with a repeated vertex, all-degenerate or empty meshes are refused with MeshError.
-// Zero-area faces among good ones are kept with a warning (they carry no area and no geodesic path).
+// Reads and validates: unreadable or unknown files (and anything not a regular file: a FIFO would block),
+// counts that lie, NaN/inf coordinates or ones beyond 1e30, indices out of range, faces with a repeated
+// vertex, all-degenerate or empty meshes are refused with MeshError. Coordinates are kept in double
+// precision (OFF, OBJ and ASCII PLY are parsed here; binary PLY as its properties are stored). Zero-area
+// faces among good ones are kept with a warning (they carry no area and no geodesic path), as is a mesh
+// so far from the origin that its shape keeps few significant digits. OpenMesh's own messages become
+// warnings.
 RawMesh read_mesh(const std::string& path, const LoadOptions& options = {});
 
 struct Topology {

@@ -13,6 +13,7 @@
 #include <sstream>
 #include <fstream>
 #include <set>
+#include <sys/stat.h>
 #include <sys/wait.h>
 #include <thread>
 
@@ -124,10 +125,14 @@ TEST_CASE("the binary refuses broken meshes and graphs within a second, with exi
       {"mesh.xyz", "1 2 3\n", "unknown mesh format"},
       {"a_directory.off", "", "is a directory"},
       {"missing.off", "", "no such file"},
+      {"fifo.off", "", "is a FIFO (named pipe), not a mesh file"},  // never opened: it would block
+      {"noff_without_normals.off", "NOFF\n3 1 0\n0 0 0\n1 0 0\n0 1 0\n3 0 1 2\n", "line 3: vertex 0 has 3 numbers"},
   };
+  REQUIRE(::mkfifo((dir / "fifo.off").c_str(), 0644) == 0);
   for (const auto& m : meshes) {
     const fs::path mesh = dir / m.name;
-    if (m.name != "a_directory.off" && m.name != "missing.off") std::ofstream(mesh, std::ios::binary) << m.contents;
+    if (m.name != "a_directory.off" && m.name != "missing.off" && m.name != "fifo.off")
+      std::ofstream(mesh, std::ios::binary) << m.contents;
     const fs::path graph = dir / (m.name + ".yaml"), out = dir / (m.name + ".txt");
     std::ofstream(graph) << "nodes:\n  src: {type: load, params: {path: \"" << mesh.string() << "\"}}\n";
     const auto start = std::chrono::steady_clock::now();

@@ -2,12 +2,18 @@
 // and the problem named.
 #include "algorithms/mesh_io.h"
 #include "node_runner.h"
+#include "process.h"
 
 #include <doctest/doctest.h>
 
-#include <filesystem>
+#include <fmt/format.h>
+
 #include <atomic>
+#include <cmath>
+#include <filesystem>
 #include <fstream>
+#include <map>
+#include <sstream>
 #include <thread>
 
 using namespace isoring;
@@ -193,4 +199,98 @@ TEST_CASE("loads from several threads at once agree (OpenMesh's readers keep sta
     });
   for (auto& t : threads) t.join();
   CHECK(mismatches == 0);
+}
+
+TEST_CASE("the broken-input corpus: every file loads with its expected area or is refused for its named reason") {
+  // Each file of tests/fuzz/corpus/mesh (the mesh fuzzer's seeds: the first byte picks OFF, PLY or OBJ,
+  // as in fuzz_mesh_loader.cpp) with what must come of it: an area when it loads, or a piece of the
+  // refusal. A file added there without an entry here fails the test.
+  struct Expected {
+    double area;          // when it loads
+    std::string refusal;  // when it must not
+  };
+  const double octahedron = 4 * std::sqrt(3.0);
+  const std::map<std::string, Expected> expected = {
+      {"quad.off", {1.0, ""}},
+      {"tetra.off", {0, ""}},
+      {"quad.obj", {1.0, ""}},
+      {"tetra.obj", {0, ""}},
+      {"square.ply", {0, ""}},
+      {"tri.ply", {0, ""}},
+      // OFF variants, read by their header.
+      {"noff_no_normals.off", {0, "line 3: vertex 0 has 3 numbers, but each NOFF vertex is x y z nx ny nz"}},
+      {"coff.off", {octahedron, ""}},
+      {"cnoff.off", {octahedron, ""}},
+      {"stoff.off", {octahedron, ""}},
+      {"4off.off", {octahedron / 4, ""}},  // every w is 2: the octahedron at half size
+      {"ndim3.off", {octahedron, ""}},
+      {"ndim4.off", {0, "a 4-dimensional nOFF file is not a surface in 3D space"}},
+      {"noff_binary.off", {0, "binary OFF variants"}},
+      {"coff_two_colours.off", {0, "line 3: vertex 0 has 5 numbers, but each COFF vertex is x y z and a colour"}},
+      {"face_two_colours.off", {0, "line 6: face 0 has 2 numbers after its 3 indices"}},
+      // Comments before the counts, the vertices and the faces; face colours; the counts on the OFF line.
+      {"comments_colours.off", {octahedron, ""}},
+      {"oneline.off", {octahedron, ""}},
+      // Coordinates: double precision, and a clear word past the range.
+      {"far_double.ply", {0.5, ""}},
+      {"beyond_float.off", {0, "line 4: vertex 1 has a coordinate of magnitude 1e+39, beyond the 1e+30"}},
+      {"big.obj", {0, "line 2 (\"v 1e39 0 0\"): a coordinate of magnitude 1e+39"}},
+      // A texture-coordinate list on faces; a missing material file (OpenMesh's message becomes a warning).
+      {"tex.ply", {0.5, ""}},
+      {"mtl.obj", {0.5, ""}},
+  };
+  const fs::path corpus = testing::source_dir() / "tests" / "fuzz" / "corpus" / "mesh";
+  int seen = 0;
+  for (const auto& entry : fs::directory_iterator(corpus)) {
+    const std::string name = entry.path().filename().string();
+    CAPTURE(name);
+    auto it = expected.find(name);
+    REQUIRE_MESSAGE(it != expected.end(), "a corpus file without an expectation");
+    ++seen;
+    const std::string bytes = testing::read_text(entry.path());
+    REQUIRE(!bytes.empty());
+    static const char* kExtensions[] = {".off", ".ply", ".obj"};
+    const fs::path file = write("corpus-" + entry.path().stem().string() + kExtensions[static_cast<unsigned char>(bytes[0]) % 3],
+                                bytes.substr(1));
+    const std::string refused = refusal(file);
+    if (!it->second.refusal.empty()) {
+      CHECK(refused.find(file.string() + ": ") == 0);
+      CHECK_MESSAGE(refused.find(it->second.refusal) != std::string::npos, refused);
+      continue;
+    }
+    REQUIRE_MESSAGE(refused.empty(), refused);
+    auto raw = mesh_io::read_mesh(file.string());
+    if (it->second.area > 0)
+      CHECK(Surface::build(raw.positions, raw.faces).area == doctest::Approx(it->second.area).epsilon(1e-12));
+  }
+  CHECK(seen == static_cast<int>(expected.size()));
+}
+
+TEST_CASE("OpenMesh's own messages become the mesh's warnings instead of going to stderr") {
+  const fs::path p = write("material.obj", "mtllib nowhere.mtl\nv 0 0 0\nv 1 0 0\nv 0 1 0\nf 1 2 3\n");
+  const auto raw = mesh_io::read_mesh(p.string());
+  bool named = false;
+  for (const auto& w : raw.warnings) named |= w.find("OpenMesh: ") == 0 && w.find("nowhere.mtl") != std::string::npos;
+  CHECK(named);
+}
+
+TEST_CASE("coordinates stay in double precision: a shape far from the origin keeps its area") {
+  std::string off = "OFF\n4 4 0\n";
+  for (const char* v : {"0 0 0", "1 0 0", "0 1 0", "0 0 1"}) {
+    std::istringstream in(v);
+    double x, y, z;
+    in >> x >> y >> z;
+    off += fmt::format("{:.17g} {:.17g} {:.17g}\n", x + 1e7, y + 1e7, z + 1e7);
+  }
+  off += "3 0 2 1\n3 0 1 3\n3 0 3 2\n3 1 2 3\n";
+  const auto near = mesh_io::read_mesh(write("tetra_near.off", kTetra).string());
+  const auto far = mesh_io::read_mesh(write("tetra_far.off", off).string());
+  CHECK(Surface::build(far.positions, far.faces).area ==
+        doctest::Approx(Surface::build(near.positions, near.faces).area).epsilon(1e-9));
+  CHECK(far.warnings.empty());
+  // At 1e12 times its size the shape keeps few digits: said, not hidden.
+  std::string farther = "OFF\n3 1 0\n1e12 1e12 1e12\n1000000000001 1e12 1e12\n1e12 1000000000001 1e12\n3 0 1 2\n";
+  const auto lost = mesh_io::read_mesh(write("tri_farther.off", farther).string());
+  REQUIRE(!lost.warnings.empty());
+  CHECK(lost.warnings.back().find("significant digits") != std::string::npos);
 }
