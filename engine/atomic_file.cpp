@@ -1,8 +1,12 @@
 #include "engine/atomic_file.h"
 
-#include <atomic>
-#include <stdexcept>
+#include <fcntl.h>
 #include <unistd.h>
+
+#include <atomic>
+#include <cerrno>
+#include <cstring>
+#include <stdexcept>
 
 namespace isoring::engine {
 
@@ -15,10 +19,21 @@ std::filesystem::path temporary_name(const std::filesystem::path& target) {
   name += ".part-" + std::to_string(::getpid()) + "-" + std::to_string(counter++);
   return target.parent_path() / name;
 }
+
+
+// The temporary file is created here, exclusively and not through a link, before the stream opens it:
+// a link planted under the temporary name cannot redirect the write.
+std::filesystem::path create_temporary(const std::filesystem::path& target) {
+  const std::filesystem::path temporary = temporary_name(target);
+  const int fd = ::open(temporary.c_str(), O_WRONLY | O_CREAT | O_EXCL | O_NOFOLLOW | O_CLOEXEC, 0644);
+  if (fd < 0) throw std::runtime_error("cannot write " + target.string() + ": " + std::strerror(errno));
+  ::close(fd);
+  return temporary;
+}
 }  // namespace
 
 AtomicFile::AtomicFile(std::filesystem::path target)
-    : target_(std::move(target)), temporary_(temporary_name(target_)), out_(temporary_, std::ios::binary) {
+    : target_(std::move(target)), temporary_(create_temporary(target_)), out_(temporary_, std::ios::binary) {
   if (!out_) throw std::runtime_error("cannot write " + target_.string());
 }
 
@@ -45,6 +60,16 @@ void write_file_atomically(const std::filesystem::path& target, const std::strin
   AtomicFile file(target);
   file.stream() << contents;
   file.commit();
+}
+
+void refuse_links_below(const std::filesystem::path& dir, const std::filesystem::path& relative) {
+  std::filesystem::path at = dir;
+  for (const auto& part : relative) {
+    at /= part;
+    std::error_code ec;
+    if (std::filesystem::is_symlink(std::filesystem::symlink_status(at, ec)))
+      throw std::runtime_error(at.string() + " is a symbolic link; isoring does not write through links in a run folder");
+  }
 }
 
 void create_folder(const std::filesystem::path& dir, const std::string& what) {

@@ -28,6 +28,10 @@ class AtomicFile {
 
 void write_file_atomically(const std::filesystem::path& target, const std::string& contents);
 
+// Throws std::runtime_error when a part of `relative` below `dir` (a subfolder or the file itself) is a
+// symbolic link: a link planted in a run folder must not send isoring's writes elsewhere.
+void refuse_links_below(const std::filesystem::path& dir, const std::filesystem::path& relative);
+
 // Creates `dir` (and its parents) unless it exists; throws std::runtime_error "cannot create the WHAT DIR".
 void create_folder(const std::filesystem::path& dir, const std::string& what);
 

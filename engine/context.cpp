@@ -1,6 +1,7 @@
 #include "engine/context.h"
 
 #include "engine/atomic_file.h"
+#include "engine/run_folder.h"
 
 namespace isoring::engine {
 
@@ -27,9 +28,13 @@ int NodeContext::output_index(const std::string& port) const {
 
 void NodeContext::write_file(const std::string& name, const std::string& contents) {
   if (!has_run_folder()) return;
-  const std::filesystem::path relative(name);
-  if (name.empty() || relative.is_absolute() || name.find("..") != std::string::npos)
-    throw NodeError("output file name \"" + name + "\" must be a plain name inside the run folder");
+  if (const std::string why = output_file_problem(name); !why.empty())
+    throw NodeError("output file \"" + name + "\": " + why);
+  try {
+    refuse_links_below(run_dir_, name);
+  } catch (const std::runtime_error& e) {
+    throw NodeError(e.what());
+  }
   write_file_atomically(run_dir_ / name, contents);
   files_.push_back(name);
 }

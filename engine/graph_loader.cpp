@@ -1,5 +1,6 @@
 #include "engine/graph_loader.h"
 
+#include "engine/run_folder.h"
 #include "engine/suggest.h"
 #include "engine/yaml_duplicates.h"
 
@@ -200,6 +201,7 @@ Graph Loader::load(const std::string& text, const std::vector<std::string>& over
   };
   std::vector<std::vector<PendingInput>> pending;
   std::vector<std::string> ids;
+  std::map<std::string, std::string> output_files;  // file name -> the param that writes it
   for (auto it = nodes.begin(); it != nodes.end(); ++it) {
     std::string id = scalar(it->first, "nodes", "a node id");
     const std::string path = "nodes." + id;
@@ -261,6 +263,23 @@ Graph Loader::load(const std::string& text, const std::vector<std::string>& over
         fail(g->second.where, key_path, *err + via + hint);
       }
       node.params.set(spec.name, std::get<ParamValue>(parsed));
+    }
+
+    // Files the node writes: none may overwrite the run's own files or another node's.
+    for (const auto& spec : type->params) {
+      if (!spec.output_file) continue;
+      const std::string& name = node.params.string(spec.name);
+      if (name.empty() || (!spec.written_if.empty() && !node.params.boolean(spec.written_if))) continue;
+      const auto g = given.find(spec.name);
+      const SourceLocation where = g == given.end() ? node.where : g->second.where;
+      const std::string key_path = path + ".params." + spec.name;
+      if (const std::string why = output_file_problem(name); !why.empty())
+        fail(where, key_path, fmt::format("output file \"{}\": {}", name, why));
+      const auto [claimed, fresh] = output_files.emplace(name, key_path);
+      if (!fresh)
+        fail(where, key_path,
+             fmt::format("output file \"{}\" is written by {} already; give each one its own name", name,
+                         claimed->second));
     }
 
     std::vector<PendingInput> inputs;

@@ -1,11 +1,11 @@
 // The run log: lines to stderr (and to the run folder's run.log when there is one), one writer at a
-// time because nodes log from several threads.
+// time because nodes log from several threads. The file is opened without following a symbolic link
+// planted in its place, and appended to with O_APPEND, a whole line per write.
 #pragma once
 
 #include <fmt/format.h>
 
 #include <filesystem>
-#include <fstream>
 #include <mutex>
 #include <string>
 
@@ -14,6 +14,10 @@ namespace isoring::engine {
 class Log {
  public:
   explicit Log(bool to_stderr = true) : to_stderr_(to_stderr) {}
+  ~Log();
+  Log(const Log&) = delete;
+  Log& operator=(const Log&) = delete;
+  // Throws std::runtime_error naming the file when it cannot be opened, or is a symbolic link.
   void open_file(const std::filesystem::path& path);
   void line(const std::string& text);
   void set_quiet(bool quiet) { to_stderr_ = !quiet; }
@@ -26,7 +30,7 @@ class Log {
  private:
   std::mutex mutex_;
   bool to_stderr_;
-  std::ofstream file_;
+  int fd_ = -1;
 };
 
 }  // namespace isoring::engine

@@ -28,6 +28,11 @@ struct ParamSpec {
   bool min_exclusive = false;
   std::vector<std::string> choices;  // for ParamKind::choice
   std::string doc;
+  // A string param that names a file the node writes in the run folder; the loader refuses names that
+  // would overwrite the run's own files or another export. Written only while the boolean param
+  // `written_if` (when set) is true.
+  bool output_file = false;
+  std::string written_if;
 
   // Text such as "(0, 1]" or "one of [first, second, double]", empty when unconstrained.
   std::string range_text() const;

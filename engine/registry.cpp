@@ -82,6 +82,13 @@ ParamSpec string_param(std::string name, std::string def, std::string doc) {
   return s;
 }
 
+ParamSpec output_file_param(std::string name, std::string def, std::string doc, std::string written_if) {
+  ParamSpec s = string_param(std::move(name), std::move(def), std::move(doc));
+  s.output_file = true;
+  s.written_if = std::move(written_if);
+  return s;
+}
+
 ParamSpec choice_param(std::string name, std::string def, std::vector<std::string> choices, std::string doc) {
   ParamSpec s;
   s.name = std::move(name);

@@ -101,6 +101,8 @@ ParamSpec int_param(std::string name, std::int64_t def, std::string doc, std::op
                     std::optional<double> max = std::nullopt);
 ParamSpec bool_param(std::string name, bool def, std::string doc);
 ParamSpec string_param(std::string name, std::string def, std::string doc);
+// A file name in the run folder (empty: none), checked at load time (see ParamSpec::output_file).
+ParamSpec output_file_param(std::string name, std::string def, std::string doc, std::string written_if = "");
 ParamSpec choice_param(std::string name, std::string def, std::vector<std::string> choices, std::string doc);
 
 }  // namespace isoring::engine

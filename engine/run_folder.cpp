@@ -25,8 +25,9 @@ nlohmann::json nodes_json(const std::vector<NodeRecord>& nodes) {
 }
 }  // namespace
 
-RunFolder::RunFolder(std::filesystem::path dir) : dir_(std::move(dir)) {
+RunFolder::RunFolder(std::filesystem::path dir, const std::string& command_line) : dir_(std::move(dir)) {
   create_folder(dir_, "run folder");
+  lock_ = std::make_unique<FolderLock>(dir_, command_line);
 }
 
 void RunFolder::start(const Graph& graph, const std::string& command_line) {
@@ -57,6 +58,29 @@ void RunFolder::finish(const RunResult& result) {
   write_file_atomically(dir_ / "metrics.json", dump_json(metrics, 2) + "\n");
   write_file_atomically(dir_ / "report.html",
                         run_report_html(RunReport{graph_name_, description_, command_line_, dir_, &result}));
+}
+
+const std::vector<std::string>& run_folder_files() {
+  static const std::vector<std::string> names = {"graph.yaml", "command.txt", "nodes.json", "metrics.json",
+                                                 "report.html", "run.log",     ".lock"};
+  return names;
+}
+
+std::string output_file_problem(const std::string& name) {
+  if (name.empty()) return "an empty file name";
+  if (name.front() == '/') return "must be a plain name inside the run folder, not an absolute path";
+  for (size_t start = 0;;) {
+    const size_t slash = name.find('/', start);
+    const std::string part = name.substr(start, slash == std::string::npos ? std::string::npos : slash - start);
+    if (part.empty()) return "has an empty part (\"//\" or a trailing \"/\")";
+    if (part == "..") return "must be a plain name inside the run folder (no \"..\")";
+    if (part.front() == '.') return "a part starting with '.' is kept for the run folder's temporary files and lock";
+    if (slash == std::string::npos) break;
+    start = slash + 1;
+  }
+  for (const auto& own : run_folder_files())
+    if (name == own) return "is one of the run folder's own files (" + own + "); give the export another name";
+  return "";
 }
 
 std::filesystem::path default_run_dir(const std::string& graph_name) {

@@ -2,9 +2,11 @@
 // nodes finish, so a stopped run keeps what finished), and metrics.json and report.html at the end.
 #pragma once
 
+#include "engine/folder_lock.h"
 #include "engine/graph.h"
 
 #include <filesystem>
+#include <memory>
 #include <string>
 #include <vector>
 
@@ -15,7 +17,8 @@ struct RunResult;
 
 class RunFolder {
  public:
-  explicit RunFolder(std::filesystem::path dir);  // creates the folder; throws naming it on failure
+  // Creates and locks the folder (FolderLock: a second writer is refused); throws naming it on failure.
+  RunFolder(std::filesystem::path dir, const std::string& command_line);
   void start(const Graph& graph, const std::string& command_line);
   void update(const std::vector<NodeRecord>& nodes);  // nodes.json
   void finish(const RunResult& result);               // nodes.json, metrics.json and report.html
@@ -23,8 +26,16 @@ class RunFolder {
 
  private:
   std::filesystem::path dir_;
+  std::unique_ptr<FolderLock> lock_;
   std::string graph_name_, description_, command_line_;
 };
+
+// The files a run folder holds besides the nodes' own: no export may be given one of these names.
+const std::vector<std::string>& run_folder_files();
+
+// Why `name` cannot be a node's file in the run folder ("" when it can): absolute, "..", hidden
+// ('.' first in a part: the temporary files and the lock), empty parts, or one of run_folder_files().
+std::string output_file_problem(const std::string& name);
 
 // runs/GRAPH-YYYYmmdd-HHMMSS, made unique with a suffix when it exists already.
 std::filesystem::path default_run_dir(const std::string& graph_name);

@@ -5,6 +5,7 @@
 #include "engine/atomic_file.h"
 #include "engine/dag_run.h"
 #include "engine/executor.h"
+#include "engine/folder_lock.h"
 #include "engine/node_key.h"
 #include "engine/node_run.h"
 #include "engine/sweep_report.h"
@@ -121,7 +122,9 @@ SweepSummary run_sweep(const SweepPlan& plan, const SweepOptions& options) {
   // The sweep folder; results of an earlier run are kept and their points skipped only on --resume.
   const auto& dir = options.out_dir;
   create_folder(dir, "sweep folder");
+  const FolderLock lock(dir, options.command_line);  // one writer: a second sweep or --resume is refused
   const auto jsonl_path = dir / "results.jsonl", csv_path = dir / "results.csv";
+  refuse_links_below(dir, "results.jsonl");  // appended to in place, so never through a planted link
   std::vector<nlohmann::json> rows;
   std::set<std::string> finished;
   if (std::filesystem::exists(jsonl_path)) {

@@ -18,7 +18,7 @@ NodeType export_correspondences_node_type() {
   t.inputs = {port<Correspondences>("correspondences", "the matches"),
               port<Metrics>("metrics", "the error node's metrics, for each match's error")};
   t.outputs = {port<Correspondences>("correspondences", "the same matches, passed on")};
-  t.params = {string_param("csv", "correspondences.csv", "file name in the run folder")};
+  t.params = {output_file_param("csv", "correspondences.csv", "file name in the run folder")};
   t.run = [](NodeContext& ctx) {
     auto c = ctx.in<Correspondences>("correspondences");
     auto m = ctx.in<Metrics>("metrics");

@@ -80,8 +80,8 @@ NodeType export_features_node_type() {
   t.inputs = {port<Features>("features", "the features to write")};
   t.outputs = {port<Features>("features", "the same features, passed on")};
   t.params = {
-      string_param("csv", "features.csv", "CSV file name in the run folder (empty: none)"),
-      string_param("ply", "", "coloured PLY file name in the run folder (empty: none)"),
+      output_file_param("csv", "features.csv", "CSV file name in the run folder (empty: none)"),
+      output_file_param("ply", "", "coloured PLY file name in the run folder (empty: none)"),
   };
   t.run = [](NodeContext& ctx) {
     auto f = ctx.in<Features>("features");

@@ -9,7 +9,7 @@ using namespace engine;
 std::vector<ParamSpec> picture_params(const std::string& default_file) {
   return {
       bool_param("draw", true, "render the picture (false: the node does nothing, for runs that want numbers only)"),
-      string_param("file", default_file, "PNG file name in the run folder"),
+      output_file_param("file", default_file, "PNG file name in the run folder", "draw"),
       int_param("width", 1600, "picture width in pixels", 64, 4096),
       int_param("height", 0, "picture height in pixels (0: fitted to the shapes)", 0, 4096),
       int_param("max_height", 1000,

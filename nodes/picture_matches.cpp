@@ -52,7 +52,8 @@ NodeType picture_matches_node_type() {
   t.params = picture_params("matches.png");
   t.params.push_back(real_param("sphere", 0.012, "sphere radius over sqrt(source area)", 0.0, 1.0, true));
   t.params.push_back(bool_param("lines", true, "join matched features by lines"));
-  t.params.push_back(string_param("view", "matches.view.json", "scene file for the report's interactive view (empty: none)"));
+  t.params.push_back(output_file_param("view", "matches.view.json",
+                                       "scene file for the report's interactive view (empty: none)", "draw"));
   t.run = [](NodeContext& ctx) {
     auto c = ctx.in<Correspondences>("correspondences");
     auto fs = ctx.in<Features>("source");

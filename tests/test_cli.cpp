@@ -302,3 +302,109 @@ TEST_CASE("the disk cache reuses only what it can verify: corrupt, stale, foreig
   CHECK_FALSE(reused(out, "geo"));
   CHECK(read_text(out / "run.log").find("the file is empty") != std::string::npos);
 }
+
+TEST_CASE("a second writer into a run or sweep folder is refused at once, naming the process that holds it") {
+  const fs::path dir = isoring::testing::fresh_dir("cli-lock");
+  const fs::path graph = dir / "sweep.yaml", pair = dir / "pair.yaml", out = dir / "out";
+  // Every point computes its own geodesics (about 0.1 s): the sweep outlasts the attempts below.
+  constexpr int kSlowPoints = 300;
+  std::ofstream(graph) << isoring::testing::kSmallPairGraph << "sweep:\n  geo_src.radius: {linspace: [0.08, 0.12, "
+                       << kSlowPoints << "]}\n";
+  std::ofstream(pair) << isoring::testing::kSmallPairGraph;
+  const pid_t holder = spawn({ISORING_BINARY, "sweep", graph.string(), "--out", out.string(), "--threads", "1", "-q"});
+  REQUIRE_MESSAGE(wait_for_rows(holder, out / "results.jsonl", 3), "the sweep ended before the others could try");
+  const std::string named = "is in use by process " + std::to_string(holder) + " (";
+  const std::vector<std::vector<std::string>> others = {
+      {ISORING_BINARY, "sweep", graph.string(), "--out", out.string(), "-q"},
+      {ISORING_BINARY, "sweep", graph.string(), "--resume", out.string(), "-q"},
+      {ISORING_BINARY, "run", pair.string(), "--out", out.string(), "-q"},
+  };
+  for (size_t k = 0; k < others.size(); ++k) {
+    const fs::path said = dir / ("other" + std::to_string(k) + ".txt");
+    const auto start = std::chrono::steady_clock::now();
+    const int code = wait_exit(spawn(others[k], said));
+    CAPTURE(read_text(said));
+    CHECK(code == 1);
+    CHECK(std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count() < 2.0);
+    CHECK(read_text(said).find(named) != std::string::npos);
+  }
+  kill(holder, SIGINT);
+  CHECK(wait_exit(holder) == 1);
+  const auto rows = ids_in(out / "results.jsonl", 0);  // no point twice, no torn line
+  CHECK(rows.size() < kSlowPoints);
+  // Released with its holder: another writer may now use the folder.
+  CHECK(wait_exit(spawn({ISORING_BINARY, "run", pair.string(), "--out", out.string(), "-q"}, dir / "after.txt")) == 0);
+}
+
+TEST_CASE("symbolic links planted in a run or sweep folder are not written through") {
+  const fs::path dir = isoring::testing::fresh_dir("cli-links");
+  const fs::path outside = dir / "outside";
+  fs::create_directories(outside);
+  std::ofstream(outside / "victim.txt") << "keep\n";
+  const fs::path pair = dir / "pair.yaml";
+  std::ofstream(pair) << isoring::testing::kSmallPairGraph
+                      << "  export: {type: export_correspondences, in: {correspondences: match.correspondences, "
+                         "metrics: error.metrics}, params: {csv: sub/c.csv}}\n";
+  auto planted = [&](const std::string& name, const fs::path& link, const fs::path& to) {
+    const fs::path out = dir / name;
+    fs::create_directories(out);
+    fs::create_symlink(to, out / link);
+    return out;
+  };
+  // run.log through a link: refused before anything runs.
+  fs::path out = planted("run-log", "run.log", outside / "victim.txt");
+  CHECK(wait_exit(spawn({ISORING_BINARY, "run", pair.string(), "--out", out.string(), "-q"}, dir / "a.txt")) == 1);
+  CHECK(read_text(dir / "a.txt").find("it is a symbolic link") != std::string::npos);
+  // An export into a linked subfolder: the export node fails, nothing lands outside.
+  out = planted("export", "sub", outside);
+  CHECK(wait_exit(spawn({ISORING_BINARY, "run", pair.string(), "--out", out.string(), "-q"}, dir / "b.txt")) == 1);
+  CHECK(read_text(dir / "b.txt").find("is a symbolic link; isoring does not write through links") != std::string::npos);
+  CHECK_FALSE(fs::exists(outside / "c.csv"));
+  // sweep.log and results.jsonl through links.
+  const fs::path sweep = dir / "sweep.yaml";
+  std::ofstream(sweep) << isoring::testing::kSmallPairGraph << "sweep:\n  radius: [0.05, 0.06]\n";
+  for (const char* name : {"sweep.log", "results.jsonl"}) {
+    out = planted(fmt::format("sweep-{}", name), name, outside / "victim.txt");
+    const fs::path said = dir / fmt::format("{}.txt", name);
+    CHECK(wait_exit(spawn({ISORING_BINARY, "sweep", sweep.string(), "--out", out.string(), "-q"}, said)) == 1);
+    CHECK(read_text(said).find("symbolic link") != std::string::npos);
+  }
+  CHECK(read_text(outside / "victim.txt") == "keep\n");
+}
+
+TEST_CASE("export names that would overwrite the run's own files, or each other, are refused by validate") {
+  const fs::path dir = isoring::testing::fresh_dir("cli-export-names");
+  struct Case {
+    std::string nodes, expected;
+  };
+  const std::string features = "  f: {type: nms, in: {descriptor: d.descriptor}}\n"
+                               "  d: {type: descriptor, in: {geodesics: g.geodesics}}\n"
+                               "  g: {type: geodesic, in: {mesh: m.mesh}}\n  m: {type: load, params: {path: builtin:creature}}\n";
+  const std::vector<Case> cases = {
+      {"  x: {type: export_features, in: {features: f.features}, params: {csv: graph.yaml}}\n",
+       "nodes.x.params.csv: output file \"graph.yaml\": is one of the run folder's own files"},
+      {"  x: {type: export_features, in: {features: f.features}, params: {csv: metrics.json}}\n", "metrics.json"},
+      {"  x: {type: export_features, in: {features: f.features}, params: {csv: run.log}}\n", "own files (run.log)"},
+      {"  x: {type: export_features, in: {features: f.features}, params: {csv: out.txt, ply: out.txt}}\n",
+       "output file \"out.txt\" is written by nodes.x.params.csv already"},
+      {"  x: {type: export_features, in: {features: f.features}}\n  y: {type: export_features, in: {features: "
+       "f.features}}\n",
+       "output file \"features.csv\" is written by nodes.x.params.csv already"},
+      {"  x: {type: export_features, in: {features: f.features}, params: {csv: .lock}}\n", "starting with '.'"},
+      {"  x: {type: export_features, in: {features: f.features}, params: {csv: ../up.csv}}\n", "no \"..\""},
+  };
+  for (size_t k = 0; k < cases.size(); ++k) {
+    const fs::path graph = dir / fmt::format("g{}.yaml", k), said = dir / fmt::format("g{}.txt", k);
+    std::ofstream(graph) << "nodes:\n" << features << cases[k].nodes;
+    CHECK(wait_exit(spawn({ISORING_BINARY, "validate", graph.string()}, said)) == 1);
+    CAPTURE(read_text(said));
+    CHECK(read_text(said).find(graph.string() + ":") == 0);
+    CHECK(read_text(said).find(cases[k].expected) != std::string::npos);
+  }
+  // Two pictures with the same file are fine while one of them does not draw.
+  const fs::path graph = dir / "ok.yaml";
+  std::ofstream(graph) << "nodes:\n" << features
+                       << "  x: {type: export_features, in: {features: f.features}, params: {csv: a.csv}}\n"
+                          "  y: {type: export_features, in: {features: f.features}, params: {csv: b.csv, ply: sub/a.csv}}\n";
+  CHECK(wait_exit(spawn({ISORING_BINARY, "validate", graph.string()}, dir / "ok.txt")) == 0);
+}
