@@ -3,6 +3,7 @@
 
 #include <fmt/format.h>
 
+#include <filesystem>
 #include <fstream>
 #include <limits>
 #include <sstream>
@@ -10,6 +11,14 @@
 namespace isoring::ground_truth {
 
 std::vector<int> read_index_file(const std::string& path, int n_vertices) {
+  // Checked before opening: a FIFO would block, a device never end. A line per vertex of the largest
+  // mesh the loader takes (50 million) fits well under the limit.
+  std::error_code ec;
+  if (std::filesystem::exists(path, ec) && !std::filesystem::is_regular_file(path, ec))
+    throw TruthError(path + ": the ground-truth file is not a regular file (a FIFO, a device or a folder)");
+  if (const auto size = std::filesystem::file_size(path, ec); !ec && size > kMaxTruthFileBytes)
+    throw TruthError(fmt::format("{}: the ground-truth file has {} bytes, over the limit of {} MiB", path, size,
+                                 kMaxTruthFileBytes >> 20));
   std::ifstream in(path);
   if (!in) throw TruthError(path + ": cannot open the ground-truth file");
   std::vector<int> out;

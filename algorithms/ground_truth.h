@@ -5,6 +5,7 @@
 
 #include "algorithms/surface.h"
 
+#include <cstdint>
 #include <stdexcept>
 #include <string>
 #include <vector>
@@ -27,7 +28,11 @@ struct Map {
 // `source` is used to fill vertices absent from a .vts file.
 Map parse(const std::string& spec, const Surface& source, int n_target_vertices);
 
-// 1-based vertex indices, one per line; refused with the file and line when malformed or out of range.
+// Ground-truth files over this are refused before they are read.
+constexpr std::uintmax_t kMaxTruthFileBytes = std::uintmax_t{512} << 20;
+
+// 1-based vertex indices, one per line; refused with the file and line when malformed or out of range,
+// and before opening when the path is not a regular file or is over kMaxTruthFileBytes.
 std::vector<int> read_index_file(const std::string& path, int n_vertices);
 
 }  // namespace isoring::ground_truth

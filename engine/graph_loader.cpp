@@ -410,6 +410,13 @@ std::string read_graph_file(const std::string& path) {
   if (std::filesystem::is_directory(path, ec))
     throw GraphError(SourceLocation{path, 0, 0}, "", "is a directory, not a graph file");
   if (!std::filesystem::exists(path, ec)) throw GraphError(SourceLocation{path, 0, 0}, "", "no such graph file");
+  if (std::filesystem::is_fifo(path, ec))
+    throw GraphError(SourceLocation{path, 0, 0}, "", "is a FIFO (named pipe), not a graph file; give a regular file");
+  if (!std::filesystem::is_regular_file(path, ec))
+    throw GraphError(SourceLocation{path, 0, 0}, "", "is not a regular file (a device or a socket), not a graph file");
+  if (const auto size = std::filesystem::file_size(path, ec); !ec && size > static_cast<std::uintmax_t>(kMaxGraphFileBytes))
+    throw GraphError(SourceLocation{path, 0, 0}, "",
+                     fmt::format("the graph file has {} bytes, over the limit of {} MiB", size, kMaxGraphFileBytes >> 20));
   std::ifstream in(path, std::ios::binary);
   if (!in) throw GraphError(SourceLocation{path, 0, 0}, "", "cannot open the graph file");
   std::ostringstream text;

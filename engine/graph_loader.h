@@ -22,7 +22,15 @@ Graph load_graph_file(const std::string& path, const std::vector<std::string>& o
 Graph load_graph_text(const std::string& text, const std::string& file_name,
                       const std::vector<std::string>& overrides = {}, const Registry& registry = Registry::global());
 
-// The raw text of a graph file, or a GraphError naming the file when it cannot be read.
+// Graph files over this are refused before they are read (the largest in graphs/ is a few KiB; a sweep's
+// long lists go in a pairs file, which has its own 64 MiB limit).
+constexpr long long kMaxGraphFileBytes = 4ll << 20;
+
+// YAML nested deeper than this is refused with the place (a graph needs about six levels).
+constexpr int kMaxGraphDepth = 64;
+
+// The raw text of a graph file, or a GraphError naming the file when it cannot be read, is not a
+// regular file (a FIFO would block, /dev/zero never end) or is over kMaxGraphFileBytes.
 std::string read_graph_file(const std::string& path);
 
 }  // namespace isoring::engine

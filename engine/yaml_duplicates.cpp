@@ -1,6 +1,9 @@
 #include "engine/yaml_duplicates.h"
 
 #include "engine/graph.h"
+#include "engine/graph_loader.h"
+
+#include <fmt/format.h>
 
 #include <yaml-cpp/eventhandler.h>
 #include <yaml-cpp/exceptions.h>
@@ -14,6 +17,10 @@
 namespace isoring::engine {
 
 namespace {
+
+struct TooDeep {
+  YAML::Mark mark;
+};
 
 class DuplicateFinder : public YAML::EventHandler {
  public:
@@ -33,12 +40,12 @@ class DuplicateFinder : public YAML::EventHandler {
   }
   void OnSequenceStart(const YAML::Mark& mark, const std::string&, YAML::anchor_t, YAML::EmitterStyle::value) override {
     node(mark, nullptr);
-    stack_.push_back(Frame{false, true, {}, path(), ""});
+    push(mark, Frame{false, true, {}, path(), ""});
   }
   void OnSequenceEnd() override { stack_.pop_back(); }
   void OnMapStart(const YAML::Mark& mark, const std::string&, YAML::anchor_t, YAML::EmitterStyle::value) override {
     node(mark, nullptr);
-    stack_.push_back(Frame{true, true, {}, path(), ""});
+    push(mark, Frame{true, true, {}, path(), ""});
   }
   void OnMapEnd() override { stack_.pop_back(); }
 
@@ -72,6 +79,14 @@ class DuplicateFinder : public YAML::EventHandler {
     }
   }
 
+  // Thrown from inside the parse: yaml-cpp's own limit is far deeper, and its message ("bad file") names
+  // no place.
+  void push(const YAML::Mark& mark, Frame frame) {
+    if (static_cast<int>(stack_.size()) >= kMaxGraphDepth)
+      throw TooDeep{mark};
+    stack_.push_back(std::move(frame));
+  }
+
   std::vector<Frame> stack_;
 };
 
@@ -87,6 +102,9 @@ void check_duplicate_keys(const std::string& text, const std::string& file_name)
     parser.HandleNextDocument(finder);
   } catch (const YAML::Exception&) {
     return;  // the full parse reports syntax errors with their position
+  } catch (const TooDeep& deep) {
+    throw GraphError(SourceLocation{file_name, deep.mark.line + 1, deep.mark.column + 1}, "",
+                     fmt::format("the YAML is nested more than {} levels deep (a graph needs about six)", kMaxGraphDepth));
   }
   if (finder.found) {
     const auto& d = *finder.found;

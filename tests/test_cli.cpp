@@ -408,3 +408,48 @@ TEST_CASE("export names that would overwrite the run's own files, or each other,
                           "  y: {type: export_features, in: {features: f.features}, params: {csv: b.csv, ply: sub/a.csv}}\n";
   CHECK(wait_exit(spawn({ISORING_BINARY, "validate", graph.string()}, dir / "ok.txt")) == 0);
 }
+
+TEST_CASE("graph and ground-truth inputs that are not regular files, too large or too deep are refused at once") {
+  const fs::path dir = isoring::testing::fresh_dir("cli-inputs");
+  const fs::path fifo = dir / "graph.yaml";
+  REQUIRE(::mkfifo(fifo.c_str(), 0644) == 0);
+  const fs::path big = dir / "big.yaml";
+  std::ofstream(big) << "nodes:\n  src: {type: load, params: {path: builtin:creature}}\n" << std::string(5 << 20, '#');
+  const fs::path deep = isoring::testing::source_dir() / "tests" / "fuzz" / "corpus" / "graph" / "deep_flow.yaml";
+  struct Case {
+    std::string graph, expected;
+  };
+  const std::vector<Case> cases = {
+      {fifo.string(), "is a FIFO (named pipe), not a graph file"},
+      {"/dev/zero", "is not a regular file (a device or a socket)"},
+      {big.string(), "over the limit of 4 MiB"},
+      {deep.string(), ":2:94: error: the YAML is nested more than 64 levels deep"},
+  };
+  for (size_t k = 0; k < cases.size(); ++k) {
+    const fs::path said = dir / fmt::format("said{}.txt", k);
+    const auto start = std::chrono::steady_clock::now();
+    CHECK(wait_exit(spawn({ISORING_BINARY, "validate", cases[k].graph}, said)) == 1);
+    CHECK(std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count() < 2.0);
+    CAPTURE(read_text(said));
+    CHECK(read_text(said).find(cases[k].graph) == 0);
+    CHECK(read_text(said).find(cases[k].expected) != std::string::npos);
+  }
+  // A FIFO as the ground truth, through an error node: refused, not waited on.
+  const fs::path truth = dir / "truth.sym", graph = dir / "pair.yaml";
+  REQUIRE(::mkfifo(truth.c_str(), 0644) == 0);
+  std::ofstream(graph) << isoring::testing::kSmallPairGraph;
+  const fs::path said = dir / "truth.txt";
+  CHECK(wait_exit(spawn({ISORING_BINARY, "run", graph.string(), "error.truth=sym:" + truth.string(), "--out",
+                         (dir / "run").string(), "--cache", (dir / "cache").string(), "-q"},
+                        said)) == 1);
+  CHECK(read_text(said).find("the ground-truth file is not a regular file") != std::string::npos);
+  // An empty folder name (an unset shell variable) is bad usage, not runs/ in the working folder.
+  for (const std::vector<std::string>& args :
+       {std::vector<std::string>{ISORING_BINARY, "run", graph.string(), "--out", ""},
+        std::vector<std::string>{ISORING_BINARY, "sweep", graph.string(), "--out", ""},
+        std::vector<std::string>{ISORING_BINARY, "sweep", graph.string(), "--resume", ""},
+        std::vector<std::string>{ISORING_BINARY, "run", graph.string(), "--cache", ""}}) {
+    CHECK(wait_exit(spawn(args, dir / "empty.txt")) == 2);
+    CHECK(read_text(dir / "empty.txt").find("is empty; give a folder") != std::string::npos);
+  }
+}

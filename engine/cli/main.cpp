@@ -98,7 +98,10 @@ struct SweepArgs {
 int run_sweep_command(const std::string& file, SweepArgs args, const std::string& command_line) {
   // `--resume DIR` alone takes the arguments the sweep was started with.
   if (!args.resume_dir.empty() && args.arguments.empty()) {
-    std::ifstream in(std::filesystem::path(args.resume_dir) / "sweep.json");
+    const auto recorded = std::filesystem::path(args.resume_dir) / "sweep.json";
+    std::error_code ec;
+    std::ifstream in;
+    if (std::filesystem::is_regular_file(recorded, ec)) in.open(recorded);  // never a FIFO: it would block
     if (in) {
       try {
         args.arguments = nlohmann::json::parse(in).value("arguments", std::vector<std::string>());
@@ -221,6 +224,14 @@ int main(int argc, char** argv) {
     int code = app.exit(e);
     return code == 0 ? 0 : 2;
   }
+  // `--out ""` (an unset shell variable) would silently mean runs/ in the working folder.
+  for (const auto& [command, option] : {std::pair{run, "--out"}, std::pair{run, "--cache"}, std::pair{sweep, "--out"},
+                                  std::pair{sweep, "--resume"}, std::pair{sweep, "--cache"}})
+    if (*command && command->count(option) > 0 && command->get_option(option)->as<std::string>().empty()) {
+      std::cerr << fmt::format("isoring: error: {} {} is empty; give a folder (or leave the option out)\n",
+                               command->get_name(), option);
+      return 2;
+    }
 
   try {
     if (*run) return run_graph(graph_file, overrides, out_dir, threads, quiet, cache_dir, join_command_line(argc, argv));
