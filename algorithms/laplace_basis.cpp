@@ -52,7 +52,8 @@ namespace {
 class ShiftInvert {
  public:
   using Scalar = double;
-  ShiftInvert(const Eigen::SparseMatrix<double>& w, const Eigen::VectorXd& mass) : w_(w), sqrt_mass_(mass.cwiseSqrt()), mass_(mass) {}
+  ShiftInvert(const Eigen::SparseMatrix<double>& w, const Eigen::VectorXd& mass, const std::function<void()>& check)
+      : w_(w), sqrt_mass_(mass.cwiseSqrt()), mass_(mass), check_(check) {}
   Eigen::Index rows() const { return w_.rows(); }
   Eigen::Index cols() const { return w_.cols(); }
   void set_shift(double sigma) {
@@ -63,6 +64,9 @@ class ShiftInvert {
       throw std::runtime_error("laplace: the shifted cotangent matrix is not positive definite (a degenerate mesh)");
   }
   void perform_op(const double* x_in, double* y_out) const {
+    // Spectra's restarts cannot be entered, but each one is followed by products: a stop thrown here
+    // waits at most one restart (the issue measured 30 s and 124 s with no check at all).
+    if (check_) check_();
     Eigen::Map<const Eigen::VectorXd> x(x_in, rows());
     Eigen::Map<Eigen::VectorXd> y(y_out, rows());
     // Into y through one scratch vector: no allocation per product (Lanczos asks for hundreds).
@@ -75,6 +79,7 @@ class ShiftInvert {
   const Eigen::SparseMatrix<double>& w_;
   Eigen::VectorXd sqrt_mass_, mass_;
   mutable Eigen::VectorXd scratch_;
+  const std::function<void()>& check_;
   Eigen::SimplicialLDLT<Eigen::SparseMatrix<double>> solver_;
 };
 
@@ -82,7 +87,7 @@ class ShiftInvert {
 
 bool available() { return true; }
 
-Basis smallest_eigenpairs(const Surface& surface, int k, double tolerance) {
+Basis smallest_eigenpairs(const Surface& surface, int k, double tolerance, const std::function<void()>& check) {
   if (k < 1) throw std::invalid_argument("laplace: at least one eigenpair must be asked for");
   Operator op = cotangent_operator(surface);
   // Unit area: eigenvalues and the vectors' scale then do not depend on the mesh's unit of length.
@@ -108,7 +113,8 @@ Basis smallest_eigenpairs(const Surface& surface, int k, double tolerance) {
   Eigen::VectorXd mass(n);
   for (int i = 0; i < n; ++i) mass[i] = op.mass[active[i]];
 
-  ShiftInvert shift_invert(w, mass);
+  if (check) check();
+  ShiftInvert shift_invert(w, mass, check);
   const int ncv = std::min(n, std::max(k + 20, 2 * k));
   // sigma below the spectrum's bottom (0) keeps W - sigma M definite; -1 is far below the first non-zero
   // eigenvalue of a unit-area shape (about 4 pi / (its elongation)) and far from 0 in floating point.
@@ -117,6 +123,7 @@ Basis smallest_eigenpairs(const Surface& surface, int k, double tolerance) {
   eigs.compute(Spectra::SortRule::LargestMagn, 1000, tolerance);
   if (eigs.info() != Spectra::CompInfo::Successful)
     throw std::runtime_error("laplace: the eigen solver did not converge for " + std::to_string(k) + " eigenpairs");
+  if (check) check();  // the vectors below cost about one restart
   const Eigen::VectorXd values = eigs.eigenvalues();
   const Eigen::MatrixXd y = eigs.eigenvectors();
   std::vector<int> order(k);
@@ -136,7 +143,7 @@ Basis smallest_eigenpairs(const Surface& surface, int k, double tolerance) {
 
 bool available() { return false; }
 
-Basis smallest_eigenpairs(const Surface&, int, double) {
+Basis smallest_eigenpairs(const Surface&, int, double, const std::function<void()>&) {
   throw std::runtime_error("laplace: isoring was built without Spectra, which the Laplace-Beltrami basis needs");
 }
 

@@ -8,6 +8,8 @@
 #include <Eigen/Core>
 #include <Eigen/SparseCore>
 
+#include <functional>
+
 namespace isoring::laplace {
 
 // W: the cotangent stiffness matrix (symmetric, positive semi-definite, rows summing to 0);
@@ -28,7 +30,10 @@ struct Basis {
 // Spectra, a sparse Cholesky factor of W - sigma M). Throws std::runtime_error when isoring was built
 // without Spectra, or when the solver does not converge.
 // `tolerance` is Spectra's, relative to each eigenvalue of the shift-inverted operator.
-Basis smallest_eigenpairs(const Surface& surface, int k, double tolerance = 1e-8);
+// `check` (when given) is called before every product with the operator and before the vectors are
+// assembled; it may throw to stop the solver (a stop request), which it then does within one restart.
+Basis smallest_eigenpairs(const Surface& surface, int k, double tolerance = 1e-8,
+                          const std::function<void()>& check = {});
 
 bool available();
 

@@ -37,9 +37,12 @@ NodeType laplacian_node_type() {
     auto basis = std::make_shared<LaplaceBasis>();
     basis->mesh = mesh;
     try {
-      laplace::Basis b = laplace::smallest_eigenpairs(mesh->surface, k, ctx.params().real("tolerance"));
+      laplace::Basis b =
+          laplace::smallest_eigenpairs(mesh->surface, k, ctx.params().real("tolerance"), [&ctx] { ctx.check_stop(); });
       basis->eigenvalues = std::move(b.eigenvalues);
       basis->vectors = std::move(b.vectors);
+    } catch (const NodeError&) {
+      throw;  // a stop request
     } catch (const std::runtime_error& e) {
       throw NodeError(fmt::format("{}: {}", mesh->name, e.what()));
     }

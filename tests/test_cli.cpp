@@ -453,3 +453,38 @@ TEST_CASE("graph and ground-truth inputs that are not regular files, too large o
     CHECK(read_text(dir / "empty.txt").find("is empty; give a folder") != std::string::npos);
   }
 }
+
+TEST_CASE("a stop reaches inside the laplacian's Lanczos, and a second signal right after still leaves the folder whole") {
+  const fs::path dir = isoring::testing::fresh_dir("cli-stop-lanczos");
+  const fs::path graph = dir / "lap.yaml";
+  // 600 eigenpairs of the 3,842-vertex creature: seconds of Lanczos restarts, no other node of note.
+  std::ofstream(graph) << "nodes:\n  src: {type: load, params: {path: builtin:creature}}\n"
+                          "  lap: {type: laplacian, in: {mesh: src.mesh}, params: {eigenpairs: 600}}\n";
+  auto seconds_since = [](std::chrono::steady_clock::time_point t) {
+    return std::chrono::duration<double>(std::chrono::steady_clock::now() - t).count();
+  };
+  auto start = std::chrono::steady_clock::now();
+  REQUIRE(wait_exit(spawn({ISORING_BINARY, "run", graph.string(), "--out", (dir / "full").string(), "-q"})) == 0);
+  const double full = seconds_since(start);
+  start = std::chrono::steady_clock::now();
+  const fs::path out = dir / "stopped";
+  const pid_t pid = spawn({ISORING_BINARY, "run", graph.string(), "--out", out.string(), "-q"}, dir / "stopped.txt");
+  const double at = full / 4;  // well inside the solver
+  std::this_thread::sleep_for(std::chrono::duration<double>(at));
+  const auto signalled = std::chrono::steady_clock::now();
+  kill(pid, SIGTERM);  // as timeout(1) may: to the child, then again to its group
+  std::this_thread::sleep_for(std::chrono::milliseconds(20));
+  kill(pid, SIGTERM);
+  CHECK(wait_exit(pid) == 1);
+  const double latency = seconds_since(signalled);
+  CAPTURE(full);
+  CAPTURE(latency);
+  // Without the check the run went on to the end of the solve (about full - at).
+  CHECK(latency < 0.5 * (full - at));
+  const auto metrics = nlohmann::json::parse(read_text(out / "metrics.json"));
+  CHECK(metrics["ok"] == false);
+  CHECK(metrics["error"].get<std::string>().find("stopped by a signal") != std::string::npos);
+  CHECK(fs::exists(out / "report.html"));
+  for (const auto& n : nlohmann::json::parse(read_text(out / "nodes.json")))
+    if (n["id"] == "lap") CHECK(n["status"] == "failed");
+}

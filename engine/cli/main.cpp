@@ -21,6 +21,7 @@
 #include <fstream>
 #include <iostream>
 #include <memory>
+#include <time.h>
 #include <unistd.h>
 
 namespace {
@@ -31,10 +32,29 @@ std::atomic<bool> g_stop{false};
 
 // The first SIGINT/SIGTERM asks a run or sweep to stop cleanly (nodes poll the flag); a second one, or
 // one outside a run, ends the process at once with exit code 128 + the signal (130 for Ctrl-C), so
-// nothing can make isoring ignore a stop.
+// nothing can make isoring ignore a stop. A second signal within kRepeatWindow of the first is taken
+// as the same request: timeout(1) sends SIGTERM to its child and again to the process group, and a
+// held-down Ctrl-C repeats, and either would otherwise cut the folder's bookkeeping (nodes.json,
+// metrics.json, report.html) short.
 std::atomic<bool> g_stoppable{false};
+std::atomic<long long> g_first_signal_ns{0};
+constexpr long long kRepeatWindowNs = 1'000'000'000;
+
+long long monotonic_ns() {
+  timespec t{};
+  ::clock_gettime(CLOCK_MONOTONIC, &t);  // async-signal-safe
+  return static_cast<long long>(t.tv_sec) * 1'000'000'000 + t.tv_nsec;
+}
+
 extern "C" void on_signal(int signal) {
-  if (!g_stoppable.load() || g_stop.exchange(true)) std::_Exit(128 + signal);
+  if (!g_stoppable.load()) std::_Exit(128 + signal);
+  const long long now = monotonic_ns();
+  if (!g_stop.exchange(true)) {
+    g_first_signal_ns.store(now);
+    return;
+  }
+  if (now - g_first_signal_ns.load() < kRepeatWindowNs) return;
+  std::_Exit(128 + signal);
 }
 
 std::string join_command_line(int argc, char** argv) {
