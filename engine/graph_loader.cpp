@@ -10,6 +10,7 @@
 #include <filesystem>
 #include <fstream>
 #include <functional>
+#include <queue>
 #include <set>
 #include <sstream>
 
@@ -301,8 +302,10 @@ Graph Loader::load(const std::string& text, const std::vector<std::string>& over
     graph.nodes.push_back(std::move(node));
   }
 
+  std::map<std::string, int> index_of_id;
+  for (size_t i = 0; i < ids.size(); ++i) index_of_id.emplace(ids[i], static_cast<int>(i));
   for (const auto& [node, param] : node_overrides_) {
-    if (std::find(ids.begin(), ids.end(), node) == ids.end())
+    if (!index_of_id.count(node))
       fail(SourceLocation{kCommandLine, 0, 0}, node + "." + param,
            fmt::format("unknown node \"{}\"{}", node, did_you_mean(node, ids)));
   }
@@ -322,10 +325,10 @@ Graph Loader::load(const std::string& text, const std::vector<std::string>& over
         fail(p->where, key_path, fmt::format("expected NODE.PORT, got \"{}\"", p->ref));
       std::string producer_id = p->ref.substr(0, dot);
       std::string producer_port = p->ref.substr(dot + 1);
-      auto found = std::find(ids.begin(), ids.end(), producer_id);
-      if (found == ids.end())
+      const auto found = index_of_id.find(producer_id);
+      if (found == index_of_id.end())
         fail(p->where, key_path, fmt::format("unknown node \"{}\"{}", producer_id, did_you_mean(producer_id, ids)));
-      int producer = static_cast<int>(found - ids.begin());
+      const int producer = found->second;
       const NodeType* ptype = graph.nodes[producer].type;
       const PortSpec* out = ptype->output(producer_port);
       if (!out) {
@@ -353,16 +356,19 @@ Graph Loader::load(const std::string& text, const std::vector<std::string>& over
       consumers[in.producer].push_back(static_cast<int>(i));
       ++indegree[i];
     }
+  // The ready node earliest in the file goes first: a min-heap keeps that order in O(n log n).
   std::vector<int> order;
   std::vector<bool> done(n, false);
-  while (order.size() < n) {
-    int next = -1;
-    for (size_t i = 0; i < n && next < 0; ++i)
-      if (!done[i] && indegree[i] == 0) next = static_cast<int>(i);
-    if (next < 0) break;
+  std::priority_queue<int, std::vector<int>, std::greater<int>> ready;
+  for (size_t i = 0; i < n; ++i)
+    if (indegree[i] == 0) ready.push(static_cast<int>(i));
+  while (!ready.empty()) {
+    const int next = ready.top();
+    ready.pop();
     done[next] = true;
     order.push_back(next);
-    for (int c : consumers[next]) --indegree[c];
+    for (int c : consumers[next])
+      if (--indegree[c] == 0) ready.push(c);
   }
   if (order.size() < n) {
     // Walk producers from an unfinished node until a node repeats: that is a cycle.

@@ -43,10 +43,15 @@ void RunFolder::start(const Graph& graph, const std::string& command_line) {
 }
 
 void RunFolder::update(const std::vector<NodeRecord>& nodes) {
+  const auto start = std::chrono::steady_clock::now();
+  if (start < next_update_) return;
   write_file_atomically(dir_ / "nodes.json", dump_json(nodes_json(nodes), 2) + "\n");
+  const auto end = std::chrono::steady_clock::now();
+  next_update_ = end + 9 * (end - start);
 }
 
 void RunFolder::finish(const RunResult& result) {
+  next_update_ = {};  // the final statuses are always written
   update(result.nodes);
   nlohmann::json metrics = result.metrics;
   metrics["ok"] = result.ok;

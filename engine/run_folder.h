@@ -5,6 +5,7 @@
 #include "engine/folder_lock.h"
 #include "engine/graph.h"
 
+#include <chrono>
 #include <filesystem>
 #include <memory>
 #include <string>
@@ -20,13 +21,18 @@ class RunFolder {
   // Creates and locks the folder (FolderLock: a second writer is refused); throws naming it on failure.
   RunFolder(std::filesystem::path dir, const std::string& command_line);
   void start(const Graph& graph, const std::string& command_line);
-  void update(const std::vector<NodeRecord>& nodes);  // nodes.json
+  // nodes.json. Each write costs time in proportion to the graph, so a write is skipped when the last
+  // one ended less than 9 times its own duration ago: at most a tenth of the run goes to them, and a
+  // graph of n nodes costs O(n) writes' worth in all, not O(n^2) (4,000 nodes once took 119 s). A
+  // small graph's writes take microseconds, so in practice every node is still recorded as it ends.
+  void update(const std::vector<NodeRecord>& nodes);
   void finish(const RunResult& result);               // nodes.json, metrics.json and report.html
   const std::filesystem::path& dir() const { return dir_; }
 
  private:
   std::filesystem::path dir_;
   std::unique_ptr<FolderLock> lock_;
+  std::chrono::steady_clock::time_point next_update_{};
   std::string graph_name_, description_, command_line_;
 };
 

@@ -4,6 +4,7 @@
 #include "engine/context.h"
 
 #include <doctest/doctest.h>
+#include <fmt/format.h>
 #include <nlohmann/json.hpp>
 
 #include <atomic>
@@ -207,4 +208,21 @@ TEST_CASE("a run stopped by a signal marks the rest cancelled and keeps what fin
   RunResult r = execute(g, options);
   CHECK_FALSE(r.ok);
   CHECK(r.error.find("stopped by a signal") != std::string::npos);
+}
+
+TEST_CASE("a long graph costs time in proportion to its nodes (nodes.json was rewritten whole after each)") {
+  // 4,000 additions in a chain, with a run folder: 119 s when every node rewrote nodes.json (quadratic),
+  // well under a second now; the bound leaves room for sanitizer builds.
+  const int n = 4000;
+  std::string yaml = "  n0: {type: test_constant, params: {value: 1}}\n";
+  for (int i = 1; i <= n; ++i) yaml += fmt::format("  n{}: {{type: test_add, in: {{a: n{}.out, b: n0.out}}}}\n", i, i - 1);
+  const auto dir = isoring::testing::fresh_dir("executor-long");
+  const auto start = std::chrono::steady_clock::now();
+  auto run = run_snippet(yaml, {}, 0, dir / "run");
+  const double seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
+  REQUIRE(run.result.ok);
+  CHECK(seconds < 10.0);
+  auto nodes = nlohmann::json::parse(std::ifstream(dir / "run" / "nodes.json"));
+  REQUIRE(nodes.size() == n + 1);
+  for (const auto& node : nodes) CHECK(node["status"] == "ok");  // the last write is never skipped
 }
