@@ -2,6 +2,7 @@
 
 #include "algorithms/off_reader.h"
 #include "algorithms/openmesh_messages.h"
+#include "algorithms/ply_reader.h"
 
 #include <OpenMesh/Core/IO/IOManager.hh>
 #include <OpenMesh/Core/IO/MeshIO.hh>
@@ -154,9 +155,8 @@ struct Counts {
   long long vertices = -1;
   long long faces = -1;
   bool binary = false;
-  long long data_lines = -1;       // ascii: content lines after the header; -1 when unknown
   long long min_bytes = 0;         // smallest file that could hold the announced elements
-  std::vector<Vec3> positions;     // OBJ and ASCII PLY: the vertices in double precision, as the file has them
+  std::vector<Vec3> positions;     // OBJ: the vertices in double precision, as the file has them
 };
 
 // OBJ has no header: every line is checked here, since OpenMesh's OBJ reader aborts the process on
@@ -224,109 +224,6 @@ Counts announced_counts(const std::string& path, const std::string& ext, long lo
   std::ifstream in(path, std::ios::binary);
   if (ext == ".off") {
     c.binary = true;  // ASCII OFF is read by read_ascii_off, before this
-  } else if (ext == ".ply") {
-    std::string line;
-    std::getline(in, line);
-    if (line.rfind("ply", 0) != 0) throw MeshError(path, "not a PLY file: it does not start with \"ply\"");
-    std::string element;
-    long long vertex_bytes = 0;
-    long long data_lines_before = 0, vertex_first_line = -1;  // ASCII: one line per element
-    std::vector<std::string> vertex_properties;
-    bool saw_end = false;
-    // The header is checked strictly here: OpenMesh's PLY reader loops forever on some malformed
-    // headers (found by fuzzing), so nothing it could stumble on reaches it.
-    static const std::map<std::string, int> sizes{{"char", 1},   {"uchar", 1},  {"int8", 1},    {"uint8", 1},
-                                                  {"short", 2},  {"ushort", 2}, {"int16", 2},   {"uint16", 2},
-                                                  {"int", 4},    {"uint", 4},   {"int32", 4},   {"uint32", 4},
-                                                  {"float", 4},  {"float32", 4}, {"double", 8}, {"float64", 8}};
-    auto header_error = [&](int line_no, const std::string& why) {
-      return MeshError(path, fmt::format("PLY header line {} (\"{}\"): {}", line_no, quoted(line, 60), why));
-    };
-    bool saw_format = false;
-    long long header_line_count = 1;
-    for (int line_no = 2; line_no < 10000 && std::getline(in, line); ++line_no) {
-      header_line_count = line_no;
-      if (!line.empty() && line.back() == '\r') line.pop_back();
-      std::istringstream ls(line);
-      std::vector<std::string> words;
-      for (std::string w; ls >> w;) words.push_back(w);
-      if (words.empty()) throw header_error(line_no, "an empty line");
-      const std::string& word = words[0];
-      if (word == "comment" || word == "obj_info") continue;
-      if (word == "format") {
-        if (words.size() != 3 || (words[1] != "ascii" && words[1] != "binary_little_endian" &&
-                                  words[1] != "binary_big_endian") || words[2] != "1.0")
-          throw header_error(line_no, "expected \"format ascii|binary_little_endian|binary_big_endian 1.0\"");
-        c.binary = words[1] != "ascii";
-        saw_format = true;
-      } else if (word == "element") {
-        long long n = -1;
-        if (words.size() != 3 || words[2].find_first_not_of("0123456789") != std::string::npos ||
-            (n = std::strtoll(words[2].c_str(), nullptr, 10)) < 0)
-          throw header_error(line_no, "expected \"element NAME COUNT\" with a count of zero or more");
-        element = words[1];
-        if (element == "vertex") c.vertices = n, vertex_first_line = data_lines_before;
-        if (element == "face") c.faces = n;
-        data_lines_before += n;
-        if (element == "vertex") vertex_properties.clear();
-      } else if (word == "property") {
-        if (element.empty()) throw header_error(line_no, "a property before any element");
-        const bool list = words.size() > 1 && words[1] == "list";
-        if (list ? (words.size() != 5 || !sizes.count(words[2]) || !sizes.count(words[3]))
-                 : (words.size() != 3 || !sizes.count(words[1])))
-          throw header_error(line_no, "expected \"property TYPE NAME\" or \"property list COUNT_TYPE ITEM_TYPE NAME\" "
-                                      "with PLY types (char, uchar, short, ushort, int, uint, float, double, ...)");
-        if (element == "vertex") {
-          if (list) throw header_error(line_no, "a list property on vertices is not supported");
-          vertex_bytes += sizes.at(words[1]);
-          vertex_properties.push_back(words[2]);
-        }
-      } else if (word == "end_header") {
-        saw_end = true;
-        break;
-      } else {
-        throw header_error(line_no, "not a PLY header keyword (format, comment, element, property, end_header)");
-      }
-    }
-    if (saw_end && !saw_format) throw MeshError(path, "the PLY header has no format line");
-    if (!saw_end) throw MeshError(path, "the PLY header has no end_header line (truncated or not a PLY file)");
-    if (c.vertices < 0) throw MeshError(path, "the PLY header declares no vertex element");
-    if (c.faces < 0) c.faces = 0;
-    c.min_bytes = c.binary ? c.vertices * vertex_bytes + c.faces * 13 : c.vertices * 6 + c.faces * 8;
-    if (!c.binary) {
-      // Every token of the data must be a number: OpenMesh's ASCII reader loops on some that are not.
-      // The vertices' x, y and z are kept as parsed here, in double precision (OpenMesh's reader
-      // narrows them to float).
-      const auto column = [&](const char* name) {
-        auto it = std::find(vertex_properties.begin(), vertex_properties.end(), name);
-        return it == vertex_properties.end() ? -1 : static_cast<int>(it - vertex_properties.begin());
-      };
-      const int xyz[3] = {column("x"), column("y"), column("z")};
-      const bool keep = vertex_first_line >= 0 && xyz[0] >= 0 && xyz[1] >= 0 && xyz[2] >= 0;
-      long long n = 0;
-      std::vector<std::string> words;
-      for (long long line_no = header_line_count + 1; std::getline(in, line); ++line_no) {
-        if (line.find_first_not_of(" \t\r") == std::string::npos) continue;
-        std::istringstream ls(line);
-        words.clear();
-        for (std::string w; ls >> w;) {
-          if (!is_number_token(w))
-            throw MeshError(path, fmt::format("line {}: \"{}\" is not a number", line_no, quoted(w, 20)));
-          words.push_back(std::move(w));
-        }
-        if (keep && n >= vertex_first_line && n < vertex_first_line + c.vertices) {
-          Vec3 p = Vec3::Zero();
-          for (int k = 0; k < 3; ++k)
-            if (xyz[k] < static_cast<int>(words.size())) p[k] = std::strtod(words[xyz[k]].c_str(), nullptr);
-          if (const double m = p.cwiseAbs().maxCoeff(); !(m <= kMaxCoordinate))
-            throw MeshError(path, fmt::format("line {}: vertex {}: {}", line_no, n - vertex_first_line,
-                                              coordinate_problem(m)));
-          c.positions.push_back(p);
-        }
-        ++n;
-      }
-      c.data_lines = n;
-    }
   } else if (ext == ".obj") {
     check_obj(path, in, c);
   }
@@ -338,7 +235,7 @@ Counts announced_counts(const std::string& path, const std::string& ext, long lo
 
 namespace {
 
-// PLY and OBJ (and binary OFF), through OpenMesh's readers after the checks above.
+// OBJ and binary OFF, through OpenMesh's readers after the checks above.
 RawMesh read_with_openmesh(const std::string& path, const std::string& ext, long long size,
                            const LoadOptions& options) {
   Counts counts = announced_counts(path, ext, size);
@@ -349,10 +246,6 @@ RawMesh read_with_openmesh(const std::string& path, const std::string& ext, long
     throw MeshError(path, fmt::format("the header announces {} vertices and {} faces, but the file has only {} bytes "
                                       "(truncated, or the counts are wrong)",
                                       counts.vertices, counts.faces, size));
-  if (ext == ".ply" && !counts.binary && counts.data_lines >= 0 && counts.data_lines < counts.vertices + counts.faces)
-    throw MeshError(path, fmt::format("the header announces {} vertices and {} faces, but the file holds only {} lines "
-                                      "of data (truncated, or the counts are wrong)",
-                                      counts.vertices, counts.faces, counts.data_lines));
 
   ArrayImporter importer;
   OpenMesh::IO::Options opt;
@@ -431,6 +324,8 @@ RawMesh read_mesh(const std::string& path, const LoadOptions& options) {
       text.clear();
       raw = read_with_openmesh(path, ext, size, options);
     }
+  } else if (ext == ".ply") {
+    raw = read_ply(path, read_text(path), options.max_elements);
   } else {
     raw = read_with_openmesh(path, ext, size, options);
   }

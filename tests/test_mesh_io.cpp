@@ -237,6 +237,11 @@ TEST_CASE("the broken-input corpus: every file loads with its expected area or i
       {"big.obj", {0, "line 2 (\"v 1e39 0 0\"): a coordinate of magnitude 1e+39"}},
       // A texture-coordinate list on faces; a missing material file (OpenMesh's message becomes a warning).
       {"tex.ply", {0.5, ""}},
+      // OpenMesh's reader lost its place on these (the second face came out empty), and narrowed doubles.
+      {"texcoord_first.ply", {1.0, ""}},
+      {"texcoord_two_faces.ply", {1.0, ""}},
+      {"texcoord_binary.ply", {1.0, ""}},
+      {"double_binary.ply", {1.0, ""}},  // at 1e7 from the origin: float would give an area of 2
       {"mtl.obj", {0.5, ""}},
   };
   const fs::path corpus = testing::source_dir() / "tests" / "fuzz" / "corpus" / "mesh";
