@@ -29,6 +29,14 @@ NodeType laplacian_node_type() {
     if (!laplace::available()) throw NodeError("this build has no Spectra, which the Laplace-Beltrami basis needs");
     const int n = mesh->surface.n_vertices();
     if (k >= n) throw NodeError(fmt::format("{} eigenpairs asked of {} ({} vertices)", k, mesh->name, n));
+    // Each component adds a zero eigenvalue: with as many components as eigenpairs the basis holds only
+    // the components' indicator functions, which no map can be refined in. Said before the solve, which
+    // on a triangle soup of 10,000 faces then sent zoomout into 670 s of work on a useless basis.
+    if (mesh->components >= k)
+      throw NodeError(fmt::format("{} has {} components, as many as the {} eigenpairs asked for: every one would have "
+                                  "eigenvalue 0 and say nothing of the shape; weld the mesh's duplicate vertices (it "
+                                  "may be a triangle soup), or keep its largest component",
+                                  mesh->name, mesh->components, k));
     // The vectors and the Lanczos workspace (about 2k + 1 vectors of n).
     const double mib = 8.0 * n * (3.0 * k + 1) / (1024.0 * 1024.0);
     if (mib > ctx.params().real("memory_budget_mib"))

@@ -39,6 +39,12 @@ std::shared_ptr<Mesh> load_mesh(const std::string& path, NodeContext* ctx) {
   if (ctx) {
     if (topo.components > 1)
       ctx->warn(fmt::format("{}: {} components; geodesics do not cross between them", path, topo.components));
+    // Said at load, before the geodesics: a soup makes every later node's answer meaningless.
+    if (topo.components > 100 && topo.components * 4 > mesh->surface.n_faces())
+      ctx->warn(fmt::format("{}: {} components for {} faces looks like a triangle soup (faces sharing no vertices); "
+                            "weld its duplicate vertices: the laplacian node refuses a mesh with as many components "
+                            "as eigenpairs",
+                            path, topo.components, mesh->surface.n_faces()));
     if (topo.boundary_loops > 0) ctx->warn(fmt::format("{}: {} boundary loops", path, topo.boundary_loops));
     if (topo.nonmanifold_edges > 0) ctx->warn(fmt::format("{}: {} non-manifold edges", path, topo.nonmanifold_edges));
     if (topo.inconsistent_edges > 0)

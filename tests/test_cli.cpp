@@ -488,3 +488,24 @@ TEST_CASE("a stop reaches inside the laplacian's Lanczos, and a second signal ri
   for (const auto& n : nlohmann::json::parse(read_text(out / "nodes.json")))
     if (n["id"] == "lap") CHECK(n["status"] == "failed");
 }
+
+TEST_CASE("a triangle soup is named at load and refused by the laplacian before its solve") {
+  const fs::path dir = isoring::testing::fresh_dir("cli-soup");
+  // 2,000 triangles that share no vertex (the issue's 10,000-face soup took 672 s in paper.yaml).
+  std::string off = "OFF\n6000 2000 0\n";
+  for (int f = 0; f < 2000; ++f) {
+    const double x = f % 50, y = f / 50;
+    off += fmt::format("{} {} 0\n{} {} 0\n{} {} 0\n", x, y, x + 0.9, y, x, y + 0.9);
+  }
+  for (int f = 0; f < 2000; ++f) off += fmt::format("3 {} {} {}\n", 3 * f, 3 * f + 1, 3 * f + 2);
+  const fs::path mesh = dir / "soup.off", graph = dir / "g.yaml", out = dir / "run";
+  std::ofstream(mesh) << off;
+  std::ofstream(graph) << "nodes:\n  src: {type: load, params: {path: \"" << mesh.string()
+                       << "\"}}\n  lap: {type: laplacian, in: {mesh: src.mesh}}\n";
+  const auto start = std::chrono::steady_clock::now();
+  CHECK(wait_exit(spawn({ISORING_BINARY, "run", graph.string(), "--out", out.string(), "-q"}, dir / "said.txt")) == 1);
+  CHECK(std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count() < 2.0);
+  const std::string said = read_text(dir / "said.txt"), log = read_text(out / "run.log");
+  CHECK(said.find("soup has 2000 components, as many as the 60 eigenpairs") != std::string::npos);
+  CHECK(log.find("2000 components for 2000 faces looks like a triangle soup") != std::string::npos);
+}
