@@ -1,18 +1,20 @@
 #include "engine/context.h"
 
 #include "engine/atomic_file.h"
+#include "engine/memory_budget.h"
 #include "engine/run_folder.h"
 
 namespace isoring::engine {
 
 NodeContext::NodeContext(const GraphNode& node, std::vector<Value> inputs, Log& log, std::filesystem::path run_dir,
-                         const std::atomic<bool>* stop)
+                         const std::atomic<bool>* stop, double memory_budget_mib)
     : node_(node),
       inputs_(std::move(inputs)),
       outputs_(node.type->outputs.size()),
       log_(log),
       run_dir_(std::move(run_dir)),
-      stop_(stop) {}
+      stop_(stop),
+      memory_budget_mib_(memory_budget_mib) {}
 
 int NodeContext::input_index(const std::string& port) const {
   for (size_t i = 0; i < node_.type->inputs.size(); ++i)
@@ -37,6 +39,10 @@ void NodeContext::write_file(const std::string& name, const std::string& content
   }
   write_file_atomically(run_dir_ / name, contents);
   files_.push_back(name);
+}
+
+void NodeContext::check_memory(double mib, const std::string& what) const {
+  if (const std::string why = memory_budget_problem(mib, memory_budget_mib_, what); !why.empty()) throw NodeError(why);
 }
 
 void NodeContext::check_stop() const {

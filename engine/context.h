@@ -26,7 +26,7 @@ class NodeError : public std::runtime_error {
 class NodeContext {
  public:
   NodeContext(const GraphNode& node, std::vector<Value> inputs, Log& log, std::filesystem::path run_dir,
-              const std::atomic<bool>* stop);
+              const std::atomic<bool>* stop, double memory_budget_mib = 0);
 
   const std::string& id() const { return node_.id; }
   const NodeType& type() const { return *node_.type; }
@@ -62,6 +62,10 @@ class NodeContext {
   // Long loops poll this to stop early on Ctrl-C; throws when the run is being stopped.
   void check_stop() const;
 
+  // Called before a big allocation of about `mib`: throws NodeError naming `what` and the sizes when it
+  // would take the process past the run's --memory-budget (memory_budget.h; none by default).
+  void check_memory(double mib, const std::string& what) const;
+
   // Filled by the node; read by the executor.
   std::vector<Value>& outputs() { return outputs_; }
   nlohmann::json& metrics() { return metrics_; }
@@ -79,6 +83,7 @@ class NodeContext {
   Log& log_;
   std::filesystem::path run_dir_;
   const std::atomic<bool>* stop_;
+  double memory_budget_mib_;
 };
 
 }  // namespace isoring::engine

@@ -107,10 +107,10 @@ void DiskCache::save(const GraphNode& node, const std::string& key, const NodeOu
 
 NodeOutcome run_node_cached(const GraphNode& node, const std::string& key, std::vector<Value> inputs, Log& log,
                             const std::filesystem::path& run_dir, const std::atomic<bool>* stop,
-                            const DiskCache* disk) {
+                            const DiskCache* disk, double memory_budget_mib) {
   if (disk)
     if (auto cached = disk->load(node, key, inputs, log)) return std::move(*cached);
-  NodeOutcome outcome = run_node(node, std::move(inputs), log, run_dir, stop);
+  NodeOutcome outcome = run_node(node, std::move(inputs), log, run_dir, stop, memory_budget_mib);
   if (disk) disk->save(node, key, outcome, log);
   return outcome;
 }

@@ -67,7 +67,7 @@ RunResult execute(const Graph& graph, const RunOptions& options) {
     std::vector<Value> inputs;
     for (const auto& in : node.inputs) inputs.push_back(result.outputs[in.producer][in.producer_port_index]);
     NodeOutcome outcome = run_node_cached(node, options.cache ? keys[i] : std::string(), std::move(inputs), log,
-                                          options.run_dir, options.stop, options.cache);
+                                          options.run_dir, options.stop, options.cache, options.memory_budget_mib);
     std::lock_guard lock(mutex);
     NodeRecord& r = result.nodes[i];
     r.seconds = outcome.seconds;

@@ -23,6 +23,7 @@ struct RunOptions {
   Log* log = nullptr;                 // nullptr: a quiet log
   const std::atomic<bool>* stop = nullptr;  // set by a signal handler to stop early
   const class DiskCache* cache = nullptr;   // nodes that persist are read from / kept in it
+  double memory_budget_mib = 0;             // the whole process's budget (--memory-budget); 0: none
 };
 
 struct NodeRecord {

@@ -7,9 +7,9 @@
 namespace isoring::engine {
 
 NodeOutcome run_node(const GraphNode& node, std::vector<Value> inputs, Log& log, const std::filesystem::path& run_dir,
-                     const std::atomic<bool>* stop) {
+                     const std::atomic<bool>* stop, double memory_budget_mib) {
   NodeOutcome outcome;
-  NodeContext ctx(node, std::move(inputs), log, run_dir, stop);
+  NodeContext ctx(node, std::move(inputs), log, run_dir, stop, memory_budget_mib);
   const auto start = std::chrono::steady_clock::now();
   try {
     ctx.check_stop();

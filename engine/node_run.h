@@ -25,7 +25,8 @@ struct NodeOutcome {
 };
 
 // Never throws: a node's exception becomes outcome.error.
+// `memory_budget_mib`: the run's --memory-budget (0: none), which NodeContext::check_memory applies.
 NodeOutcome run_node(const GraphNode& node, std::vector<Value> inputs, Log& log, const std::filesystem::path& run_dir,
-                     const std::atomic<bool>* stop);
+                     const std::atomic<bool>* stop, double memory_budget_mib = 0);
 
 }  // namespace isoring::engine

@@ -292,7 +292,8 @@ SweepSummary run_sweep(const SweepPlan& plan, const SweepOptions& options) {
     } else {
       std::vector<Value> inputs;
       for (size_t k = 0; k < u.producers.size(); ++k) inputs.push_back(nodes[u.producers[k]]->outputs[u.producer_ports[k]]);
-      NodeOutcome outcome = run_node_cached(*u.node, u.key, std::move(inputs), log, {}, &halt, options.disk);
+      NodeOutcome outcome =
+          run_node_cached(*u.node, u.key, std::move(inputs), log, {}, &halt, options.disk, options.memory_budget_mib);
       u.seconds = outcome.seconds;
       u.reused = outcome.reused;
       if (outcome.ok) {

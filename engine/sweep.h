@@ -28,6 +28,7 @@ struct SweepOptions {
   std::vector<std::string> arguments;  // as given, kept in sweep.json so --resume can reuse them
   Log* log = nullptr;             // node-level lines; sweep.log gets them too
   const std::atomic<bool>* stop = nullptr;
+  double memory_budget_mib = 0;   // the whole process's budget (--memory-budget); 0: none
 };
 
 struct SweepSummary {

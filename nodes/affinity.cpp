@@ -69,6 +69,9 @@ NodeType affinity_node_type() {
                                   "memory_budget_mib = {:.0f}; cap the features (nms max_features) or use candidates: k",
                                   src->vertices.size(), tgt->vertices.size(), n_candidates, worst_mib,
                                   p.real("memory_budget_mib")));
+    if (o.order != affinity::Order::first)
+      ctx.check_memory(worst_mib, fmt::format("the affinity matrix of {} x {} features", src->vertices.size(),
+                                              tgt->vertices.size()));
     Eigen::MatrixXd sd, td;
     if (o.order != affinity::Order::first) {
       sd = src->descriptor->geodesics->among(src->vertices);

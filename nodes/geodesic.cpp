@@ -151,6 +151,7 @@ NodeType geodesic_node_type() {
         throw NodeError(fmt::format("all_pairs on {} ({} vertices) needs {:.0f} MiB, over memory_budget_mib = {:.0f}; "
                                     "use mode: local, or decimate the mesh first",
                                     mesh->name, n, mib, budget));
+      ctx.check_memory(mib, fmt::format("the all_pairs map of {} ({} vertices)", mesh->name, n));
       result->all_pairs = all_pairs_map(*result->oracle, n, ctx);
       if (radius > 0) result->balls = balls_from_map(s, result->all_pairs, radius);
       ctx.metric("map_mib", mib);
@@ -168,6 +169,8 @@ NodeType geodesic_node_type() {
                                     "{:.0f} MiB, over memory_budget_mib = {:.0f}; lower the radius, use centres: sample "
                                     "with a larger spacing, or decimate the mesh first",
                                     radius, rows, mesh->name, n, mib, budget));
+      ctx.check_memory(mib, fmt::format("vicinities of radius {:.4g} around {:.0f} centres of {}", radius, rows,
+                                        mesh->name));
       result->balls = geodesic::compute_balls(*result->oracle, n, std::move(centres), radius, [&] { ctx.check_stop(); });
     }
     if (!result->balls.empty()) {

@@ -42,6 +42,7 @@ NodeType laplacian_node_type() {
     if (mib > ctx.params().real("memory_budget_mib"))
       throw NodeError(fmt::format("{} eigenpairs of {} ({} vertices) need {:.0f} MiB, over memory_budget_mib = {:.0f}", k,
                                   mesh->name, n, mib, ctx.params().real("memory_budget_mib")));
+    ctx.check_memory(mib, fmt::format("{} eigenpairs of {} ({} vertices)", k, mesh->name, n));
     auto basis = std::make_shared<LaplaceBasis>();
     basis->mesh = mesh;
     try {

@@ -5,6 +5,7 @@
 #include "algorithms/procedural.h"
 #include "engine/context.h"
 #include <filesystem>
+#include <fstream>
 
 namespace isoring::nodes {
 
@@ -58,6 +59,20 @@ std::shared_ptr<Mesh> load_mesh(const std::string& path, NodeContext* ctx) {
 
 namespace {
 
+// What loading a file costs, from its size: measured peaks were about 7 to 10 times a text mesh (OFF,
+// ASCII PLY, OBJ: the text, its lines and the surface's arrays) and 15 times a binary PLY.
+double load_estimate_mib(const std::string& path) {
+  std::error_code ec;
+  if (path.rfind("builtin:", 0) == 0 || !std::filesystem::is_regular_file(path, ec)) return 0;
+  const double bytes = static_cast<double>(std::filesystem::file_size(path, ec));
+  if (ec) return 0;
+  std::ifstream in(path, std::ios::binary);
+  std::string head(256, '\0');
+  in.read(head.data(), static_cast<std::streamsize>(head.size()));
+  const bool binary = head.find("format binary") != std::string::npos || head.find("BINARY") != std::string::npos;
+  return bytes * (binary ? 16 : 10) / (1024.0 * 1024.0);
+}
+
 NodeType load_node_type() {
   NodeType t;
   t.name = "load";
@@ -68,6 +83,7 @@ NodeType load_node_type() {
   t.run = [](NodeContext& ctx) {
     const std::string& path = ctx.params().string("path");
     if (path.empty()) throw NodeError("param path is empty: give a mesh file or builtin:NAME");
+    ctx.check_memory(load_estimate_mib(path), path + " (an estimate from the file's size)");
     auto mesh = load_mesh(path, &ctx);
     const Surface& s = mesh->surface;
     ctx.info(fmt::format("{}: {} vertices, {} faces, {} components, {} boundary loops, area {:.6g}, mean edge {:.4g}",

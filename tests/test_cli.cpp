@@ -509,3 +509,26 @@ TEST_CASE("a triangle soup is named at load and refused by the laplacian before 
   CHECK(said.find("soup has 2000 components, as many as the 60 eigenpairs") != std::string::npos);
   CHECK(log.find("2000 components for 2000 faces looks like a triangle soup") != std::string::npos);
 }
+
+TEST_CASE("--memory-budget refuses a node's big allocation that would take the whole process past it") {
+  const fs::path dir = isoring::testing::fresh_dir("cli-memory-budget");
+  const fs::path graph = dir / "g.yaml";
+  // The all-pairs map of the 3,842-vertex creature is 56 MiB, well within the node's own 4096 MiB budget.
+  std::ofstream(graph) << "nodes:\n  src: {type: load, params: {path: builtin:creature}}\n"
+                          "  geo: {type: geodesic, in: {mesh: src.mesh}, params: {mode: all_pairs, radius: 0}}\n";
+  CHECK(wait_exit(spawn({ISORING_BINARY, "run", graph.string(), "--out", (dir / "free").string(), "-q"})) == 0);
+  const fs::path said = dir / "said.txt";
+  CHECK(wait_exit(spawn({ISORING_BINARY, "run", graph.string(), "--out", (dir / "capped").string(), "--memory-budget",
+                         "80", "-q"},
+                        said)) == 1);
+  CAPTURE(read_text(said));
+  CHECK(read_text(said).find("node 'geo' (geodesic): the all_pairs map of creature (3842 vertices) needs about 56 MiB "
+                             "and the process holds") != std::string::npos);
+  CHECK(read_text(said).find("over --memory-budget 80 MiB") != std::string::npos);
+  // The same refusal in a sweep, as the failed point's error.
+  std::ofstream(dir / "s.yaml") << read_text(graph) << "sweep:\n  geo.method: [fmm, dijkstra]\n";
+  CHECK(wait_exit(spawn({ISORING_BINARY, "sweep", (dir / "s.yaml").string(), "--out", (dir / "sweep").string(),
+                         "--memory-budget", "80", "-q"},
+                        dir / "sweep.txt")) == 1);
+  CHECK(read_text(dir / "sweep" / "results.csv").find("over --memory-budget 80 MiB") != std::string::npos);
+}

@@ -82,11 +82,12 @@ std::unique_ptr<DiskCache> open_cache(const std::string& dir) {
 }
 
 int run_graph(const std::string& file, const std::vector<std::string>& overrides, std::string out_dir, int threads,
-              bool quiet, const std::string& cache_dir, const std::string& command_line) {
+              bool quiet, const std::string& cache_dir, double memory_budget, const std::string& command_line) {
   Graph graph = load_graph_file(file, overrides);
   auto cache = open_cache(cache_dir);
   RunOptions options;
   options.cache = cache.get();
+  options.memory_budget_mib = memory_budget;
   options.threads = threads;
   options.run_dir = out_dir.empty() ? default_run_dir(graph.name) : std::filesystem::path(out_dir);
   options.command_line = command_line;
@@ -112,6 +113,7 @@ struct SweepArgs {
   std::vector<std::string> arguments;
   std::string out_dir, resume_dir, cache_dir;
   int threads = 0;
+  double memory_budget = 0;
   bool fail_fast = false, no_cache = false, quiet = false, verbose = false;
 };
 
@@ -140,6 +142,7 @@ int run_sweep_command(const std::string& file, SweepArgs args, const std::string
   options.fail_fast = args.fail_fast;
   options.cache = !args.no_cache;
   options.disk = cache.get();
+  options.memory_budget_mib = args.memory_budget;
   options.command_line = command_line;
   options.arguments = args.arguments;
   options.stop = &g_stop;
@@ -190,6 +193,10 @@ int main(int argc, char** argv) {
   run->add_flag("--quiet,-q", quiet, "no progress log on stderr");
   std::string cache_dir;
   run->add_option("--cache", cache_dir, "keep expensive node outputs (geodesics) in this folder and reuse them");
+  double memory_budget = 0;
+  const char* budget_help = "refuse, before allocating, any node's big allocation (a mesh, geodesics, a basis, an "
+                            "affinity matrix) that would take the process past this many MiB (0: no limit)";
+  run->add_option("--memory-budget", memory_budget, budget_help)->check(CLI::NonNegativeNumber);
 
   SweepArgs sweep_args;
   auto* sweep = app.add_subcommand("sweep", "Run a graph over the cartesian product of its sweep block and the "
@@ -204,6 +211,7 @@ int main(int argc, char** argv) {
   sweep->add_flag("--fail-fast", sweep_args.fail_fast, "stop at the first failing point");
   sweep->add_flag("--no-cache", sweep_args.no_cache, "compute every node for every point");
   sweep->add_option("--cache", sweep_args.cache_dir, "also keep expensive node outputs in this folder across runs");
+  sweep->add_option("--memory-budget", sweep_args.memory_budget, budget_help)->check(CLI::NonNegativeNumber);
   sweep->add_flag("--quiet,-q", sweep_args.quiet, "no progress line");
   sweep->add_flag("--verbose,-v", sweep_args.verbose, "print each computation and why it ran (always in sweep.log)");
 
@@ -254,7 +262,9 @@ int main(int argc, char** argv) {
     }
 
   try {
-    if (*run) return run_graph(graph_file, overrides, out_dir, threads, quiet, cache_dir, join_command_line(argc, argv));
+    if (*run)
+      return run_graph(graph_file, overrides, out_dir, threads, quiet, cache_dir, memory_budget,
+                       join_command_line(argc, argv));
     if (*sweep) return run_sweep_command(graph_file, sweep_args, join_command_line(argc, argv));
     if (*bench_desc) return isoring::cli::bench_descriptor(mesh_path, target_path, truth_spec, bench_radius, bench_rings);
     if (*bench) return isoring::cli::bench_geodesic(mesh_path, sources, bench_radius);
