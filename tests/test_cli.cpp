@@ -532,3 +532,14 @@ TEST_CASE("--memory-budget refuses a node's big allocation that would take the w
                         dir / "sweep.txt")) == 1);
   CHECK(read_text(dir / "sweep" / "results.csv").find("over --memory-budget 80 MiB") != std::string::npos);
 }
+
+TEST_CASE("OpenMesh's own messages stay off stderr under -q and go to run.log as the load's warnings") {
+  const fs::path dir = isoring::testing::fresh_dir("cli-openmesh-messages");
+  const fs::path mesh = dir / "m.obj", graph = dir / "g.yaml", out = dir / "run";
+  std::ofstream(mesh) << "mtllib nowhere.mtl\nusemtl skin\nv 0 0 0\nv 1 0 0\nv 0 1 0\nf 1 2 3\n";
+  std::ofstream(graph) << "nodes:\n  src: {type: load, params: {path: \"" << mesh.string() << "\"}}\n";
+  CHECK(wait_exit(spawn({ISORING_BINARY, "run", graph.string(), "--out", out.string(), "-q"}, dir / "said.txt")) == 0);
+  CHECK(read_text(dir / "said.txt").find("nowhere.mtl") == std::string::npos);
+  CHECK(read_text(out / "run.log").find("[src] warning: " + mesh.string() + ": OpenMesh: Warning! Material file") !=
+        std::string::npos);
+}
