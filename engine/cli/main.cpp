@@ -49,11 +49,14 @@ long long monotonic_ns() {
 extern "C" void on_signal(int signal) {
   if (!g_stoppable.load()) std::_Exit(128 + signal);
   const long long now = monotonic_ns();
-  if (!g_stop.exchange(true)) {
-    g_first_signal_ns.store(now);
+  // One compare-exchange (lock-free, so safe here) decides which signal was first, even when a second
+  // one interrupts this handler.
+  long long first = 0;
+  if (g_first_signal_ns.compare_exchange_strong(first, now)) {
+    g_stop.store(true);
     return;
   }
-  if (now - g_first_signal_ns.load() < kRepeatWindowNs) return;
+  if (now - first < kRepeatWindowNs) return;
   std::_Exit(128 + signal);
 }
 
