@@ -40,14 +40,10 @@ class Sink : public std::streambuf {
   std::string text_;
 };
 
+// Never destroyed: OpenMesh's streams (function statics in its library) may outlive any static here.
 Sink& sink() {
-  static Sink buffer;
-  return buffer;
-}
-
-std::ostream& sink_stream() {
-  static std::ostream stream(&sink());
-  return stream;
+  static Sink* buffer = new Sink;
+  return *buffer;
 }
 
 }  // namespace
@@ -55,13 +51,12 @@ std::ostream& sink_stream() {
 void start_collecting_openmesh_messages() {
   static std::once_flag once;
   std::call_once(once, [] {
-    // OpenMesh connects omerr to std::cerr, omout to std::cout and omlog to std::clog when first used.
-    omerr().disconnect(std::cerr);
-    omout().disconnect(std::cout);
-    omlog().disconnect(std::clog);
-    omerr().connect(sink_stream());
-    omout().connect(sink_stream());
-    omlog().connect(sink_stream());
+    // The streams' own buffer is replaced rather than their targets rewired: disconnecting OpenMesh's
+    // std::cerr target leaks the wrapper it allocated for it, which the sanitizers report at exit.
+    Sink& collected = sink();
+    omerr().rdbuf(&collected);
+    omout().rdbuf(&collected);
+    omlog().rdbuf(&collected);
   });
   sink().take();
 }
