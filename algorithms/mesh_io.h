@@ -1,7 +1,8 @@
-// Reading triangle meshes (OFF, PLY ascii/binary, OBJ) through OpenMesh's readers, keeping the file's
-// vertices, their order and every face. OpenMesh's own halfedge builder would split vertices at
-// "complex edges" (inconsistently oriented or non-manifold faces) and so break vertex-indexed ground
-// truth; here its readers fill plain arrays instead, and every defect is named.
+// Reading triangle meshes (OFF, PLY ascii/binary, OBJ), keeping the file's vertices, their order and
+// every face: ASCII OFF and PLY by isoring's own readers (off_reader.h, ply_reader.h), OBJ and binary
+// OFF through OpenMesh's. OpenMesh's own halfedge builder would split vertices at "complex edges"
+// (inconsistently oriented or non-manifold faces) and so break vertex-indexed ground truth; here its
+// readers fill plain arrays instead, and every defect is named.
 #pragma once
 
 #include "algorithms/surface.h"
