@@ -325,7 +325,9 @@ TEST_CASE("a second writer into a run or sweep folder is refused at once, naming
     const int code = wait_exit(spawn(others[k], said));
     CAPTURE(read_text(said));
     CHECK(code == 1);
-    CHECK(std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count() < 2.0);
+    // At once: 0.2 to 0.7 s here (a sweep reads its graph first), against the holder's 30 s of points;
+    // the bound leaves room for the sanitizer builds CI runs this in.
+    CHECK(std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count() < 5.0);
     CHECK(read_text(said).find(named) != std::string::npos);
   }
   kill(holder, SIGINT);
