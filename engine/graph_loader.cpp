@@ -1,5 +1,6 @@
 #include "engine/graph_loader.h"
 
+#include "engine/run_folder.h"
 #include "engine/suggest.h"
 #include "engine/yaml_duplicates.h"
 
@@ -9,6 +10,7 @@
 #include <filesystem>
 #include <fstream>
 #include <functional>
+#include <queue>
 #include <set>
 #include <sstream>
 
@@ -200,6 +202,7 @@ Graph Loader::load(const std::string& text, const std::vector<std::string>& over
   };
   std::vector<std::vector<PendingInput>> pending;
   std::vector<std::string> ids;
+  std::map<std::string, std::string> output_files;  // file name -> the param that writes it
   for (auto it = nodes.begin(); it != nodes.end(); ++it) {
     std::string id = scalar(it->first, "nodes", "a node id");
     const std::string path = "nodes." + id;
@@ -263,6 +266,23 @@ Graph Loader::load(const std::string& text, const std::vector<std::string>& over
       node.params.set(spec.name, std::get<ParamValue>(parsed));
     }
 
+    // Files the node writes: none may overwrite the run's own files or another node's.
+    for (const auto& spec : type->params) {
+      if (!spec.output_file) continue;
+      const std::string& name = node.params.string(spec.name);
+      if (name.empty() || (!spec.written_if.empty() && !node.params.boolean(spec.written_if))) continue;
+      const auto g = given.find(spec.name);
+      const SourceLocation where = g == given.end() ? node.where : g->second.where;
+      const std::string key_path = path + ".params." + spec.name;
+      if (const std::string why = output_file_problem(name); !why.empty())
+        fail(where, key_path, fmt::format("output file \"{}\": {}", name, why));
+      const auto [claimed, fresh] = output_files.emplace(name, key_path);
+      if (!fresh)
+        fail(where, key_path,
+             fmt::format("output file \"{}\" is written by {} already; give each one its own name", name,
+                         claimed->second));
+    }
+
     std::vector<PendingInput> inputs;
     if (const YAML::Node in = body["in"]; in && !in.IsNull()) {
       expect_map(in, path + ".in");
@@ -282,8 +302,10 @@ Graph Loader::load(const std::string& text, const std::vector<std::string>& over
     graph.nodes.push_back(std::move(node));
   }
 
+  std::map<std::string, int> index_of_id;
+  for (size_t i = 0; i < ids.size(); ++i) index_of_id.emplace(ids[i], static_cast<int>(i));
   for (const auto& [node, param] : node_overrides_) {
-    if (std::find(ids.begin(), ids.end(), node) == ids.end())
+    if (!index_of_id.count(node))
       fail(SourceLocation{kCommandLine, 0, 0}, node + "." + param,
            fmt::format("unknown node \"{}\"{}", node, did_you_mean(node, ids)));
   }
@@ -303,10 +325,10 @@ Graph Loader::load(const std::string& text, const std::vector<std::string>& over
         fail(p->where, key_path, fmt::format("expected NODE.PORT, got \"{}\"", p->ref));
       std::string producer_id = p->ref.substr(0, dot);
       std::string producer_port = p->ref.substr(dot + 1);
-      auto found = std::find(ids.begin(), ids.end(), producer_id);
-      if (found == ids.end())
+      const auto found = index_of_id.find(producer_id);
+      if (found == index_of_id.end())
         fail(p->where, key_path, fmt::format("unknown node \"{}\"{}", producer_id, did_you_mean(producer_id, ids)));
-      int producer = static_cast<int>(found - ids.begin());
+      const int producer = found->second;
       const NodeType* ptype = graph.nodes[producer].type;
       const PortSpec* out = ptype->output(producer_port);
       if (!out) {
@@ -334,16 +356,19 @@ Graph Loader::load(const std::string& text, const std::vector<std::string>& over
       consumers[in.producer].push_back(static_cast<int>(i));
       ++indegree[i];
     }
+  // The ready node earliest in the file goes first: a min-heap keeps that order in O(n log n).
   std::vector<int> order;
   std::vector<bool> done(n, false);
-  while (order.size() < n) {
-    int next = -1;
-    for (size_t i = 0; i < n && next < 0; ++i)
-      if (!done[i] && indegree[i] == 0) next = static_cast<int>(i);
-    if (next < 0) break;
+  std::priority_queue<int, std::vector<int>, std::greater<int>> ready;
+  for (size_t i = 0; i < n; ++i)
+    if (indegree[i] == 0) ready.push(static_cast<int>(i));
+  while (!ready.empty()) {
+    const int next = ready.top();
+    ready.pop();
     done[next] = true;
     order.push_back(next);
-    for (int c : consumers[next]) --indegree[c];
+    for (int c : consumers[next])
+      if (--indegree[c] == 0) ready.push(c);
   }
   if (order.size() < n) {
     // Walk producers from an unfinished node until a node repeats: that is a cycle.
@@ -391,6 +416,13 @@ std::string read_graph_file(const std::string& path) {
   if (std::filesystem::is_directory(path, ec))
     throw GraphError(SourceLocation{path, 0, 0}, "", "is a directory, not a graph file");
   if (!std::filesystem::exists(path, ec)) throw GraphError(SourceLocation{path, 0, 0}, "", "no such graph file");
+  if (std::filesystem::is_fifo(path, ec))
+    throw GraphError(SourceLocation{path, 0, 0}, "", "is a FIFO (named pipe), not a graph file; give a regular file");
+  if (!std::filesystem::is_regular_file(path, ec))
+    throw GraphError(SourceLocation{path, 0, 0}, "", "is not a regular file (a device or a socket), not a graph file");
+  if (const auto size = std::filesystem::file_size(path, ec); !ec && size > static_cast<std::uintmax_t>(kMaxGraphFileBytes))
+    throw GraphError(SourceLocation{path, 0, 0}, "",
+                     fmt::format("the graph file has {} bytes, over the limit of {} MiB", size, kMaxGraphFileBytes >> 20));
   std::ifstream in(path, std::ios::binary);
   if (!in) throw GraphError(SourceLocation{path, 0, 0}, "", "cannot open the graph file");
   std::ostringstream text;

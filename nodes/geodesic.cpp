@@ -9,6 +9,7 @@
 
 #include <oneapi/tbb/parallel_for.h>
 
+#include <cmath>
 #include <numbers>
 
 namespace isoring::nodes {
@@ -53,7 +54,14 @@ std::vector<Value> load_geodesics(std::istream& in, const std::vector<Value>& in
   g->mesh = mesh;
   g->balls.radius = binary::read<double>(in);
   g->balls.n_vertices = binary::read<int>(in);
-  if (static_cast<std::uint64_t>(g->balls.n_vertices) != n) throw std::runtime_error("the mesh has changed");
+  // An entry for another mesh (a body copied in whole, checksum and all) is the cache's fault, not the
+  // graph's: said so here, where it becomes a recomputation, rather than by a later node.
+  if (static_cast<std::uint64_t>(g->balls.n_vertices) != n)
+    throw std::runtime_error(fmt::format("it holds {} vertices, the mesh has {}", g->balls.n_vertices, n));
+  const double radius = to_absolute(params, "radius", mesh->surface);
+  if (radius > 0 && !(std::abs(g->balls.radius - radius) <= 1e-9 * radius))
+    throw std::runtime_error(fmt::format("it holds vicinities of radius {:.6g}, this node's is {:.6g}", g->balls.radius,
+                                         radius));
   g->balls.centres = binary::read_vector<int>(in, n);
   g->balls.offsets = binary::read_vector<std::int64_t>(in, n + 1);
   g->balls.items = binary::read_vector<geodesic::Reached>(in, n * n);
@@ -143,6 +151,7 @@ NodeType geodesic_node_type() {
         throw NodeError(fmt::format("all_pairs on {} ({} vertices) needs {:.0f} MiB, over memory_budget_mib = {:.0f}; "
                                     "use mode: local, or decimate the mesh first",
                                     mesh->name, n, mib, budget));
+      ctx.check_memory(mib, fmt::format("the all_pairs map of {} ({} vertices)", mesh->name, n));
       result->all_pairs = all_pairs_map(*result->oracle, n, ctx);
       if (radius > 0) result->balls = balls_from_map(s, result->all_pairs, radius);
       ctx.metric("map_mib", mib);
@@ -160,6 +169,8 @@ NodeType geodesic_node_type() {
                                     "{:.0f} MiB, over memory_budget_mib = {:.0f}; lower the radius, use centres: sample "
                                     "with a larger spacing, or decimate the mesh first",
                                     radius, rows, mesh->name, n, mib, budget));
+      ctx.check_memory(mib, fmt::format("vicinities of radius {:.4g} around {:.0f} centres of {}", radius, rows,
+                                        mesh->name));
       result->balls = geodesic::compute_balls(*result->oracle, n, std::move(centres), radius, [&] { ctx.check_stop(); });
     }
     if (!result->balls.empty()) {

@@ -21,6 +21,7 @@
 #include <fstream>
 #include <iostream>
 #include <memory>
+#include <time.h>
 #include <unistd.h>
 
 namespace {
@@ -31,10 +32,32 @@ std::atomic<bool> g_stop{false};
 
 // The first SIGINT/SIGTERM asks a run or sweep to stop cleanly (nodes poll the flag); a second one, or
 // one outside a run, ends the process at once with exit code 128 + the signal (130 for Ctrl-C), so
-// nothing can make isoring ignore a stop.
+// nothing can make isoring ignore a stop. A second signal within kRepeatWindow of the first is taken
+// as the same request: timeout(1) sends SIGTERM to its child and again to the process group, and a
+// held-down Ctrl-C repeats, and either would otherwise cut the folder's bookkeeping (nodes.json,
+// metrics.json, report.html) short.
 std::atomic<bool> g_stoppable{false};
+std::atomic<long long> g_first_signal_ns{0};
+constexpr long long kRepeatWindowNs = 1'000'000'000;
+
+long long monotonic_ns() {
+  timespec t{};
+  ::clock_gettime(CLOCK_MONOTONIC, &t);  // async-signal-safe
+  return static_cast<long long>(t.tv_sec) * 1'000'000'000 + t.tv_nsec;
+}
+
 extern "C" void on_signal(int signal) {
-  if (!g_stoppable.load() || g_stop.exchange(true)) std::_Exit(128 + signal);
+  if (!g_stoppable.load()) std::_Exit(128 + signal);
+  const long long now = monotonic_ns();
+  // One compare-exchange (lock-free, so safe here) decides which signal was first, even when a second
+  // one interrupts this handler.
+  long long first = 0;
+  if (g_first_signal_ns.compare_exchange_strong(first, now)) {
+    g_stop.store(true);
+    return;
+  }
+  if (now - first < kRepeatWindowNs) return;
+  std::_Exit(128 + signal);
 }
 
 std::string join_command_line(int argc, char** argv) {
@@ -62,11 +85,12 @@ std::unique_ptr<DiskCache> open_cache(const std::string& dir) {
 }
 
 int run_graph(const std::string& file, const std::vector<std::string>& overrides, std::string out_dir, int threads,
-              bool quiet, const std::string& cache_dir, const std::string& command_line) {
+              bool quiet, const std::string& cache_dir, double memory_budget, const std::string& command_line) {
   Graph graph = load_graph_file(file, overrides);
   auto cache = open_cache(cache_dir);
   RunOptions options;
   options.cache = cache.get();
+  options.memory_budget_mib = memory_budget;
   options.threads = threads;
   options.run_dir = out_dir.empty() ? default_run_dir(graph.name) : std::filesystem::path(out_dir);
   options.command_line = command_line;
@@ -92,13 +116,17 @@ struct SweepArgs {
   std::vector<std::string> arguments;
   std::string out_dir, resume_dir, cache_dir;
   int threads = 0;
+  double memory_budget = 0;
   bool fail_fast = false, no_cache = false, quiet = false, verbose = false;
 };
 
 int run_sweep_command(const std::string& file, SweepArgs args, const std::string& command_line) {
   // `--resume DIR` alone takes the arguments the sweep was started with.
   if (!args.resume_dir.empty() && args.arguments.empty()) {
-    std::ifstream in(std::filesystem::path(args.resume_dir) / "sweep.json");
+    const auto recorded = std::filesystem::path(args.resume_dir) / "sweep.json";
+    std::error_code ec;
+    std::ifstream in;
+    if (std::filesystem::is_regular_file(recorded, ec)) in.open(recorded);  // never a FIFO: it would block
     if (in) {
       try {
         args.arguments = nlohmann::json::parse(in).value("arguments", std::vector<std::string>());
@@ -117,6 +145,7 @@ int run_sweep_command(const std::string& file, SweepArgs args, const std::string
   options.fail_fast = args.fail_fast;
   options.cache = !args.no_cache;
   options.disk = cache.get();
+  options.memory_budget_mib = args.memory_budget;
   options.command_line = command_line;
   options.arguments = args.arguments;
   options.stop = &g_stop;
@@ -167,6 +196,10 @@ int main(int argc, char** argv) {
   run->add_flag("--quiet,-q", quiet, "no progress log on stderr");
   std::string cache_dir;
   run->add_option("--cache", cache_dir, "keep expensive node outputs (geodesics) in this folder and reuse them");
+  double memory_budget = 0;
+  const char* budget_help = "refuse, before allocating, any node's big allocation (a mesh, geodesics, a basis, an "
+                            "affinity matrix) that would take the process past this many MiB (0: no limit)";
+  run->add_option("--memory-budget", memory_budget, budget_help)->check(CLI::NonNegativeNumber);
 
   SweepArgs sweep_args;
   auto* sweep = app.add_subcommand("sweep", "Run a graph over the cartesian product of its sweep block and the "
@@ -181,6 +214,7 @@ int main(int argc, char** argv) {
   sweep->add_flag("--fail-fast", sweep_args.fail_fast, "stop at the first failing point");
   sweep->add_flag("--no-cache", sweep_args.no_cache, "compute every node for every point");
   sweep->add_option("--cache", sweep_args.cache_dir, "also keep expensive node outputs in this folder across runs");
+  sweep->add_option("--memory-budget", sweep_args.memory_budget, budget_help)->check(CLI::NonNegativeNumber);
   sweep->add_flag("--quiet,-q", sweep_args.quiet, "no progress line");
   sweep->add_flag("--verbose,-v", sweep_args.verbose, "print each computation and why it ran (always in sweep.log)");
 
@@ -221,9 +255,19 @@ int main(int argc, char** argv) {
     int code = app.exit(e);
     return code == 0 ? 0 : 2;
   }
+  // `--out ""` (an unset shell variable) would silently mean runs/ in the working folder.
+  for (const auto& [command, option] : {std::pair{run, "--out"}, std::pair{run, "--cache"}, std::pair{sweep, "--out"},
+                                  std::pair{sweep, "--resume"}, std::pair{sweep, "--cache"}})
+    if (*command && command->count(option) > 0 && command->get_option(option)->as<std::string>().empty()) {
+      std::cerr << fmt::format("isoring: error: {} {} is empty; give a folder (or leave the option out)\n",
+                               command->get_name(), option);
+      return 2;
+    }
 
   try {
-    if (*run) return run_graph(graph_file, overrides, out_dir, threads, quiet, cache_dir, join_command_line(argc, argv));
+    if (*run)
+      return run_graph(graph_file, overrides, out_dir, threads, quiet, cache_dir, memory_budget,
+                       join_command_line(argc, argv));
     if (*sweep) return run_sweep_command(graph_file, sweep_args, join_command_line(argc, argv));
     if (*bench_desc) return isoring::cli::bench_descriptor(mesh_path, target_path, truth_spec, bench_radius, bench_rings);
     if (*bench) return isoring::cli::bench_geodesic(mesh_path, sources, bench_radius);
