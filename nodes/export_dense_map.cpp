@@ -16,7 +16,7 @@ NodeType export_dense_map_node_type() {
           "order, 0-based vertex ids of the files the meshes came from (.vts files are 1-based)";
   t.inputs = {port<Correspondences>("map", "one match per source vertex, in vertex order (zoomout's dense_map)")};
   t.outputs = {port<Correspondences>("map", "the same map, passed on")};
-  t.params = {string_param("csv", "dense_map.csv", "file name in the run folder")};
+  t.params = {output_file_param("csv", "dense_map.csv", "file name in the run folder")};
   t.run = [](NodeContext& ctx) {
     auto c = ctx.in<Correspondences>("map");
     const int n = c->source->surface.n_vertices();
