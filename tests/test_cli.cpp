@@ -519,20 +519,31 @@ TEST_CASE("--memory-budget refuses a node's big allocation that would take the w
   std::ofstream(graph) << "nodes:\n  src: {type: load, params: {path: builtin:creature}}\n"
                           "  geo: {type: geodesic, in: {mesh: src.mesh}, params: {mode: all_pairs, radius: 0}}\n";
   CHECK(wait_exit(spawn({ISORING_BINARY, "run", graph.string(), "--out", (dir / "free").string(), "-q"})) == 0);
+  // What the process holds before any node runs, as a budget of 1 MiB is refused at the load: sanitizer
+  // builds start near 80 MiB, release builds far lower. The budget leaves room for the load, not the map.
+  const fs::path probe = dir / "probe.txt";
+  CHECK(wait_exit(spawn({ISORING_BINARY, "run", graph.string(), "--out", (dir / "probe").string(), "--memory-budget",
+                         "1", "-q"},
+                        probe)) == 1);
+  const std::string probed = read_text(probe);
+  const size_t at = probed.find("the process holds ");
+  REQUIRE_MESSAGE(at != std::string::npos, probed);
+  const long holds = std::stol(probed.substr(at + 18));
+  const std::string budget = std::to_string(holds + 30);
   const fs::path said = dir / "said.txt";
   CHECK(wait_exit(spawn({ISORING_BINARY, "run", graph.string(), "--out", (dir / "capped").string(), "--memory-budget",
-                         "80", "-q"},
+                         budget, "-q"},
                         said)) == 1);
   CAPTURE(read_text(said));
   CHECK(read_text(said).find("node 'geo' (geodesic): the all_pairs map of creature (3842 vertices) needs about 56 MiB "
                              "and the process holds") != std::string::npos);
-  CHECK(read_text(said).find("over --memory-budget 80 MiB") != std::string::npos);
+  CHECK(read_text(said).find("over --memory-budget " + budget + " MiB") != std::string::npos);
   // The same refusal in a sweep, as the failed point's error.
   std::ofstream(dir / "s.yaml") << read_text(graph) << "sweep:\n  geo.method: [fmm, dijkstra]\n";
   CHECK(wait_exit(spawn({ISORING_BINARY, "sweep", (dir / "s.yaml").string(), "--out", (dir / "sweep").string(),
-                         "--memory-budget", "80", "-q"},
+                         "--memory-budget", budget, "-q"},
                         dir / "sweep.txt")) == 1);
-  CHECK(read_text(dir / "sweep" / "results.csv").find("over --memory-budget 80 MiB") != std::string::npos);
+  CHECK(read_text(dir / "sweep" / "results.csv").find("over --memory-budget " + budget + " MiB") != std::string::npos);
 }
 
 TEST_CASE("OpenMesh's own messages stay off stderr under -q and go to run.log as the load's warnings") {
