@@ -196,7 +196,6 @@ Result refine(const Eigen::MatrixXd& phi_s, const Eigen::MatrixXd& phi_t, const 
   for (Run& run : runs) {
     result.iterations += run.iterations;
     result.start_residuals.push_back(run.residual);
-    result.start_admissible.push_back(run.admissible);
     result.start_hypothesis.push_back(static_cast<int>(run.hypothesis));
     result.start_sample_targets.push_back(run.sample_targets);
     if ((run.admissible || !result.admissible_found) && run.residual < best) {

@@ -48,7 +48,6 @@ struct Result {
   double residual = 0;
   std::vector<int> start_hypothesis;   // per run, the hypothesis it started from
   std::vector<std::vector<int>> start_sample_targets;  // per run, its final map of the samples
-  std::vector<char> start_admissible;  // per run, as options.admissible judged it (all 1 without it)
   bool admissible_found = true;        // false: no run was admissible, the best of all won
   std::vector<int> sample_targets;     // the winner's final map of the samples (target vertex ids)
   // || C^T C - I ||_F / sqrt(k_end) of the winner: near 0 for an area-preserving map.
