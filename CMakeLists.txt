@@ -1,6 +1,9 @@
 cmake_minimum_required(VERSION 3.20)
 project(isoring VERSION 0.1.0 LANGUAGES CXX)
 
+include(GNUInstallDirs)
+include(CMakePackageConfigHelpers)
+
 # Options default to "am I the top-level project", as libigl does.
 set(ISORING_TOP_LEVEL OFF)
 if(CMAKE_CURRENT_SOURCE_DIR STREQUAL CMAKE_SOURCE_DIR)
@@ -9,33 +12,27 @@ endif()
 option(ISORING_BUILD_TESTS "Build the doctest suite" ${ISORING_TOP_LEVEL})
 option(ISORING_WITH_CGAL "Exact geodesics through CGAL (GPL: see README)" ON)
 option(ISORING_WITH_SPECTRA "Lanczos eigen solver through Spectra" ON)
+option(ISORING_WITH_PICTURES "Offscreen pictures of the matches and descriptors (OSMesa, libpng)" ON)
+option(ISORING_WITH_PYTHON "The Python module (pybind11, numpy)" ON)
 option(ISORING_SANITIZE "Build with AddressSanitizer and UndefinedBehaviorSanitizer" OFF)
 option(ISORING_TSAN "Build with ThreadSanitizer" OFF)
 option(ISORING_FUZZ "Build the libFuzzer targets (clang), with ASan and UBSan throughout" OFF)
 # The dense kernels (Lanczos re-orthogonalization, spectral nearest neighbours) run about twice as fast
-# with the building processor's vector units (AVX2/AVX-512 and FMA). Turn off for a portable binary.
-option(ISORING_NATIVE "Tune for the building machine's processor (-march=native)" ON)
+# with the building processor's vector units (AVX2/AVX-512 and FMA). Only isoring's own targets get it,
+# and only when isoring is the top-level project; turn off for a portable binary.
+option(ISORING_NATIVE "Tune for the building machine's processor (-march=native)" ${ISORING_TOP_LEVEL})
 
-set(CMAKE_CXX_STANDARD 20)
-set(CMAKE_CXX_STANDARD_REQUIRED ON)
 set(CMAKE_CXX_EXTENSIONS OFF)
-if(NOT CMAKE_BUILD_TYPE AND NOT CMAKE_CONFIGURATION_TYPES)
+if(ISORING_TOP_LEVEL AND NOT CMAKE_BUILD_TYPE AND NOT CMAKE_CONFIGURATION_TYPES)
   set(CMAKE_BUILD_TYPE Release CACHE STRING "Build type" FORCE)
 endif()
-if(ISORING_NATIVE)
-  include(CheckCXXCompilerFlag)
-  check_cxx_compiler_flag(-march=native ISORING_COMPILER_HAS_MARCH_NATIVE)
-  if(ISORING_COMPILER_HAS_MARCH_NATIVE)
-    add_compile_options(-march=native)
-    # GCC 12 warns falsely inside its own AVX-512 headers (GCC bug 105593, fixed in 13).
-    if(CMAKE_CXX_COMPILER_ID STREQUAL "GNU" AND CMAKE_CXX_COMPILER_VERSION VERSION_LESS 13)
-      add_compile_options(-Wno-maybe-uninitialized)
-    endif()
+# One set of objects makes the shared library, the command line, the tests and the Python module.
+set(CMAKE_POSITION_INDEPENDENT_CODE ON)
+if(ISORING_TOP_LEVEL)
+  find_program(CCACHE_PROGRAM ccache)
+  if(CCACHE_PROGRAM)
+    set(CMAKE_CXX_COMPILER_LAUNCHER ${CCACHE_PROGRAM})
   endif()
-endif()
-find_program(CCACHE_PROGRAM ccache)
-if(CCACHE_PROGRAM)
-  set(CMAKE_CXX_COMPILER_LAUNCHER ${CCACHE_PROGRAM})
 endif()
 
 find_package(TBB REQUIRED)
@@ -45,16 +42,22 @@ find_package(yaml-cpp REQUIRED)
 find_package(fmt REQUIRED)
 find_package(CLI11 REQUIRED)
 find_package(nlohmann_json 3 REQUIRED)
-find_package(PNG REQUIRED)
 # The k-d tree of the dense maps' nearest neighbours (header only).
 find_package(nanoflann REQUIRED)
-# Pictures render offscreen through Mesa's OSMesa (software OpenGL: no display, no GPU).
-find_path(OSMESA_INCLUDE_DIR GL/osmesa.h)
-find_library(OSMESA_LIBRARY OSMesa)
-if(NOT OSMESA_INCLUDE_DIR OR NOT OSMESA_LIBRARY)
-  message(FATAL_ERROR "OSMesa not found: install libosmesa6-dev (scripts/setup.sh does)")
-endif()
 
+set(ISORING_HAVE_PICTURES OFF)
+if(ISORING_WITH_PICTURES)
+  # Pictures render offscreen through Mesa's OSMesa (software OpenGL: no display, no GPU).
+  find_package(PNG QUIET)
+  find_path(OSMESA_INCLUDE_DIR GL/osmesa.h)
+  find_library(OSMESA_LIBRARY OSMesa)
+  if(PNG_FOUND AND OSMESA_INCLUDE_DIR AND OSMESA_LIBRARY)
+    set(ISORING_HAVE_PICTURES ON)
+  else()
+    message(STATUS "OSMesa or libpng not found (libosmesa6-dev, libpng-dev): isoring is built without pictures; "
+                   "the picture nodes write no PNG and say so")
+  endif()
+endif()
 set(ISORING_HAVE_CGAL OFF)
 if(ISORING_WITH_CGAL)
   find_package(CGAL QUIET)
@@ -74,80 +77,179 @@ if(ISORING_WITH_SPECTRA)
   endif()
 endif()
 
-add_library(isoring_warnings INTERFACE)
-target_compile_options(isoring_warnings INTERFACE -Wall -Wextra)
+# Flags for isoring's own targets only (never passed on to a project that links isoring).
+add_library(isoring_internal INTERFACE)
+target_compile_options(isoring_internal INTERFACE -Wall -Wextra)
+if(ISORING_NATIVE)
+  include(CheckCXXCompilerFlag)
+  check_cxx_compiler_flag(-march=native ISORING_COMPILER_HAS_MARCH_NATIVE)
+  if(ISORING_COMPILER_HAS_MARCH_NATIVE)
+    target_compile_options(isoring_internal INTERFACE -march=native)
+    # GCC 12 warns falsely inside its own AVX-512 headers (GCC bug 105593, fixed in 13).
+    if(CMAKE_CXX_COMPILER_ID STREQUAL "GNU" AND CMAKE_CXX_COMPILER_VERSION VERSION_LESS 13)
+      target_compile_options(isoring_internal INTERFACE -Wno-maybe-uninitialized)
+    endif()
+  endif()
+endif()
 if(ISORING_FUZZ)
   if(NOT CMAKE_CXX_COMPILER_ID MATCHES "Clang")
     message(FATAL_ERROR "ISORING_FUZZ needs clang (CXX=clang++): libFuzzer is part of clang")
   endif()
   # Coverage instrumentation everywhere; the fuzzer's main only in the fuzz targets.
-  target_compile_options(isoring_warnings INTERFACE -fsanitize=fuzzer-no-link)
+  target_compile_options(isoring_internal INTERFACE -fsanitize=fuzzer-no-link)
   set(ISORING_SANITIZE ON)
 endif()
 if(ISORING_SANITIZE)
   # Stop at the first report, so a test run under the sanitizers fails on it.
-  target_compile_options(isoring_warnings INTERFACE -fsanitize=address,undefined -fno-sanitize-recover=all
+  target_compile_options(isoring_internal INTERFACE -fsanitize=address,undefined -fno-sanitize-recover=all
                                                     -fno-omit-frame-pointer)
-  target_link_options(isoring_warnings INTERFACE -fsanitize=address,undefined)
+  target_link_options(isoring_internal INTERFACE -fsanitize=address,undefined)
 endif()
 if(ISORING_TSAN)
-  target_compile_options(isoring_warnings INTERFACE -fsanitize=thread -fno-omit-frame-pointer)
-  target_link_options(isoring_warnings INTERFACE -fsanitize=thread)
+  target_compile_options(isoring_internal INTERFACE -fsanitize=thread -fno-omit-frame-pointer)
+  target_link_options(isoring_internal INTERFACE -fsanitize=thread)
 endif()
 
+# What compiling against isoring's headers needs, inside the build and once installed. Eigen's heap
+# alignment is pinned, so code built with other vector flags than isoring's (a consumer without
+# -march=native) allocates and frees Eigen matrices the same way (Eigen's EIGEN_MAX_ALIGN_BYTES).
+add_library(isoring_interface INTERFACE)
+target_compile_features(isoring_interface INTERFACE cxx_std_20)
+target_include_directories(isoring_interface INTERFACE
+    $<BUILD_INTERFACE:${CMAKE_CURRENT_SOURCE_DIR}> $<BUILD_INTERFACE:${CMAKE_CURRENT_SOURCE_DIR}/include>
+    $<INSTALL_INTERFACE:${CMAKE_INSTALL_INCLUDEDIR}> $<INSTALL_INTERFACE:${CMAKE_INSTALL_INCLUDEDIR}/isoring>)
+target_link_libraries(isoring_interface INTERFACE Eigen3::Eigen TBB::tbb OpenMeshCore OpenMeshTools fmt::fmt
+                                                  yaml-cpp nlohmann_json::nlohmann_json nanoflann::nanoflann)
+target_compile_definitions(isoring_interface INTERFACE EIGEN_MAX_ALIGN_BYTES=64 ISORING_VERSION="${PROJECT_VERSION}")
+foreach(feature CGAL SPECTRA PICTURES)
+  if(ISORING_HAVE_${feature})
+    target_compile_definitions(isoring_interface INTERFACE ISORING_HAVE_${feature}=1)
+  endif()
+endforeach()
+
 # Algorithms: plain functions on plain data, no YAML, no engine.
-file(GLOB ISORING_ALGORITHM_SOURCES CONFIGURE_DEPENDS algorithms/*.cpp)
-list(FILTER ISORING_ALGORITHM_SOURCES EXCLUDE REGEX "geodesic_exact\\.cpp$")
-add_library(isoring_algorithms STATIC ${ISORING_ALGORITHM_SOURCES})
-target_include_directories(isoring_algorithms PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
-target_link_libraries(isoring_algorithms PUBLIC Eigen3::Eigen TBB::tbb OpenMeshCore OpenMeshTools fmt::fmt nanoflann::nanoflann
-                                          PRIVATE isoring_warnings PNG::PNG ${OSMESA_LIBRARY})
-target_include_directories(isoring_algorithms PRIVATE ${OSMESA_INCLUDE_DIR})
+file(GLOB_RECURSE ISORING_ALGORITHM_SOURCES CONFIGURE_DEPENDS algorithms/*.cpp)
+list(FILTER ISORING_ALGORITHM_SOURCES EXCLUDE REGEX "(geodesic_exact|render/render|render/image)\\.cpp$")
+add_library(isoring_algorithms OBJECT ${ISORING_ALGORITHM_SOURCES})
+target_link_libraries(isoring_algorithms PUBLIC isoring_interface PRIVATE isoring_internal)
+if(ISORING_HAVE_PICTURES)
+  target_sources(isoring_algorithms PRIVATE algorithms/render/render.cpp algorithms/render/image.cpp)
+  target_link_libraries(isoring_algorithms PRIVATE PNG::PNG)
+  target_include_directories(isoring_algorithms PRIVATE ${OSMESA_INCLUDE_DIR})
+endif()
 if(ISORING_HAVE_CGAL)
-  target_sources(isoring_algorithms PRIVATE algorithms/geodesic_exact.cpp)
+  target_sources(isoring_algorithms PRIVATE algorithms/geodesic/geodesic_exact.cpp)
   target_link_libraries(isoring_algorithms PRIVATE CGAL::CGAL)
-  target_compile_definitions(isoring_algorithms PUBLIC ISORING_HAVE_CGAL=1)
 endif()
 if(ISORING_HAVE_SPECTRA)
   target_include_directories(isoring_algorithms PRIVATE ${SPECTRA_INCLUDE_DIR})
-  target_compile_definitions(isoring_algorithms PUBLIC ISORING_HAVE_SPECTRA=1)
 endif()
 
-# Engine and nodes. Nodes register themselves from static initializers, so they are an
-# OBJECT library: every object file is linked and no registration is dropped.
+# Engine and nodes: the generic core, then isoring's node types (registered from static initializers,
+# so every object file is linked and no registration is dropped).
 file(GLOB ISORING_ENGINE_SOURCES CONFIGURE_DEPENDS engine/*.cpp)
-add_library(isoring_engine STATIC ${ISORING_ENGINE_SOURCES})
-target_include_directories(isoring_engine PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
-target_link_libraries(isoring_engine PUBLIC isoring_algorithms yaml-cpp TBB::tbb fmt::fmt nlohmann_json::nlohmann_json
-                                      PRIVATE isoring_warnings)
-target_compile_definitions(isoring_engine PUBLIC ISORING_VERSION="${PROJECT_VERSION}")
-
+add_library(isoring_engine OBJECT ${ISORING_ENGINE_SOURCES})
+target_link_libraries(isoring_engine PUBLIC isoring_interface PRIVATE isoring_internal)
 file(GLOB ISORING_NODE_SOURCES CONFIGURE_DEPENDS nodes/*.cpp)
 add_library(isoring_nodes OBJECT ${ISORING_NODE_SOURCES})
-target_link_libraries(isoring_nodes PUBLIC isoring_engine PRIVATE isoring_warnings)
+target_link_libraries(isoring_nodes PUBLIC isoring_interface PRIVATE isoring_internal)
+
+# The library: every object above and the front door (include/isoring/isoring.h), as libisoring.so.
+add_library(isoring_library SHARED api/isoring.cpp)
+add_library(isoring::isoring ALIAS isoring_library)
+set_target_properties(isoring_library PROPERTIES OUTPUT_NAME isoring EXPORT_NAME isoring
+                                                 VERSION ${PROJECT_VERSION} SOVERSION ${PROJECT_VERSION_MAJOR})
+target_link_libraries(isoring_library PUBLIC isoring_interface
+                                      PRIVATE isoring_algorithms isoring_engine isoring_nodes isoring_internal)
+if(ISORING_HAVE_PICTURES)
+  target_link_libraries(isoring_library PRIVATE PNG::PNG ${OSMESA_LIBRARY})
+endif()
+if(ISORING_HAVE_CGAL)
+  target_link_libraries(isoring_library PRIVATE CGAL::CGAL)
+endif()
 
 add_executable(isoring engine/cli/main.cpp engine/cli/process_memory.cpp engine/cli/bench_geodesic.cpp
                        engine/cli/bench_descriptor.cpp)
-target_link_libraries(isoring PRIVATE isoring_nodes isoring_engine CLI11::CLI11 isoring_warnings)
+target_link_libraries(isoring PRIVATE isoring_library CLI11::CLI11 isoring_internal)
+set_target_properties(isoring PROPERTIES INSTALL_RPATH "$ORIGIN/../${CMAKE_INSTALL_LIBDIR}")
+
+# The Python module: BUILD/python/isoring (PYTHONPATH=BUILD/python), installed beside the library.
+set(ISORING_HAVE_PYTHON OFF)
+if(ISORING_WITH_PYTHON)
+  set(PYBIND11_FINDPYTHON ON)
+  find_package(pybind11 CONFIG QUIET)
+  if(pybind11_FOUND)
+    execute_process(COMMAND ${Python_EXECUTABLE} -c "import numpy" RESULT_VARIABLE ISORING_NUMPY_MISSING
+                    OUTPUT_QUIET ERROR_QUIET)
+  endif()
+  if(pybind11_FOUND AND NOT ISORING_NUMPY_MISSING)
+    set(ISORING_HAVE_PYTHON ON)
+  else()
+    message(STATUS "pybind11 or numpy not found (pybind11-dev, python3-numpy): the Python module is left out")
+  endif()
+endif()
+if(ISORING_HAVE_PYTHON)
+  set(ISORING_PYTHON_DIR ${CMAKE_BINARY_DIR}/python/isoring)
+  pybind11_add_module(isoring_python python/isoring_module.cpp)
+  target_link_libraries(isoring_python PRIVATE isoring_library isoring_internal)
+  set(ISORING_PYTHON_INSTALL_DIR "${CMAKE_INSTALL_LIBDIR}/python${Python_VERSION_MAJOR}.${Python_VERSION_MINOR}/site-packages"
+      CACHE STRING "Where cmake --install puts the isoring Python package, under the prefix")
+  file(RELATIVE_PATH ISORING_PYTHON_TO_LIB "/${ISORING_PYTHON_INSTALL_DIR}/isoring" "/${CMAKE_INSTALL_LIBDIR}")
+  set_target_properties(isoring_python PROPERTIES OUTPUT_NAME _isoring LIBRARY_OUTPUT_DIRECTORY ${ISORING_PYTHON_DIR}
+                                                  INSTALL_RPATH "$ORIGIN/${ISORING_PYTHON_TO_LIB}")
+  configure_file(python/isoring/__init__.py ${ISORING_PYTHON_DIR}/__init__.py COPYONLY)
+  install(TARGETS isoring_python LIBRARY DESTINATION ${ISORING_PYTHON_INSTALL_DIR}/isoring)
+  install(FILES python/isoring/__init__.py DESTINATION ${ISORING_PYTHON_INSTALL_DIR}/isoring)
+endif()
+
+# Install: the library, its headers under include/isoring/, the command line, the graphs and a CMake
+# package (find_package(isoring) then isoring::isoring).
+install(TARGETS isoring_library isoring_interface EXPORT isoringTargets
+        LIBRARY DESTINATION ${CMAKE_INSTALL_LIBDIR} ARCHIVE DESTINATION ${CMAKE_INSTALL_LIBDIR}
+        RUNTIME DESTINATION ${CMAKE_INSTALL_BINDIR})
+install(TARGETS isoring RUNTIME DESTINATION ${CMAKE_INSTALL_BINDIR})
+install(FILES include/isoring/isoring.h DESTINATION ${CMAKE_INSTALL_INCLUDEDIR}/isoring)
+foreach(layer algorithms engine nodes)
+  install(DIRECTORY ${layer}/ DESTINATION ${CMAKE_INSTALL_INCLUDEDIR}/isoring/${layer}
+          FILES_MATCHING PATTERN "*.h" PATTERN "cli" EXCLUDE)
+endforeach()
+install(DIRECTORY graphs/ DESTINATION ${CMAKE_INSTALL_DATADIR}/isoring/graphs)
+set(ISORING_CMAKE_DIR ${CMAKE_INSTALL_LIBDIR}/cmake/isoring)
+install(EXPORT isoringTargets NAMESPACE isoring:: DESTINATION ${ISORING_CMAKE_DIR})
+configure_package_config_file(cmake/isoringConfig.cmake.in ${CMAKE_BINARY_DIR}/isoringConfig.cmake
+                              INSTALL_DESTINATION ${ISORING_CMAKE_DIR} PATH_VARS CMAKE_INSTALL_DATADIR)
+write_basic_package_version_file(${CMAKE_BINARY_DIR}/isoringConfigVersion.cmake COMPATIBILITY SameMinorVersion)
+install(FILES ${CMAKE_BINARY_DIR}/isoringConfig.cmake ${CMAKE_BINARY_DIR}/isoringConfigVersion.cmake
+        DESTINATION ${ISORING_CMAKE_DIR})
 
 if(ISORING_BUILD_TESTS)
   find_package(doctest REQUIRED)
   enable_testing()
   file(GLOB ISORING_TEST_SOURCES CONFIGURE_DEPENDS tests/*.cpp)
   add_executable(isoring_tests ${ISORING_TEST_SOURCES} examples/scale_node.cpp)
-  target_link_libraries(isoring_tests PRIVATE isoring_nodes isoring_engine doctest::doctest isoring_warnings)
+  target_link_libraries(isoring_tests PRIVATE isoring_library doctest::doctest isoring_internal)
   # The command-line tests (signals, kills) run the isoring binary as a child process.
   add_dependencies(isoring_tests isoring)
   target_compile_definitions(isoring_tests PRIVATE ISORING_SOURCE_DIR="${CMAKE_CURRENT_SOURCE_DIR}"
                                                    ISORING_BINARY="$<TARGET_FILE:isoring>")
   include(doctest)
   doctest_discover_tests(isoring_tests WORKING_DIRECTORY ${CMAKE_CURRENT_SOURCE_DIR})
+  # Installs into a scratch prefix, then builds and runs examples/consumer against it.
+  add_test(NAME install_and_consume
+           COMMAND ${CMAKE_COMMAND} -DBUILD_DIR=${CMAKE_BINARY_DIR} -DSOURCE_DIR=${CMAKE_CURRENT_SOURCE_DIR}
+                   -DPREFIX=${CMAKE_BINARY_DIR}/install-test -P ${CMAKE_CURRENT_SOURCE_DIR}/tests/install_and_consume.cmake)
+  if(ISORING_HAVE_PYTHON)
+    add_test(NAME python_module COMMAND ${Python_EXECUTABLE} -m unittest -v tests/python/test_isoring.py
+             WORKING_DIRECTORY ${CMAKE_CURRENT_SOURCE_DIR})
+    set_tests_properties(python_module PROPERTIES
+                         ENVIRONMENT "PYTHONPATH=${CMAKE_BINARY_DIR}/python;ISORING_BINARY=$<TARGET_FILE:isoring>")
+  endif()
 endif()
 
 if(ISORING_FUZZ)
   foreach(target fuzz_mesh_loader fuzz_graph_loader)
     add_executable(${target} tests/fuzz/${target}.cpp)
-    target_link_libraries(${target} PRIVATE isoring_nodes isoring_engine isoring_warnings)
+    target_link_libraries(${target} PRIVATE isoring_library isoring_internal)
     target_link_options(${target} PRIVATE -fsanitize=fuzzer)
   endforeach()
 endif()

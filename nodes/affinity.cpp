@@ -1,5 +1,5 @@
 // affinity: Features x2 -> Affinity, the candidate assignments and the spectral matching matrix.
-#include "algorithms/affinity.h"
+#include "algorithms/matching/affinity.h"
 #include "engine/context.h"
 #include "nodes/scale.h"
 #include "nodes/types.h"

@@ -1,7 +1,7 @@
 // decimate: quadric edge collapse to a target vertex count, keeping the map to the file's vertices.
 #include "nodes/decimate.h"
 
-#include "algorithms/mesh_io.h"
+#include "algorithms/io/mesh_io.h"
 #include "engine/context.h"
 
 #include <algorithm>

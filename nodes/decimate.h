@@ -1,7 +1,7 @@
 // decimate: Mesh -> a coarser Mesh whose vertices are a subset of the input's, mapped back to the file.
 #pragma once
 
-#include "algorithms/decimate.h"
+#include "algorithms/geometry/decimate.h"
 #include "nodes/types.h"
 
 #include <memory>

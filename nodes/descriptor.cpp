@@ -1,5 +1,5 @@
 // descriptor: Geodesics -> Descriptor, the multi-ring vicinity area of every vertex.
-#include "algorithms/vicinity_area.h"
+#include "algorithms/descriptor/vicinity_area.h"
 #include "engine/context.h"
 #include "nodes/scale.h"
 #include "nodes/types.h"

@@ -1,8 +1,8 @@
 // discretize: Scores -> Correspondences, one-to-one assignments from the eigenvector (thesis 5.3),
 // optionally refined by integer projected fixed point (IPFP).
-#include "algorithms/assignment.h"
-#include "algorithms/consensus.h"
-#include "algorithms/spectral.h"
+#include "algorithms/matching/assignment.h"
+#include "algorithms/matching/consensus.h"
+#include "algorithms/spectral/spectral.h"
 #include "engine/context.h"
 #include "nodes/types.h"
 

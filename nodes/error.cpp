@@ -1,9 +1,9 @@
 // error: Correspondences x target Geodesics -> Metrics, the geodesic error against ground truth
 // (thesis 5.4; the field's protocol of BENCHMARK.md: errors over sqrt(target area), best of direct and
 // left-right flipped ground truth per map).
-#include "algorithms/ground_truth.h"
-#include "algorithms/pair_distances.h"
-#include "algorithms/sampling.h"
+#include "algorithms/evaluation/ground_truth.h"
+#include "algorithms/geodesic/pair_distances.h"
+#include "algorithms/geometry/sampling.h"
 #include "engine/context.h"
 #include "nodes/types.h"
 

@@ -1,6 +1,6 @@
 // export_features: Features -> files: features.csv (vertex, x, y, z, ring scores) and the mesh as PLY
 // coloured by the base-ring score.
-#include "algorithms/sampling.h"
+#include "algorithms/geometry/sampling.h"
 #include "engine/context.h"
 #include "nodes/types.h"
 

@@ -1,7 +1,7 @@
 // geodesic: Mesh -> Geodesics, a distance oracle with every vertex's vicinity (local mode) or the
 // thesis's all-pairs distance map.
-#include "algorithms/field_cache.h"
-#include "algorithms/sampling.h"
+#include "algorithms/geodesic/field_cache.h"
+#include "algorithms/geometry/sampling.h"
 #include "engine/binary_io.h"
 #include "engine/context.h"
 #include "nodes/scale.h"

@@ -1,6 +1,6 @@
 // laplacian: Mesh -> LaplaceBasis, the first eigenfunctions of the Laplace-Beltrami operator (beyond the
 // thesis: the basis the zoomout node refines maps in).
-#include "algorithms/laplace_basis.h"
+#include "algorithms/spectral/laplace.h"
 #include "engine/context.h"
 #include "nodes/types.h"
 

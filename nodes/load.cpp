@@ -1,9 +1,9 @@
 // load: a mesh file (OFF, PLY, OBJ) or a procedural shape ("builtin:NAME") -> Mesh.
 #include "nodes/load.h"
 
-#include "algorithms/mesh_io.h"
-#include "algorithms/outward_orientation.h"
-#include "algorithms/procedural.h"
+#include "algorithms/io/mesh_io.h"
+#include "algorithms/geometry/outward_orientation.h"
+#include "algorithms/geometry/procedural.h"
 #include "engine/context.h"
 #include <filesystem>
 #include <fstream>

@@ -1,5 +1,5 @@
 // nms: Descriptor -> Features, the local maxima of the base-ring score (thesis 4.4, Algorithm 1).
-#include "algorithms/nms.h"
+#include "algorithms/descriptor/nms.h"
 #include "engine/context.h"
 #include "nodes/types.h"
 

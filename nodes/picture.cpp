@@ -1,6 +1,6 @@
 #include "nodes/picture.h"
 
-#include "algorithms/image.h"
+#include "algorithms/render/image.h"
 
 namespace isoring::nodes {
 
@@ -47,11 +47,17 @@ PicturePair picture_pair(const Surface& first, const Surface& second, const Para
   return p;
 }
 
-bool picture_wanted(const NodeContext& ctx) {
+bool picture_wanted(NodeContext& ctx) {
   const std::string& file = ctx.params().string("file");
   if (file.size() < 5 || file.substr(file.size() - 4) != ".png")
     throw NodeError("picture file name \"" + file + "\" must end in .png");
-  return ctx.has_run_folder() && ctx.params().boolean("draw");
+  if (!ctx.has_run_folder() || !ctx.params().boolean("draw")) return false;
+#if ISORING_HAVE_PICTURES
+  return true;
+#else
+  ctx.warn("isoring was built without pictures (OSMesa or libpng missing at configure time): no " + file);
+  return false;
+#endif
 }
 
 std::string write_picture(NodeContext& ctx, const render::Scene& scene) {
@@ -61,7 +67,12 @@ std::string write_picture(NodeContext& ctx, const render::Scene& scene) {
   options.max_height = static_cast<int>(ctx.params().integer("max_height"));
   const std::string& file = ctx.params().string("file");
   try {
+#if ISORING_HAVE_PICTURES
     ctx.write_file(file, encode_png(render::render(scene, options)));
+#else
+    (void)scene;
+    throw NodeError("isoring was built without pictures (OSMesa or libpng missing at configure time)");
+#endif
   } catch (const std::runtime_error& e) {
     if (dynamic_cast<const NodeError*>(&e)) throw;
     throw NodeError(std::string("cannot make the picture: ") + e.what());

@@ -2,7 +2,7 @@
 // rendering into a PNG in the run folder.
 #pragma once
 
-#include "algorithms/render.h"
+#include "algorithms/render/render.h"
 #include "engine/context.h"
 #include "nodes/types.h"
 
@@ -25,8 +25,8 @@ struct PicturePair {
 PicturePair picture_pair(const Surface& first, const Surface& second, const engine::Params& params);
 
 // Checks the file name (a NodeError unless it ends in .png), then says whether to draw: not without a
-// run folder (as in sweeps) or with `draw` off.
-bool picture_wanted(const engine::NodeContext& ctx);
+// run folder (as in sweeps) or with `draw` off, nor (with a warning) in a build without pictures.
+bool picture_wanted(engine::NodeContext& ctx);
 
 // Renders at the params' size and writes the PNG; returns its name.
 std::string write_picture(engine::NodeContext& ctx, const render::Scene& scene);

@@ -1,7 +1,7 @@
 // picture_descriptor: source Descriptor x target Descriptor -> descriptor.png (thesis figure 6.2): one
 // ring's vicinity area score as a heat map on both meshes, side by side, on one colour scale so the
 // two can be compared. Scores known only at sampled centres are spread to the nearest centre.
-#include "algorithms/sampling.h"
+#include "algorithms/geometry/sampling.h"
 #include "engine/context.h"
 #include "nodes/picture.h"
 #include "nodes/types.h"

@@ -1,7 +1,7 @@
 // refine: Correspondences (anchors) x source and target Geodesics -> Correspondences placed on any
 // target vertex by geodesic trilateration, after dropping inconsistent anchors.
-#include "algorithms/trilateration.h"
-#include "algorithms/sampling.h"
+#include "algorithms/matching/trilateration.h"
+#include "algorithms/geometry/sampling.h"
 #include "engine/context.h"
 #include "nodes/scale.h"
 #include "nodes/types.h"

@@ -2,7 +2,7 @@
 // so one graph fits meshes of any size.
 #pragma once
 
-#include "algorithms/surface.h"
+#include "algorithms/geometry/surface.h"
 #include "engine/param.h"
 
 #include <string>

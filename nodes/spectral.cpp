@@ -1,5 +1,5 @@
 // spectral: Affinity -> Scores, the principal eigenvector of the affinity matrix (thesis 3.3, 5.3).
-#include "algorithms/spectral.h"
+#include "algorithms/spectral/spectral.h"
 #include "engine/context.h"
 #include "nodes/types.h"
 

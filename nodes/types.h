@@ -2,9 +2,9 @@
 // each one keeps what it was computed from, so a consumer can reach the mesh behind a descriptor.
 #pragma once
 
-#include "algorithms/affinity.h"
-#include "algorithms/distance_oracle.h"
-#include "algorithms/surface.h"
+#include "algorithms/matching/affinity.h"
+#include "algorithms/geodesic/distance_oracle.h"
+#include "algorithms/geometry/surface.h"
 #include "engine/registry.h"
 
 #include <Eigen/Core>
@@ -120,7 +120,7 @@ struct Correspondences {
   bool preferred(size_t k) const { return group.empty() || group[k] == 0; }
 };
 
-// The first eigenfunctions of a mesh's Laplace-Beltrami operator (algorithms/laplace_basis.h).
+// The first eigenfunctions of a mesh's Laplace-Beltrami operator (algorithms/spectral/laplace.h).
 struct LaplaceBasis {
   std::shared_ptr<const Mesh> mesh;
   Eigen::VectorXd eigenvalues;  // ascending, for the mesh scaled to unit area

@@ -1,4 +1,4 @@
-#include "algorithms/assignment.h"
+#include "algorithms/matching/assignment.h"
 
 #include <doctest/doctest.h>
 

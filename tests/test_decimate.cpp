@@ -1,8 +1,8 @@
 // Quadric decimation: exact vertex counts, kept vertices that map back to the input, area and
 // orientation, non-manifold input, and the node through the engine.
-#include "algorithms/decimate.h"
-#include "algorithms/mesh_io.h"
-#include "algorithms/primitives.h"
+#include "algorithms/geometry/decimate.h"
+#include "algorithms/io/mesh_io.h"
+#include "algorithms/geometry/primitives.h"
 #include "nodes/types.h"
 #include "node_runner.h"
 

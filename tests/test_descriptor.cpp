@@ -1,7 +1,7 @@
 // The vicinity area descriptor against analytic areas, and its invariances.
-#include "algorithms/distance_oracle.h"
-#include "algorithms/primitives.h"
-#include "algorithms/vicinity_area.h"
+#include "algorithms/geodesic/distance_oracle.h"
+#include "algorithms/geometry/primitives.h"
+#include "algorithms/descriptor/vicinity_area.h"
 
 #include <doctest/doctest.h>
 

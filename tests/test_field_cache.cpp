@@ -1,6 +1,6 @@
 // The field cache answers exactly as the oracle it wraps, from several threads, within its budget.
-#include "algorithms/field_cache.h"
-#include "algorithms/primitives.h"
+#include "algorithms/geodesic/field_cache.h"
+#include "algorithms/geometry/primitives.h"
 
 #include <doctest/doctest.h>
 

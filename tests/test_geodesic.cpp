@@ -1,7 +1,7 @@
 // Geodesic propagation (fmm, dijkstra) against closed-form distances on procedural meshes, plus the
 // contract of Propagator::propagate that the descriptors rely on.
-#include "algorithms/geodesic.h"
-#include "algorithms/primitives.h"
+#include "algorithms/geodesic/geodesic.h"
+#include "algorithms/geometry/primitives.h"
 
 #include <doctest/doctest.h>
 

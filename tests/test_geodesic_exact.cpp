@@ -1,6 +1,6 @@
 // The exact method (CGAL) against analytic geodesics; skipped when the build has no CGAL.
-#include "algorithms/distance_oracle.h"
-#include "algorithms/primitives.h"
+#include "algorithms/geodesic/distance_oracle.h"
+#include "algorithms/geometry/primitives.h"
 
 #include <doctest/doctest.h>
 

@@ -1,8 +1,8 @@
-// Regions of a point map (algorithms/map_regions): the commute-time embedding of the source's basis and
+// Regions of a point map (algorithms/matching/map_regions): the commute-time embedding of the source's basis and
 // the matches nearest to seeds spread over it.
-#include "algorithms/laplace_basis.h"
-#include "algorithms/map_regions.h"
-#include "algorithms/primitives.h"
+#include "algorithms/spectral/laplace.h"
+#include "algorithms/matching/map_regions.h"
+#include "algorithms/geometry/primitives.h"
 #include "node_runner.h"
 #include "nodes/types.h"
 

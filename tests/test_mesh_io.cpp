@@ -1,6 +1,6 @@
 // Mesh loading: files that work keep every vertex in order; broken files are refused with the file
 // and the problem named.
-#include "algorithms/mesh_io.h"
+#include "algorithms/io/mesh_io.h"
 #include "node_runner.h"
 #include "process.h"
 

@@ -1,8 +1,8 @@
 // Orientation votes of point maps: +1 where a map keeps the surface's turning sense, -1 where it
 // reverses it (a mirror symmetry), and the majority part of a mixed map.
-#include "algorithms/orientation.h"
-#include "algorithms/primitives.h"
-#include "algorithms/procedural.h"
+#include "algorithms/matching/orientation.h"
+#include "algorithms/geometry/primitives.h"
+#include "algorithms/geometry/procedural.h"
 #include "node_runner.h"
 #include "nodes/types.h"
 

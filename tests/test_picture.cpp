@@ -1,8 +1,8 @@
 // Pictures: PNG round trip, the offscreen renderer against analytic cases (a sphere's disc has area
 // pi r^2 in pixels), the camera, and the picture nodes through the engine (not blank, coloured as
 // documented, skipped without a run folder, bad params refused).
-#include "algorithms/image.h"
-#include "algorithms/render.h"
+#include "algorithms/render/image.h"
+#include "algorithms/render/render.h"
 #include "tests/node_runner.h"
 
 #include <doctest/doctest.h>
@@ -19,6 +19,16 @@ using namespace isoring;
 using isoring::testing::run_snippet;
 namespace fs = std::filesystem;
 
+namespace {
+
+const std::string kPipeline = isoring::testing::kSmallPairGraph + R"(
+  picture:  {type: picture_matches, in: {correspondences: match.correspondences, source: feat_src.features, target: feat_tgt.features}, params: {width: 400}}
+  heatmap:  {type: picture_descriptor, in: {source: desc_src.descriptor, target: desc_tgt.descriptor}, params: {width: 400}}
+)";
+
+}  // namespace
+
+#if ISORING_HAVE_PICTURES
 namespace {
 
 // Pixels that are not the white background.
@@ -42,12 +52,6 @@ Image read_png(const fs::path& p) {
   s << in.rdbuf();
   return decode_png(s.str());
 }
-
-
-const std::string kPipeline = isoring::testing::kSmallPairGraph + R"(
-  picture:  {type: picture_matches, in: {correspondences: match.correspondences, source: feat_src.features, target: feat_tgt.features}, params: {width: 400}}
-  heatmap:  {type: picture_descriptor, in: {source: desc_src.descriptor, target: desc_tgt.descriptor}, params: {width: 400}}
-)";
 
 }  // namespace
 
@@ -140,6 +144,8 @@ TEST_CASE("render: a tall fit over max_height is drawn that tall and proportiona
   CHECK_THROWS_AS(render::render(scene, options), std::runtime_error);
 }
 
+#endif  // ISORING_HAVE_PICTURES
+
 TEST_CASE("camera: a rotation that keeps up up and looks across the thinnest horizontal direction") {
   // Long in x, tall in z, thin in y.
   std::vector<Vec3> points;
@@ -160,6 +166,7 @@ TEST_CASE("camera: a rotation that keeps up up and looks across the thinnest hor
   CHECK((shapes[1][0] + shifts[1]).y() == doctest::Approx(-1));  // centred on one line
 }
 
+#if ISORING_HAVE_PICTURES
 TEST_CASE("picture nodes: PNGs that are not blank, in the run folder; none without one") {
   const fs::path dir = isoring::testing::fresh_dir("pictures");
   auto run = run_snippet(kPipeline, {}, 0, dir);
@@ -197,6 +204,17 @@ TEST_CASE("picture nodes: PNGs that are not blank, in the run folder; none witho
   REQUIRE_MESSAGE(bare.result.ok, bare.result.error);
   for (const auto& r : bare.result.nodes) CHECK(r.files.empty());
 }
+
+#else
+TEST_CASE("picture nodes: a build without pictures runs them, warns and writes no PNG") {
+  const fs::path dir = isoring::testing::fresh_dir("pictures-none");
+  auto run = run_snippet(kPipeline, {}, 0, dir);
+  REQUIRE_MESSAGE(run.result.ok, run.result.error);
+  CHECK_FALSE(fs::exists(dir / "matches.png"));
+  CHECK_FALSE(fs::exists(dir / "descriptor.png"));
+  CHECK(fs::exists(dir / "report.html"));
+}
+#endif
 
 TEST_CASE("picture nodes: a bad file name or ring is refused naming the node") {
   const fs::path dir = isoring::testing::fresh_dir("pictures-bad");

@@ -2,7 +2,7 @@
 // all-pairs mode, and the paper graph end to end on the procedural pair.
 #include "node_runner.h"
 
-#include "algorithms/primitives.h"
+#include "algorithms/geometry/primitives.h"
 #include "engine/context.h"
 #include "nodes/types.h"
 

@@ -1,4 +1,4 @@
-#include "algorithms/spectral.h"
+#include "algorithms/spectral/spectral.h"
 
 #include <doctest/doctest.h>
 

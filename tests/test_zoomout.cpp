@@ -1,10 +1,10 @@
 // The Laplace-Beltrami basis (analytic spectra, invariances) and ZoomOut (nearest neighbours against
 // brute force, recovery of a known map from a corrupted one), as functions and as nodes.
-#include "algorithms/laplace_basis.h"
-#include "algorithms/primitives.h"
-#include "algorithms/procedural.h"
-#include "algorithms/sampling.h"
-#include "algorithms/zoomout.h"
+#include "algorithms/spectral/laplace.h"
+#include "algorithms/geometry/primitives.h"
+#include "algorithms/geometry/procedural.h"
+#include "algorithms/geometry/sampling.h"
+#include "algorithms/matching/zoomout.h"
 #include "nodes/types.h"
 #include "tests/node_runner.h"
 

@@ -1,9 +1,9 @@
 #include "engine/cli/bench_descriptor.h"
 
-#include "algorithms/distance_oracle.h"
-#include "algorithms/ground_truth.h"
-#include "algorithms/mesh_io.h"
-#include "algorithms/vicinity_area.h"
+#include "algorithms/geodesic/distance_oracle.h"
+#include "algorithms/evaluation/ground_truth.h"
+#include "algorithms/io/mesh_io.h"
+#include "algorithms/descriptor/vicinity_area.h"
 
 #include <fmt/format.h>
 

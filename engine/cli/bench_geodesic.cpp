@@ -1,7 +1,7 @@
 #include "engine/cli/bench_geodesic.h"
 
-#include "algorithms/distance_oracle.h"
-#include "algorithms/mesh_io.h"
+#include "algorithms/geodesic/distance_oracle.h"
+#include "algorithms/io/mesh_io.h"
 
 #include <fmt/format.h>
 

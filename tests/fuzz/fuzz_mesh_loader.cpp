@@ -1,7 +1,7 @@
 // libFuzzer target for the mesh loader: the input's first byte picks the format (OFF, PLY, OBJ), the
 // rest is the file. Any input must load or be refused with a MeshError; anything else (a crash, a
 // sanitizer report, another exception type, a hang) is a bug.
-#include "algorithms/mesh_io.h"
+#include "algorithms/io/mesh_io.h"
 
 #include <unistd.h>
 

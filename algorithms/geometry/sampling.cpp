@@ -1,0 +1,72 @@
+#include "algorithms/geometry/sampling.h"
+
+#include <limits>
+#include <queue>
+
+namespace isoring::sampling {
+
+std::vector<int> poisson_sample(const Surface& s, double spacing) {
+  const int n = s.n_vertices();
+  std::vector<double> dist(n, std::numeric_limits<double>::infinity());
+  std::vector<int> touched;
+  std::vector<char> covered(n, 0);
+  std::vector<int> samples;
+  using Item = std::pair<double, int>;
+  for (int v = 0; v < n; ++v) {
+    if (covered[v] || s.vertex_neighbors.size(v) == 0) continue;
+    samples.push_back(v);
+    // Cover everything within `spacing` of the new sample (bounded Dijkstra).
+    std::priority_queue<Item, std::vector<Item>, std::greater<>> heap;
+    dist[v] = 0;
+    touched.assign(1, v);
+    heap.push({0.0, v});
+    while (!heap.empty()) {
+      auto [d, u] = heap.top();
+      heap.pop();
+      if (d > dist[u] || d > spacing) continue;
+      covered[u] = 1;
+      for (int e = s.vertex_neighbors.begin(u); e < s.vertex_neighbors.end(u); ++e) {
+        const int w = s.vertex_neighbors.items[e];
+        const double nd = d + (s.positions[u] - s.positions[w]).norm();
+        if (nd < dist[w] && nd <= spacing) {
+          if (!std::isfinite(dist[w])) touched.push_back(w);
+          dist[w] = nd;
+          heap.push({nd, w});
+        }
+      }
+    }
+    for (int u : touched) dist[u] = std::numeric_limits<double>::infinity();
+  }
+  return samples;
+}
+
+std::vector<int> nearest_labelled(const Surface& s, const std::vector<char>& labelled) {
+  const int n = s.n_vertices();
+  std::vector<double> dist(n, std::numeric_limits<double>::infinity());
+  std::vector<int> label(n, -1);
+  using Item = std::pair<double, int>;
+  std::priority_queue<Item, std::vector<Item>, std::greater<>> heap;
+  for (int v = 0; v < n; ++v)
+    if (labelled[v]) {
+      dist[v] = 0;
+      label[v] = v;
+      heap.push({0.0, v});
+    }
+  while (!heap.empty()) {
+    auto [d, u] = heap.top();
+    heap.pop();
+    if (d > dist[u]) continue;
+    for (int e = s.vertex_neighbors.begin(u); e < s.vertex_neighbors.end(u); ++e) {
+      const int w = s.vertex_neighbors.items[e];
+      const double nd = d + (s.positions[u] - s.positions[w]).norm();
+      if (nd < dist[w]) {
+        dist[w] = nd;
+        label[w] = label[u];
+        heap.push({nd, w});
+      }
+    }
+  }
+  return label;
+}
+
+}  // namespace isoring::sampling

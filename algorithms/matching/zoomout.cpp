@@ -1,0 +1,219 @@
+#include "algorithms/matching/zoomout.h"
+
+#include "algorithms/geometry/kd_tree.h"
+
+#include <Eigen/QR>
+#include <Eigen/SVD>
+#include <oneapi/tbb/parallel_for.h>
+#include <oneapi/tbb/task_group.h>
+
+#include <algorithm>
+#include <cmath>
+#include <limits>
+#include <stdexcept>
+#include <string>
+
+namespace isoring::zoomout {
+
+namespace {
+
+Eigen::MatrixXd rows_of(const Eigen::MatrixXd& m, const std::vector<int>& rows, int k) {
+  Eigen::MatrixXd out(static_cast<Eigen::Index>(rows.size()), k);
+  for (size_t i = 0; i < rows.size(); ++i) out.row(static_cast<Eigen::Index>(i)) = m.row(rows[i]).head(k);
+  return out;
+}
+
+// C fitted to pairs (s_i, t_i) in the first k basis functions: PhiS(s_i) C ~ PhiT(t_i). The source rows
+// are the design matrix, so an even sample of the source keeps it well conditioned whatever the map does.
+Eigen::MatrixXd fit_map(const Eigen::MatrixXd& phi_s, const Eigen::MatrixXd& phi_t, const std::vector<int>& s,
+                        const std::vector<int>& t, int k, bool orthogonal) {
+  Eigen::MatrixXd c = rows_of(phi_s, s, k).colPivHouseholderQr().solve(rows_of(phi_t, t, k));
+  if (!orthogonal) return c;
+  // The nearest orthogonal matrix (Procrustes): U V^T of the SVD.
+  Eigen::BDCSVD<Eigen::MatrixXd> svd(c, Eigen::ComputeFullU | Eigen::ComputeFullV);
+  return svd.matrixU() * svd.matrixV().transpose();
+}
+
+void check_vertices(const std::vector<int>& v, Eigen::Index n, const char* what) {
+  for (int x : v)
+    if (x < 0 || x >= n)
+      throw std::invalid_argument(std::string("zoomout: ") + what + " vertex " + std::to_string(x) + " out of range");
+}
+
+std::vector<int> sources_of(const std::vector<Pair>& pairs) {
+  std::vector<int> s;
+  for (const Pair& p : pairs) s.push_back(p.source);
+  return s;
+}
+
+std::vector<int> targets_of(const std::vector<Pair>& pairs) {
+  std::vector<int> t;
+  for (const Pair& p : pairs) t.push_back(p.target);
+  return t;
+}
+
+double mean_residual(const Eigen::MatrixXd& moved, const Eigen::MatrixXd& sites, const std::vector<int>& nearest) {
+  double sum = 0;
+  for (size_t j = 0; j < nearest.size(); ++j)
+    sum += (sites.row(nearest[j]) - moved.row(static_cast<Eigen::Index>(j))).norm();
+  return nearest.empty() ? 0.0 : sum / static_cast<double>(nearest.size());
+}
+
+}  // namespace
+
+std::vector<int> schedule(int first, const Options& o) {
+  if (first < 1 || o.k_end < first || o.step < 1)
+    throw std::invalid_argument("zoomout: need 1 <= k_start <= k_end and step >= 1");
+  std::vector<int> ks;
+  for (int k = first; k < o.k_end; k += o.step) ks.push_back(k);
+  ks.push_back(o.k_end);
+  return ks;
+}
+
+std::vector<int> nearest_rows(const Eigen::MatrixXd& points, const Eigen::MatrixXd& sites) {
+  if (points.cols() != sites.cols()) throw std::invalid_argument("zoomout: points and sites differ in dimension");
+  if (sites.rows() == 0 && points.rows() > 0) throw std::invalid_argument("zoomout: no sites to be nearest to");
+  const Eigen::VectorXd site_norms = sites.rowwise().squaredNorm();
+  std::vector<int> nearest(static_cast<size_t>(points.rows()), -1);
+  constexpr Eigen::Index kBlock = 256;  // rows per product: a block of distances stays in a few MiB
+  const Eigen::Index blocks = (points.rows() + kBlock - 1) / kBlock;
+  // Its own task group: when this runs inside one of refine's parallel runs and another run throws (a
+  // stop), the cancellation would otherwise skip blocks here and leave -1 in `nearest`.
+  tbb::task_group_context own(tbb::task_group_context::isolated);
+  tbb::parallel_for(Eigen::Index{0}, blocks, [&](Eigen::Index b) {
+    const Eigen::Index first = b * kBlock, rows = std::min(kBlock, points.rows() - first);
+    // |p - s|^2 = |s|^2 - 2 p.s + |p|^2; the last term does not change the argmin. Sites x points, so
+    // that each point's products are one contiguous column for the scan.
+    const Eigen::MatrixXd dots = sites * points.middleRows(first, rows).transpose();
+    for (Eigen::Index r = 0; r < rows; ++r) {
+      const double* col = dots.col(r).data();
+      Eigen::Index best = 0;
+      double best_value = std::numeric_limits<double>::infinity();
+      for (Eigen::Index j = 0; j < sites.rows(); ++j) {
+        const double value = site_norms[j] - 2.0 * col[j];
+        if (value < best_value) {
+          best_value = value;
+          best = j;
+        }
+      }
+      nearest[static_cast<size_t>(first + r)] = static_cast<int>(best);
+    }
+  }, own);
+  return nearest;
+}
+
+Nearest nearest_both_ways(const Eigen::MatrixXd& points, const Eigen::MatrixXd& sites) {
+  return {nearest_rows(points, sites), nearest_rows(sites, points)};
+}
+
+Result refine(const Eigen::MatrixXd& phi_s, const Eigen::MatrixXd& phi_t, const std::vector<std::vector<Pair>>& hypotheses,
+              const std::vector<int>& samples, const std::vector<int>& candidates, const std::vector<int>& queries,
+              const Options& options, const std::function<void()>& stop, const std::vector<int>& starts) {
+  schedule(options.k_start, options);  // checks the sizes
+  if (options.starts < 1) throw std::invalid_argument("zoomout: at least one start");
+  if (!starts.empty() && starts.size() != hypotheses.size())
+    throw std::invalid_argument("zoomout: one number of starts per hypothesis is needed");
+  for (int n : starts)
+    if (n < 1 || n > options.starts) throw std::invalid_argument("zoomout: a hypothesis's starts must be in [1, starts]");
+  if (phi_s.cols() < options.k_end || phi_t.cols() < options.k_end)
+    throw std::invalid_argument("zoomout: the bases have fewer than k_end = " + std::to_string(options.k_end) +
+                                " functions");
+  if (hypotheses.empty()) throw std::invalid_argument("zoomout: no map to start from");
+  for (const auto& pairs : hypotheses) {
+    if (static_cast<int>(pairs.size()) < options.k_start)
+      throw std::invalid_argument("zoomout: " + std::to_string(pairs.size()) + " pairs cannot fit a " +
+                                  std::to_string(options.k_start) + "-function map (k_start)");
+    check_vertices(sources_of(pairs), phi_s.rows(), "pair source");
+    check_vertices(targets_of(pairs), phi_t.rows(), "pair target");
+  }
+  if (static_cast<int>(samples.size()) < options.k_end)
+    throw std::invalid_argument("zoomout: " + std::to_string(samples.size()) + " samples cannot fit a " +
+                                std::to_string(options.k_end) + "-function map (k_end)");
+  if (candidates.empty()) throw std::invalid_argument("zoomout: no candidate target vertices");
+  check_vertices(samples, phi_s.rows(), "sample");
+  check_vertices(queries, phi_s.rows(), "query");
+  check_vertices(candidates, phi_t.rows(), "candidate");
+
+  const int k = options.k_end;
+  const Eigen::MatrixXd sample_rows = rows_of(phi_s, samples, k), candidate_rows = rows_of(phi_t, candidates, k);
+  // Every run (hypothesis, first basis size) is independent: they run in parallel, and the winner is
+  // picked in their order afterwards, so the result does not depend on the scheduling.
+  struct Run {
+    size_t hypothesis = 0;
+    int first = 0;
+    Eigen::MatrixXd map;
+    double residual = std::numeric_limits<double>::infinity();
+    int iterations = 0;
+    std::vector<int> sample_targets;
+    bool admissible = true;
+  };
+  std::vector<Run> runs;
+  for (size_t h = 0; h < hypotheses.size(); ++h) {
+    const int count = starts.empty() ? options.starts : starts[h];
+    for (int start = 0; start < count; ++start) {
+      const int first = options.k_start + 2 * start;
+      if (first > k || first > static_cast<int>(hypotheses[h].size())) break;
+      Run run;
+      run.hypothesis = h;
+      run.first = first;
+      runs.push_back(std::move(run));
+    }
+  }
+  tbb::parallel_for(size_t{0}, runs.size(), [&](size_t r) {
+    Run& run = runs[r];
+    const std::vector<int> s = sources_of(hypotheses[run.hypothesis]), t = targets_of(hypotheses[run.hypothesis]);
+    const std::vector<int> ks = schedule(run.first, options);
+    Eigen::MatrixXd c = fit_map(phi_s, phi_t, s, t, ks.front(), options.orthogonal);
+    for (size_t i = 1; i < ks.size(); ++i) {
+      if (stop) stop();
+      // Map the samples with the current map, then fit the next, larger one to that point map.
+      const int ki = ks[i - 1];
+      const Eigen::MatrixXd moved = sample_rows.leftCols(ki) * c;
+      std::vector<int> from = samples, to;
+      if (options.bijective) {
+        const Nearest both = nearest_both_ways(moved, candidate_rows.leftCols(ki));
+        for (int n : both.of_points) to.push_back(candidates[n]);
+        for (size_t j = 0; j < both.of_sites.size(); ++j) {
+          from.push_back(samples[both.of_sites[j]]);
+          to.push_back(candidates[j]);
+        }
+      } else {
+        for (int n : nearest_rows(moved, candidate_rows.leftCols(ki))) to.push_back(candidates[n]);
+      }
+      c = fit_map(phi_s, phi_t, from, to, ks[i], options.orthogonal);
+      ++run.iterations;
+    }
+    const Eigen::MatrixXd moved = sample_rows * c;
+    const std::vector<int> nearest = nearest_rows(moved, candidate_rows);
+    run.residual = mean_residual(moved, candidate_rows, nearest);
+    for (int n : nearest) run.sample_targets.push_back(candidates[n]);
+    if (options.admissible) run.admissible = options.admissible(run.sample_targets);
+    run.map = std::move(c);
+  });
+  Result result;
+  result.admissible_found = std::any_of(runs.begin(), runs.end(), [](const Run& r) { return r.admissible; });
+  double best = std::numeric_limits<double>::infinity();
+  for (Run& run : runs) {
+    result.iterations += run.iterations;
+    result.start_residuals.push_back(run.residual);
+    result.start_hypothesis.push_back(static_cast<int>(run.hypothesis));
+    result.start_sample_targets.push_back(run.sample_targets);
+    if ((run.admissible || !result.admissible_found) && run.residual < best) {
+      best = run.residual;
+      result.residual = run.residual;
+      result.winning_start = run.first;
+      result.winning_hypothesis = static_cast<int>(run.hypothesis);
+      result.map = run.map;
+      result.sample_targets = run.sample_targets;
+    }
+  }
+  if (stop) stop();
+  if (result.map.size() == 0) throw std::runtime_error("zoomout: no run gave a finite residual (a basis with NaN?)");
+  if (!queries.empty())
+    result.targets = kd_tree::Index(phi_t.leftCols(k)).nearest(rows_of(phi_s, queries, k) * result.map);
+  result.orthogonality =
+      (result.map.transpose() * result.map - Eigen::MatrixXd::Identity(k, k)).norm() / std::sqrt(static_cast<double>(k));
+  return result;
+}
+
+}  // namespace isoring::zoomout

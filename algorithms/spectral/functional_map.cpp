@@ -1,0 +1,215 @@
+#include "algorithms/spectral/functional_map.h"
+
+#include "algorithms/geometry/kd_tree.h"
+
+#include <Eigen/Cholesky>
+#include <Eigen/Geometry>
+#include <Eigen/SVD>
+#include <Eigen/SparseCore>
+#include <oneapi/tbb/parallel_for.h>
+
+#include <cmath>
+#include <stdexcept>
+#include <string>
+#include <vector>
+
+namespace isoring::functional_map {
+
+Eigen::MatrixXd wave_kernel_signature(const Eigen::VectorXd& eigenvalues, const Eigen::MatrixXd& vectors, int count,
+                                      double variance) {
+  if (count < 1) throw std::invalid_argument("wave kernel signature: at least one energy");
+  if (eigenvalues.size() != vectors.cols()) throw std::invalid_argument("wave kernel signature: eigenvalues and vectors differ in count");
+  std::vector<int> used;  // the non-constant eigenfunctions
+  for (Eigen::Index i = 0; i < eigenvalues.size(); ++i)
+    if (eigenvalues[i] > 1e-9) used.push_back(static_cast<int>(i));
+  if (used.size() < 2) throw std::invalid_argument("wave kernel signature: needs at least two non-zero eigenvalues");
+  const double lo = std::log(eigenvalues[used.front()]), hi = std::log(eigenvalues[used.back()]);
+  const double sigma = variance * (hi - lo) / count;
+  // Energies inside the band the eigenvalues cover, two widths from either end (as Aubry et al.).
+  const double first = lo + 2 * sigma, last = hi - 2 * sigma;
+  Eigen::MatrixXd weights(static_cast<Eigen::Index>(used.size()), count);  // eigenfunction x energy
+  for (int j = 0; j < count; ++j) {
+    const double e = count == 1 ? 0.5 * (first + last) : first + (last - first) * j / (count - 1);
+    double total = 0;
+    for (size_t i = 0; i < used.size(); ++i) {
+      const double d = e - std::log(eigenvalues[used[i]]);
+      weights(static_cast<Eigen::Index>(i), j) = std::exp(-d * d / (2 * sigma * sigma));
+      total += weights(static_cast<Eigen::Index>(i), j);
+    }
+    weights.col(j) /= total;
+  }
+  Eigen::MatrixXd squares(vectors.rows(), static_cast<Eigen::Index>(used.size()));
+  for (size_t i = 0; i < used.size(); ++i) squares.col(static_cast<Eigen::Index>(i)) = vectors.col(used[i]).array().square();
+  return squares * weights;
+}
+
+Eigen::VectorXd unit_area_mass(const Surface& surface) {
+  Eigen::VectorXd mass = Eigen::VectorXd::Zero(surface.n_vertices());
+  for (int f = 0; f < surface.n_faces(); ++f)
+    for (int v : surface.faces[f]) mass[v] += surface.face_areas[f] / 3.0;
+  if (surface.area > 0) mass /= surface.area;
+  return mass;
+}
+
+Eigen::MatrixXd multiplication_operator(const Eigen::MatrixXd& phi, const Eigen::VectorXd& mass, const Eigen::VectorXd& f) {
+  return phi.transpose() * (mass.cwiseProduct(f).asDiagonal() * phi);
+}
+
+Eigen::MatrixXd orientation_operator(const Surface& surface, const Eigen::MatrixXd& phi, const Eigen::VectorXd& f) {
+  // Per face: the mean of each basis function over its corners, weighted by the face's area (rows of
+  // `mean`), and the derivative of each basis function along the field (rows of `along`); then
+  // O = mean^T along, one product over all faces.
+  const Eigen::Index k = phi.cols();
+  Eigen::MatrixXd mean = Eigen::MatrixXd::Zero(surface.n_faces(), k), along = Eigen::MatrixXd::Zero(surface.n_faces(), k);
+  for (int fi = 0; fi < surface.n_faces(); ++fi) {
+    const Face& face = surface.faces[fi];
+    const Vec3 p[3] = {surface.positions[face[0]], surface.positions[face[1]], surface.positions[face[2]]};
+    const Vec3 n = (p[1] - p[0]).cross(p[2] - p[0]);
+    const double twice_area = n.norm();
+    if (!(twice_area > 0) || !std::isfinite(twice_area)) continue;
+    const Vec3 unit = n / twice_area;
+    // Gradients of the barycentric coordinates: the opposite edge turned a quarter about the normal.
+    Vec3 grad[3];
+    for (int c = 0; c < 3; ++c) grad[c] = unit.cross(p[(c + 2) % 3] - p[(c + 1) % 3]) / twice_area;
+    const Vec3 grad_f = f[face[0]] * grad[0] + f[face[1]] * grad[1] + f[face[2]] * grad[2];
+    const Vec3 field = unit.cross(grad_f);  // the descriptor's gradient turned a quarter: the orientation's mark
+    for (int c = 0; c < 3; ++c) {
+      mean.row(fi) += (twice_area / 6.0) * phi.row(face[c]);
+      along.row(fi) += field.dot(grad[c]) * phi.row(face[c]);
+    }
+  }
+  return mean.transpose() * along;
+}
+
+namespace {
+
+// n += w kron(a, b), for the column-major vec of a k x k unknown.
+void add_kronecker(Eigen::MatrixXd& n, double w, const Eigen::MatrixXd& a, const Eigen::MatrixXd& b) {
+  const Eigen::Index k = a.rows();
+  for (Eigen::Index p = 0; p < k; ++p)
+    for (Eigen::Index q = 0; q < k; ++q) {
+      const double s = w * a(p, q);
+      if (s != 0) n.block(p * k, q * k, k, k) += s * b;
+    }
+}
+
+// Descriptors normalised to unit norm under the mass, so that no energy band outweighs the others.
+Eigen::MatrixXd normalised(Eigen::MatrixXd d, const Eigen::VectorXd& mass) {
+  for (Eigen::Index j = 0; j < d.cols(); ++j) {
+    const double norm = std::sqrt(d.col(j).cwiseProduct(mass).dot(d.col(j)));
+    if (norm > 0) d.col(j) /= norm;
+  }
+  return d;
+}
+
+}  // namespace
+
+Prepared prepare(const Shape& shape, const Options& o) {
+  if (o.k < 2) throw std::invalid_argument("functional map: k must be at least 2");
+  if (o.descriptors < 1 || o.operator_descriptors < 0 || o.operator_descriptors > o.descriptors)
+    throw std::invalid_argument("functional map: need 1 <= descriptors and 0 <= operator_descriptors <= descriptors");
+  if (!shape.surface) throw std::invalid_argument("functional map: a shape without a surface");
+  if (shape.vectors.cols() < o.k + 1 || shape.eigenvalues.size() != shape.vectors.cols())
+    throw std::invalid_argument("functional map: the basis needs more than k = " + std::to_string(o.k) + " eigenpairs");
+  if (shape.vectors.rows() != shape.surface->n_vertices())
+    throw std::invalid_argument("functional map: the basis and the surface differ in vertex count");
+  Prepared p;
+  p.eigenvalues = shape.eigenvalues.head(o.k);
+  p.phi = shape.vectors.leftCols(o.k);
+  p.mass = unit_area_mass(*shape.surface);
+  p.descriptors = normalised(wave_kernel_signature(shape.eigenvalues, shape.vectors, o.descriptors), p.mass);
+  p.coefficients = p.phi.transpose() * p.mass.asDiagonal() * p.descriptors;
+  const int n = o.operator_descriptors;
+  p.multiplication.resize(static_cast<size_t>(n));
+  if (o.orientation > 0) p.orientation.resize(static_cast<size_t>(n));
+  tbb::parallel_for(0, n, [&](int i) {
+    const Eigen::Index col = n == 1 ? o.descriptors / 2 : static_cast<Eigen::Index>(i) * (o.descriptors - 1) / (n - 1);
+    const Eigen::VectorXd f = p.descriptors.col(col);
+    p.multiplication[static_cast<size_t>(i)] = multiplication_operator(p.phi, p.mass, f);
+    if (o.orientation > 0) p.orientation[static_cast<size_t>(i)] = orientation_operator(*shape.surface, p.phi, f);
+  });
+  return p;
+}
+
+Result solve(const Shape& source, const Shape& target, const Options& o) {
+  return solve(prepare(source, o), prepare(target, o), o);
+}
+
+Result solve(const Prepared& s, const Prepared& t, const Options& o) {
+  if (s.phi.cols() != o.k || t.phi.cols() != o.k || s.multiplication.size() != static_cast<size_t>(o.operator_descriptors) ||
+      t.multiplication.size() != s.multiplication.size() || (o.orientation > 0 && (s.orientation.size() != s.multiplication.size() ||
+                                                                               t.orientation.size() != s.multiplication.size())))
+    throw std::invalid_argument("functional map: the shapes were prepared with other options");
+  const Eigen::Index k = o.k, kk = k * k;
+  const Eigen::MatrixXd id = Eigen::MatrixXd::Identity(k, k);
+  Eigen::MatrixXd normal = Eigen::MatrixXd::Zero(kk, kk);
+  Eigen::VectorXd rhs = Eigen::VectorXd::Zero(kk);
+
+  // ||C B - A||^2: C (B B^T) = A B^T.
+  const Eigen::MatrixXd& a = s.coefficients;
+  const Eigen::MatrixXd& b = t.coefficients;
+  add_kronecker(normal, 1.0, b * b.transpose(), id);
+  const Eigen::MatrixXd ab = a * b.transpose();
+  rhs += Eigen::Map<const Eigen::VectorXd>(ab.data(), kk);
+
+  // ||Lambda_S C - C Lambda_T||^2 is diagonal in vec(C).
+  const double scale = std::max(s.eigenvalues[k - 1], t.eigenvalues[k - 1]);
+  for (Eigen::Index j = 0; j < k; ++j)
+    for (Eigen::Index i = 0; i < k; ++i) {
+      const double d = (s.eigenvalues[i] - t.eigenvalues[j]) / (scale > 0 ? scale : 1.0);
+      normal(i + j * k, i + j * k) += o.laplacian * d * d;
+    }
+
+  // ||P C - sign C Q||^2 = vec(C)^T [I x P^T P + Q Q^T x I - sign (Q^T x P^T + Q x P)] vec(C).
+  auto add_operator = [&](double w, const Eigen::MatrixXd& p, const Eigen::MatrixXd& q, int sign) {
+    if (w <= 0) return;
+    add_kronecker(normal, w, id, p.transpose() * p);
+    add_kronecker(normal, w, q * q.transpose(), id);
+    add_kronecker(normal, -w * sign, q.transpose(), p.transpose());
+    add_kronecker(normal, -w * sign, q, p);
+  };
+  for (size_t i = 0; i < s.multiplication.size(); ++i) {
+    add_operator(o.commutativity, s.multiplication[i], t.multiplication[i], 1);
+    if (o.orientation > 0) add_operator(o.orientation, s.orientation[i], t.orientation[i], o.sign);
+  }
+  const std::vector<Eigen::MatrixXd> none;
+  const std::vector<Eigen::MatrixXd>& orient_s = o.orientation > 0 ? s.orientation : none;
+  const std::vector<Eigen::MatrixXd>& orient_t = o.orientation > 0 ? t.orientation : none;
+  // A ridge far below every term keeps the system definite when descriptors are too few or alike.
+  normal.diagonal().array() += 1e-9 * normal.diagonal().mean() + 1e-12;
+  // Positive definite (the ridge): a blocked Cholesky factor.
+  const Eigen::VectorXd x = normal.llt().solve(rhs);
+  Result r;
+  r.map = Eigen::Map<const Eigen::MatrixXd>(x.data(), k, k);
+  r.descriptor_residual = (r.map * b - a).norm() / std::max(a.norm(), 1e-300);
+  double num = 0, den = 0;
+  for (size_t i = 0; i < orient_s.size(); ++i) {
+    num += (orient_s[i] * r.map - o.sign * r.map * orient_t[i]).norm();
+    den += orient_s[i].norm();
+  }
+  r.orientation_residual = den > 0 ? num / den : 0;
+  return r;
+}
+
+std::vector<int> pointwise(const Eigen::MatrixXd& c, const Eigen::MatrixXd& phi_s, const Eigen::MatrixXd& phi_t,
+                           const std::vector<int>& samples, const std::vector<int>& candidates, bool orthogonal) {
+  const Eigen::Index k = c.rows();
+  if (c.cols() != k || phi_s.cols() < k || phi_t.cols() < k)
+    throw std::invalid_argument("functional map: pointwise needs a square map and bases of at least its size");
+  if (candidates.empty()) throw std::invalid_argument("functional map: no candidate target vertices");
+  Eigen::MatrixXd map = c;
+  if (orthogonal) {
+    Eigen::BDCSVD<Eigen::MatrixXd> svd(c, Eigen::ComputeFullU | Eigen::ComputeFullV);
+    map = svd.matrixU() * svd.matrixV().transpose();
+  }
+  Eigen::MatrixXd moved(static_cast<Eigen::Index>(samples.size()), k), sites(static_cast<Eigen::Index>(candidates.size()), k);
+  for (size_t i = 0; i < samples.size(); ++i) moved.row(static_cast<Eigen::Index>(i)) = phi_s.row(samples[i]).head(k);
+  for (size_t i = 0; i < candidates.size(); ++i) sites.row(static_cast<Eigen::Index>(i)) = phi_t.row(candidates[i]).head(k);
+  const std::vector<int> nearest = kd_tree::Index(sites).nearest(moved * map);
+  std::vector<int> out;
+  out.reserve(samples.size());
+  for (int n : nearest) out.push_back(candidates[static_cast<size_t>(n)]);
+  return out;
+}
+
+}  // namespace isoring::functional_map
