@@ -1,5 +1,7 @@
 #include "engine/graph_loader.h"
 
+#include "engine/contract.h"
+
 #include "engine/run_folder.h"
 #include "engine/suggest.h"
 #include "engine/yaml_duplicates.h"
@@ -203,6 +205,7 @@ Graph Loader::load(const std::string& text, const std::vector<std::string>& over
   std::vector<std::vector<PendingInput>> pending;
   std::vector<std::string> ids;
   std::map<std::string, std::string> output_files;  // file name -> the param that writes it
+  std::map<std::string, std::map<std::string, SourceLocation>> param_where;  // node -> param -> where it was set
   for (auto it = nodes.begin(); it != nodes.end(); ++it) {
     std::string id = scalar(it->first, "nodes", "a node id");
     const std::string path = "nodes." + id;
@@ -246,6 +249,7 @@ Graph Loader::load(const std::string& text, const std::vector<std::string>& over
         given[name] = Located{value, SourceLocation{kCommandLine, 0, 0}, "command line"};
       }
     }
+    for (const auto& [name, located] : given) param_where[id][name] = located.where;
     for (const auto& spec : type->params) {
       auto g = given.find(spec.name);
       if (g == given.end()) {
@@ -404,6 +408,18 @@ Graph Loader::load(const std::string& text, const std::vector<std::string>& over
   for (auto& node : sorted)
     for (auto& in : node.inputs) in.producer = new_index[in.producer];
   graph.nodes = std::move(sorted);
+
+  // Contracts among params and across nodes, now that every binding is known.
+  for (size_t i = 0; i < graph.nodes.size(); ++i) {
+    const GraphNode& node = graph.nodes[i];
+    if (!node.type->check) continue;
+    const auto problem = node.type->check(ContractView(graph, static_cast<int>(i)));
+    if (!problem) continue;
+    const auto& written = param_where[node.id];
+    const auto w = written.find(problem->param);
+    fail(w == written.end() ? node.where : w->second, "nodes." + node.id + ".params." + problem->param,
+         problem->message);
+  }
 
   for (const auto& [name, v] : vars_) graph.vars[name] = v.text;
   return graph;

@@ -54,6 +54,14 @@ struct Persistence {
   std::function<std::vector<Value>(std::istream& in, const std::vector<Value>& inputs, const Params& params)> load;
 };
 
+// A problem a node type's contract finds among its params (or with the nodes upstream of it), reported
+// at load time at the param it names.
+struct ContractProblem {
+  std::string param;
+  std::string message;
+};
+class ContractView;  // engine/contract.h
+
 struct NodeType {
   std::string name;
   std::string doc;
@@ -63,6 +71,10 @@ struct NodeType {
   std::vector<PortSpec> outputs;
   std::vector<ParamSpec> params;
   std::function<void(NodeContext&)> run;
+  // Checks that no single param's spec can make (one param against another, against the build, or
+  // against an upstream node's params), run by the loader so `isoring validate` reports them before
+  // anything runs. Unset: none.
+  std::function<std::optional<ContractProblem>(const ContractView&)> check;
   // Set for nodes worth keeping on disk (the expensive ones); others are recomputed.
   std::optional<Persistence> persistence;
 

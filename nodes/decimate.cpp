@@ -3,6 +3,7 @@
 
 #include "algorithms/io/mesh_io.h"
 #include "engine/context.h"
+#include "engine/contract.h"
 
 #include <algorithm>
 #include <chrono>
@@ -48,12 +49,16 @@ NodeType decimate_node_type() {
       real_param("ratio", 1.0, "fraction of the vertices to keep, used when vertices is 0 (1: unchanged)", 0.0, 1.0,
                  /*min_exclusive=*/true),
   };
+  t.check = [](const ContractView& view) -> std::optional<ContractProblem> {
+    const std::int64_t vertices = view.params().integer("vertices");
+    if (vertices > 0 && vertices < 4)
+      return ContractProblem{"vertices", fmt::format("param vertices = {} is below 4, the smallest closed mesh; give 0 "
+                                                     "to use ratio", vertices)};
+    return std::nullopt;
+  };
   t.run = [](NodeContext& ctx) {
     auto mesh = ctx.in<Mesh>("mesh");
     const std::int64_t vertices = ctx.params().integer("vertices");
-    if (vertices > 0 && vertices < 4)
-      throw NodeError(fmt::format("param vertices = {} is below 4, the smallest closed mesh; give 0 to use ratio",
-                                  vertices));
     decimate::Options options;
     options.target_vertices = static_cast<int>(std::min<std::int64_t>(vertices, mesh->surface.n_vertices()));
     options.ratio = ctx.params().real("ratio");

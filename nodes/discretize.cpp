@@ -4,6 +4,7 @@
 #include "algorithms/matching/consensus.h"
 #include "algorithms/spectral/spectral.h"
 #include "engine/context.h"
+#include "engine/contract.h"
 #include "nodes/types.h"
 
 #include <cmath>
@@ -35,6 +36,13 @@ NodeType discretize_node_type() {
       int_param("ipfp_iterations", 50, "IPFP iteration cap", 1),
       real_param("min_score", 0.0, "drop matches whose eigenvector entry is below this fraction of the largest", 0.0,
                  1.0),
+  };
+  t.check = [](const ContractView& view) -> std::optional<ContractProblem> {
+    const engine::Params* affinity = view.upstream("affinity");
+    if (view.params().string("method") == "consensus" && affinity && affinity->string("order") == "first")
+      return ContractProblem{"method", "method consensus needs geodesic distances among the features, and the "
+                                       "affinity upstream has order first; use order second or double"};
+    return std::nullopt;
   };
   t.run = [](NodeContext& ctx) {
     auto s = ctx.in<Scores>("scores");

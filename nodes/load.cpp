@@ -5,6 +5,7 @@
 #include "algorithms/geometry/outward_orientation.h"
 #include "algorithms/geometry/procedural.h"
 #include "engine/context.h"
+#include "engine/contract.h"
 #include <filesystem>
 #include <fstream>
 
@@ -88,9 +89,13 @@ NodeType load_node_type() {
           "procedural one from builtin:NAME (creature, creature-bent, creature-fine, creature-fine-bent)";
   t.outputs = {port<Mesh>("mesh", "the mesh, validated")};
   t.params = {string_param("path", "", "mesh file, relative to the working directory, or builtin:NAME")};
+  t.check = [](const ContractView& view) -> std::optional<ContractProblem> {
+    if (view.params().string("path").empty())
+      return ContractProblem{"path", "param path is empty: give a mesh file or builtin:NAME"};
+    return std::nullopt;
+  };
   t.run = [](NodeContext& ctx) {
     const std::string& path = ctx.params().string("path");
-    if (path.empty()) throw NodeError("param path is empty: give a mesh file or builtin:NAME");
     ctx.check_memory(load_estimate_mib(path), path + " (an estimate from the file's size)");
     auto mesh = load_mesh(path, &ctx);
     const Surface& s = mesh->surface;

@@ -47,15 +47,20 @@ PicturePair picture_pair(const Surface& first, const Surface& second, const Para
   return p;
 }
 
-bool picture_wanted(NodeContext& ctx) {
-  const std::string& file = ctx.params().string("file");
+std::optional<ContractProblem> picture_check(const ContractView& view) {
+  const std::string& file = view.params().string("file");
   if (file.size() < 5 || file.substr(file.size() - 4) != ".png")
-    throw NodeError("picture file name \"" + file + "\" must end in .png");
+    return ContractProblem{"file", "picture file name \"" + file + "\" must end in .png"};
+  return std::nullopt;
+}
+
+bool picture_wanted(NodeContext& ctx) {
   if (!ctx.has_run_folder() || !ctx.params().boolean("draw")) return false;
 #if ISORING_HAVE_PICTURES
   return true;
 #else
-  ctx.warn("isoring was built without pictures (OSMesa or libpng missing at configure time): no " + file);
+  ctx.warn("isoring was built without pictures (OSMesa or libpng missing at configure time): no " +
+           ctx.params().string("file"));
   return false;
 #endif
 }

@@ -4,6 +4,7 @@
 
 #include "algorithms/render/render.h"
 #include "engine/context.h"
+#include "engine/contract.h"
 #include "nodes/types.h"
 
 #include <string>
@@ -24,8 +25,12 @@ struct PicturePair {
 };
 PicturePair picture_pair(const Surface& first, const Surface& second, const engine::Params& params);
 
-// Checks the file name (a NodeError unless it ends in .png), then says whether to draw: not without a
-// run folder (as in sweeps) or with `draw` off, nor (with a warning) in a build without pictures.
+// The picture nodes' contract: the file name ends in .png (checked at load, even where nothing would be
+// drawn, so a sweep reports it too).
+std::optional<engine::ContractProblem> picture_check(const engine::ContractView& view);
+
+// Whether to draw: not without a run folder (as in sweeps) or with `draw` off, nor (with a warning) in a
+// build without pictures.
 bool picture_wanted(engine::NodeContext& ctx);
 
 // Renders at the params' size and writes the PNG; returns its name.

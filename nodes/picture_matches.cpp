@@ -54,6 +54,7 @@ NodeType picture_matches_node_type() {
   t.params.push_back(bool_param("lines", true, "join matched features by lines"));
   t.params.push_back(output_file_param("view", "matches.view.json",
                                        "scene file for the report's interactive view (empty: none)", "draw"));
+  t.check = picture_check;
   t.run = [](NodeContext& ctx) {
     auto c = ctx.in<Correspondences>("correspondences");
     auto fs = ctx.in<Features>("source");

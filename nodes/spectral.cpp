@@ -1,6 +1,7 @@
 // spectral: Affinity -> Scores, the principal eigenvector of the affinity matrix (thesis 3.3, 5.3).
 #include "algorithms/spectral/spectral.h"
 #include "engine/context.h"
+#include "engine/contract.h"
 #include "nodes/types.h"
 
 namespace isoring::nodes {
@@ -27,6 +28,11 @@ NodeType spectral_node_type() {
       int_param("max_iterations", 1000, "iteration cap", 1),
       real_param("tolerance", 1e-10, "convergence: relative change of the unit vector", 0.0, 1.0, true),
   };
+  t.check = [](const ContractView& view) -> std::optional<ContractProblem> {
+    if (view.params().string("solver") == "lanczos" && !spectral::lanczos_available())
+      return ContractProblem{"solver", "solver lanczos needs Spectra, and this build has none; use solver: power"};
+    return std::nullopt;
+  };
   t.run = [](NodeContext& ctx) {
     auto a = ctx.in<Affinity>("affinity");
     auto s = std::make_shared<Scores>();
@@ -43,8 +49,6 @@ NodeType spectral_node_type() {
       o.max_iterations = static_cast<int>(ctx.params().integer("max_iterations"));
       o.tolerance = ctx.params().real("tolerance");
       const bool lanczos = ctx.params().string("solver") == "lanczos";
-      if (lanczos && !spectral::lanczos_available())
-        throw NodeError("solver lanczos needs Spectra, and this build has none; use solver: power");
       auto r = lanczos ? spectral::lanczos(a->matrix, o) : spectral::power_iteration(a->matrix, o);
       if (!r.converged) ctx.warn(fmt::format("not converged after {} iterations (residual {:.3g})", r.iterations, r.residual));
       s->vector = std::move(r.vector);

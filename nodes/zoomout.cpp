@@ -8,6 +8,7 @@
 #include "algorithms/matching/orientation.h"
 #include "algorithms/geometry/sampling.h"
 #include "engine/context.h"
+#include "engine/contract.h"
 #include "nodes/scale.h"
 #include "nodes/types.h"
 
@@ -202,6 +203,13 @@ NodeType zoomout_node_type() {
       int_param("fmap_k", 40, "basis size of those two functional maps (at most the bases' eigenpairs - 1; fewer when the bases have fewer)", 2, 200),
       units_param(),
   };
+  t.check = [](const ContractView& view) -> std::optional<ContractProblem> {
+    const auto& p = view.params();
+    if (p.integer("k_start") > p.integer("k_end"))
+      return ContractProblem{"k_start", fmt::format("k_start = {} exceeds k_end = {}", p.integer("k_start"),
+                                                    p.integer("k_end"))};
+    return std::nullopt;
+  };
   t.run = [](NodeContext& ctx) {
     auto c = ctx.in<Correspondences>("correspondences");
     auto bs = ctx.in<LaplaceBasis>("source");
@@ -216,8 +224,6 @@ NodeType zoomout_node_type() {
     o.starts = static_cast<int>(p.integer("starts"));
     o.orthogonal = p.boolean("orthogonal");
     o.bijective = p.boolean("bijective");
-    if (o.k_start > o.k_end)
-      throw NodeError(fmt::format("k_start = {} exceeds k_end = {}", o.k_start, o.k_end));
     const int k_have = static_cast<int>(std::min(bs->vectors.cols(), bt->vectors.cols()));
     if (o.k_end > k_have)
       throw NodeError(

@@ -411,6 +411,55 @@ TEST_CASE("export names that would overwrite the run's own files, or each other,
   CHECK(wait_exit(spawn({ISORING_BINARY, "validate", graph.string()}, dir / "ok.txt")) == 0);
 }
 
+TEST_CASE("contracts among params and across nodes are checked by validate, at the param's line") {
+  const fs::path dir = isoring::testing::fresh_dir("cli-contracts");
+  struct Case {
+    std::string first, rest, expected;
+  };
+  const std::string chain = "  m: {type: load, params: {path: builtin:creature}}\n"
+                            "  g: {type: geodesic, in: {mesh: m.mesh}}\n"
+                            "  d: {type: descriptor, in: {geodesics: g.geodesics}}\n"
+                            "  f: {type: nms, in: {descriptor: d.descriptor}}\n";
+  const std::vector<Case> cases = {
+      {"  x: {type: load, params: {path: \"\"}}\n", "", "nodes.x.params.path: param path is empty"},
+      {"  x: {type: decimate, in: {mesh: m.mesh}, params: {vertices: 3}}\n", chain,
+       "nodes.x.params.vertices: param vertices = 3 is below 4"},
+      {"  x: {type: discretize, in: {scores: s.scores}, params: {method: consensus}}\n",
+       chain + "  a: {type: affinity, in: {source: f.features, target: f.features}, params: {order: first}}\n"
+               "  s: {type: spectral, in: {affinity: a.affinity}}\n",
+       "nodes.x.params.method: method consensus needs geodesic distances among the features, and the affinity "
+       "upstream has order first"},
+      {"  x: {type: zoomout, in: {correspondences: c.correspondences, source: l.basis, target: l.basis}, "
+       "params: {k_start: 30, k_end: 20}}\n",
+       chain + "  a: {type: affinity, in: {source: f.features, target: f.features}}\n"
+               "  s: {type: spectral, in: {affinity: a.affinity}}\n  c: {type: discretize, in: {scores: s.scores}}\n"
+               "  l: {type: laplacian, in: {mesh: m.mesh}}\n",
+       "nodes.x.params.k_start: k_start = 30 exceeds k_end = 20"},
+      {"  x: {type: picture_descriptor, in: {source: d.descriptor, target: d.descriptor}, params: {file: heat.jpg}}\n",
+       chain, "nodes.x.params.file: picture file name \"heat.jpg\" must end in .png"},
+  };
+  for (size_t k = 0; k < cases.size(); ++k) {
+    const fs::path graph = dir / fmt::format("g{}.yaml", k), said = dir / fmt::format("g{}.txt", k);
+    std::ofstream(graph) << "nodes:\n" << cases[k].first << cases[k].rest;
+    CHECK(wait_exit(spawn({ISORING_BINARY, "validate", graph.string()}, said)) == 1);
+    CAPTURE(read_text(said));
+    CHECK(read_text(said).find(graph.string() + ":2:") == 0);  // the line of the node under test
+    CHECK(read_text(said).find(cases[k].expected) != std::string::npos);
+  }
+  // The same consensus with second-order distances upstream is fine.
+  const fs::path ok = dir / "ok.yaml";
+  std::ofstream(ok) << "nodes:\n" << chain
+                    << "  a: {type: affinity, in: {source: f.features, target: f.features}, params: {order: double}}\n"
+                       "  s: {type: spectral, in: {affinity: a.affinity}}\n"
+                       "  x: {type: discretize, in: {scores: s.scores}, params: {method: consensus}}\n";
+  CHECK(wait_exit(spawn({ISORING_BINARY, "validate", ok.string()}, dir / "ok.txt")) == 0);
+#if !ISORING_HAVE_SPECTRA
+  CHECK(wait_exit(spawn({ISORING_BINARY, "validate", "graphs/paper.yaml", "spectral.solver=lanczos"},
+                        dir / "lanczos.txt")) == 1);
+  CHECK(read_text(dir / "lanczos.txt").find("lanczos needs Spectra") != std::string::npos);
+#endif
+}
+
 TEST_CASE("graph and ground-truth inputs that are not regular files, too large or too deep are refused at once") {
   const fs::path dir = isoring::testing::fresh_dir("cli-inputs");
   const fs::path fifo = dir / "graph.yaml";

@@ -160,12 +160,10 @@ TEST_CASE("decimate node: counts, the map to the file, chaining and passing smal
   CHECK(run.output<Mesh>("same", "mesh") == src);
 }
 
-TEST_CASE("decimate node: a target below 4 is a clear error") {
-  auto run = isoring::testing::run_snippet(R"(
+TEST_CASE("decimate node: a target below 4 is refused at load, at the param") {
+  CHECK_THROWS_WITH(isoring::testing::run_snippet(R"(
   src: {type: load, params: {path: "builtin:creature"}}
   dec: {type: decimate, in: {mesh: src.mesh}, params: {vertices: 2}}
-)");
-  CHECK_FALSE(run.result.ok);
-  CHECK(run.result.failed_node == "dec");
-  CHECK(run.result.error.find("below 4") != std::string::npos);
+)"),
+                    doctest::Contains("snippet.yaml:4:66: error: nodes.dec.params.vertices: param vertices = 2 is below 4"));
 }

@@ -218,14 +218,13 @@ TEST_CASE("picture nodes: a build without pictures runs them, warns and writes n
 
 TEST_CASE("picture nodes: a bad file name or ring is refused naming the node") {
   const fs::path dir = isoring::testing::fresh_dir("pictures-bad");
-  auto bad_name = run_snippet(kPipeline, {"picture.file=matches.jpg"}, 0, dir);
-  CHECK_FALSE(bad_name.result.ok);
-  CHECK(bad_name.result.error.find("node 'picture' (picture_matches): picture file name \"matches.jpg\" must end in .png") == 0);
+  CHECK_THROWS_WITH(run_snippet(kPipeline, {"picture.file=matches.jpg"}, 0, dir),
+                    doctest::Contains("nodes.picture.params.file: picture file name \"matches.jpg\" must end in .png"));
   auto bad_ring = run_snippet(kPipeline, {"heatmap.ring=4"}, 0, dir);
   CHECK_FALSE(bad_ring.result.ok);
   CHECK(bad_ring.result.error.find("node 'heatmap' (picture_descriptor): ring 4 asked of descriptors with 3 and 3 rings") == 0);
   CHECK_THROWS_WITH(run_snippet(kPipeline, {"picture.width=10"}), doctest::Contains("width"));
-  // Also where nothing would be drawn (no run folder), so a sweep reports it too.
-  auto bare = run_snippet(kPipeline, {"heatmap.file=heat"});
-  CHECK(bare.result.error.find("node 'heatmap' (picture_descriptor): picture file name \"heat\" must end in .png") == 0);
+  // Also where nothing would be drawn (no run folder), so a sweep reports it too: at load.
+  CHECK_THROWS_WITH(run_snippet(kPipeline, {"heatmap.file=heat"}),
+                    doctest::Contains("nodes.heatmap.params.file: picture file name \"heat\" must end in .png"));
 }

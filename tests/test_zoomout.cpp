@@ -375,7 +375,8 @@ TEST_CASE("laplacian and zoomout nodes refuse bad params, naming the problem") {
     return run.result.error;
   };
   CHECK(failing({"zoomout.k_end=30"}).find("exceeds the bases' 20 eigenpairs") != std::string::npos);
-  CHECK(failing({"zoomout.k_start=25"}).find("k_start = 25 exceeds k_end = 20") != std::string::npos);
+  CHECK_THROWS_WITH(testing::run_snippet(base, {"zoomout.k_start=25"}),
+                    doctest::Contains("command line: error: nodes.zoomout.params.k_start: k_start = 25 exceeds k_end = 20"));
   CHECK(failing({"zoomout.k_start=18"}).find("cannot fit a functional map") != std::string::npos);  // 15 features
   CHECK(failing({"lap_src.memory_budget_mib=0.1"}).find("over memory_budget_mib") != std::string::npos);
   try {
