@@ -121,6 +121,15 @@ target_include_directories(isoring_engine PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
 target_link_libraries(isoring_engine PUBLIC isoring_algorithms yaml-cpp TBB::tbb fmt::fmt nlohmann_json::nlohmann_json
                                       PRIVATE isoring_warnings)
 target_compile_definitions(isoring_engine PUBLIC ISORING_VERSION="${PROJECT_VERSION}")
+# The git commit, for the provenance run and sweep folders record: regenerated at every build.
+find_package(Git QUIET)
+set(ISORING_BUILD_INFO ${CMAKE_CURRENT_BINARY_DIR}/generated/isoring_build_info.h)
+add_custom_target(isoring_build_info
+                  COMMAND ${CMAKE_COMMAND} -DSOURCE_DIR=${CMAKE_CURRENT_SOURCE_DIR} -DOUT=${ISORING_BUILD_INFO}
+                          -DGIT_EXECUTABLE=${GIT_EXECUTABLE} -P ${CMAKE_CURRENT_SOURCE_DIR}/cmake/build_info.cmake
+                  BYPRODUCTS ${ISORING_BUILD_INFO} VERBATIM)
+add_dependencies(isoring_engine isoring_build_info)
+target_include_directories(isoring_engine PRIVATE ${CMAKE_CURRENT_BINARY_DIR}/generated)
 
 file(GLOB ISORING_NODE_SOURCES CONFIGURE_DEPENDS nodes/*.cpp)
 add_library(isoring_nodes OBJECT ${ISORING_NODE_SOURCES})

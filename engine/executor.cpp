@@ -54,7 +54,7 @@ RunResult execute(const Graph& graph, const RunOptions& options) {
   std::unique_ptr<RunFolder> folder;
   if (!options.run_dir.empty()) {
     folder = std::make_unique<RunFolder>(options.run_dir, options.command_line);
-    folder->start(graph, options.command_line);
+    folder->start(graph, options.command_line, options.threads);
     log.open_file(options.run_dir / "run.log");
   }
 

@@ -64,7 +64,7 @@ RunResult execute(const Graph& graph, const RunOptions& options = {});
 // Top-level metrics: every node's metrics merged; a key reported by two nodes is kept as NODE.key.
 nlohmann::json merge_metrics(const std::vector<NodeRecord>& nodes);
 
-// The metrics BENCHMARK.md names, in the order tables show them first.
+// The metrics ../shared/BENCHMARK.md names, in the order tables show them first.
 const std::vector<std::string>& benchmark_metrics();
 
 }  // namespace isoring::engine

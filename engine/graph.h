@@ -44,6 +44,9 @@ struct GraphNode {
   Params params;
   std::vector<InputBinding> inputs;  // in the order of type->inputs
   SourceLocation where;
+  // For the params the file or the command line gives: the text as written (before ${var}
+  // substitution) and its place, so later checks can name the var and place that gave a value.
+  std::map<std::string, std::pair<std::string, SourceLocation>> given;
 };
 
 struct Graph {

@@ -5,6 +5,7 @@
 #include "engine/yaml_duplicates.h"
 
 #include <fmt/format.h>
+#include <fmt/ranges.h>
 #include <yaml-cpp/yaml.h>
 
 #include <filesystem>
@@ -19,6 +20,20 @@ namespace isoring::engine {
 namespace {
 
 const char* kCommandLine = "command line";
+
+// YAML's own message for a tab in the indentation ("end of map not found") does not say tab.
+std::string tab_hint(const std::string& text) {
+  int line = 1;
+  for (size_t i = 0; i < text.size(); ++i) {
+    if (text[i] == '\n') {
+      ++line;
+    } else if (text[i] == '\t' && (i == 0 || text.find_last_not_of(" \t", i - 1) == std::string::npos ||
+                                    text[text.find_last_not_of(" \t", i - 1)] == '\n')) {
+      return fmt::format("; line {} is indented with a tab, and YAML indents with spaces only", line);
+    }
+  }
+  return "";
+}
 
 std::string node_kind(const YAML::Node& n) {
   switch (n.Type()) {
@@ -126,8 +141,15 @@ void Loader::parse_overrides(const std::vector<std::string>& overrides) {
   for (const auto& o : overrides) {
     SourceLocation where{kCommandLine, 0, 0};
     size_t eq = o.find('=');
-    if (eq == std::string::npos || eq == 0)
-      fail(where, o, "an override is NAME=VALUE (a var, or NODE.PARAM for a node param)");
+    if (eq == std::string::npos || eq == 0) {
+      // `affinity.sd2= 0.1`: the shell split at the space.
+      const size_t i = static_cast<size_t>(&o - overrides.data());
+      const std::string split = i > 0 && overrides[i - 1].size() > 1 && overrides[i - 1].back() == '='
+                                    ? fmt::format("; a space after the '=' of \"{}\" made two arguments: write {}{}",
+                                                  overrides[i - 1], overrides[i - 1], o)
+                                    : "";
+      fail(where, o, "an override is NAME=VALUE (a var, or NODE.PARAM for a node param)" + split);
+    }
     std::string key = o.substr(0, eq);
     std::string value = o.substr(eq + 1);
     if (key.rfind("nodes.", 0) == 0) key = key.substr(6);
@@ -158,7 +180,7 @@ Graph Loader::load(const std::string& text, const std::vector<std::string>& over
   try {
     root = YAML::Load(text);
   } catch (const YAML::ParserException& e) {
-    fail(SourceLocation{file_, e.mark.line + 1, e.mark.column + 1}, "", "invalid YAML: " + e.msg);
+    fail(SourceLocation{file_, e.mark.line + 1, e.mark.column + 1}, "", "invalid YAML: " + e.msg + tab_hint(text));
   }
   const YAML::Node& doc = root;
   if (!doc.IsDefined() || doc.IsNull())
@@ -264,6 +286,7 @@ Graph Loader::load(const std::string& text, const std::vector<std::string>& over
         fail(g->second.where, key_path, *err + via + hint);
       }
       node.params.set(spec.name, std::get<ParamValue>(parsed));
+      node.given[spec.name] = {g->second.text, g->second.where};
     }
 
     // Files the node writes: none may overwrite the run's own files or another node's.
@@ -307,7 +330,8 @@ Graph Loader::load(const std::string& text, const std::vector<std::string>& over
   for (const auto& [node, param] : node_overrides_) {
     if (!index_of_id.count(node))
       fail(SourceLocation{kCommandLine, 0, 0}, node + "." + param,
-           fmt::format("unknown node \"{}\"{}", node, did_you_mean(node, ids)));
+           fmt::format("unknown node \"{}\"{}; the graph's nodes are [{}]", node, did_you_mean(node, ids),
+                       fmt::join(ids, ", ")));
   }
 
   // Bind inputs, checking references and types.

@@ -26,6 +26,7 @@ void Log::open_file(const std::filesystem::path& path) {
 }
 
 void Log::line(const std::string& text) {
+  if (parent_) return parent_->line(prefix_ + text);
   std::lock_guard lock(mutex_);
   if (to_stderr_) std::cerr << text << '\n';
   if (fd_ >= 0) {

@@ -14,6 +14,9 @@ namespace isoring::engine {
 class Log {
  public:
   explicit Log(bool to_stderr = true) : to_stderr_(to_stderr) {}
+  // A log whose lines go to `parent` with `prefix` in front: a sweep tags each node's lines with the
+  // point they serve.
+  Log(Log& parent, std::string prefix) : to_stderr_(false), parent_(&parent), prefix_(std::move(prefix)) {}
   ~Log();
   Log(const Log&) = delete;
   Log& operator=(const Log&) = delete;
@@ -31,6 +34,8 @@ class Log {
   std::mutex mutex_;
   bool to_stderr_;
   int fd_ = -1;
+  Log* parent_ = nullptr;
+  std::string prefix_;
 };
 
 }  // namespace isoring::engine

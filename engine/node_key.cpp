@@ -1,6 +1,7 @@
 #include "engine/node_key.h"
 
 #include "engine/file_hash.h"
+#include "engine/input_files.h"
 
 #include <fmt/format.h>
 
@@ -23,22 +24,10 @@ std::string hash128(const std::string& text) {
   return fmt::format("{:016x}{:016x}", a, b);
 }
 
-// The contents of every file a string param names: the whole value ("meshes/cat0.off"), or the pieces
-// of a spec after its "word:" prefix and between commas ("sym:cat.sym", "vts:a.vts,b.vts").
+// The contents of every file a string param names (input_files.h).
 std::string file_stamp(const std::string& value) {
-  std::vector<std::string> names{value};
-  const size_t colon = value.find(':');
-  if (colon != std::string::npos) {
-    std::string rest = value.substr(colon + 1);
-    for (size_t start = 0;;) {
-      const size_t comma = rest.find(',', start);
-      names.push_back(rest.substr(start, comma == std::string::npos ? std::string::npos : comma - start));
-      if (comma == std::string::npos) break;
-      start = comma + 1;
-    }
-  }
   std::string stamp;
-  for (const auto& name : names)
+  for (const auto& name : named_files(value))
     if (std::string digest = file_content_hash(name); !digest.empty()) stamp += "@" + digest;
   return stamp;
 }

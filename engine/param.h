@@ -3,6 +3,7 @@
 #pragma once
 
 #include <cstdint>
+#include <functional>
 #include <map>
 #include <optional>
 #include <string>
@@ -33,6 +34,9 @@ struct ParamSpec {
   // `written_if` (when set) is true.
   bool output_file = false;
   std::string written_if;
+  // For a param that names input files: a cheap look at the file system (does the file exist, does
+  // the spec parse), run on every point before any node does. Returns the problem, or "".
+  std::function<std::string(const std::string& value)> check_input;
 
   // Text such as "(0, 1]" or "one of [first, second, double]", empty when unconstrained.
   std::string range_text() const;

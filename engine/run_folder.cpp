@@ -4,6 +4,7 @@
 
 #include "engine/atomic_file.h"
 #include "engine/executor.h"
+#include "engine/provenance.h"
 #include "engine/run_report.h"
 
 #include <ctime>
@@ -30,7 +31,7 @@ RunFolder::RunFolder(std::filesystem::path dir, const std::string& command_line)
   lock_ = std::make_unique<FolderLock>(dir_, command_line);
 }
 
-void RunFolder::start(const Graph& graph, const std::string& command_line) {
+void RunFolder::start(const Graph& graph, const std::string& command_line, int threads) {
   // A folder reused for a new run must not show the previous run's results as this one's.
   std::error_code ec;
   std::filesystem::remove(dir_ / "metrics.json", ec);
@@ -40,6 +41,8 @@ void RunFolder::start(const Graph& graph, const std::string& command_line) {
   command_line_ = command_line;
   write_file_atomically(dir_ / "graph.yaml", graph.resolved_yaml());
   write_file_atomically(dir_ / "command.txt", command_line + "\n");
+  write_file_atomically(dir_ / "provenance.json",
+                        dump_json(provenance({&graph}, graph.file, command_line, threads), 2) + "\n");
 }
 
 void RunFolder::update(const std::vector<NodeRecord>& nodes) {
@@ -67,7 +70,7 @@ void RunFolder::finish(const RunResult& result) {
 
 const std::vector<std::string>& run_folder_files() {
   static const std::vector<std::string> names = {"graph.yaml", "command.txt", "nodes.json", "metrics.json",
-                                                 "report.html", "run.log",     ".lock"};
+                                                 "report.html", "run.log",     "provenance.json", ".lock"};
   return names;
 }
 

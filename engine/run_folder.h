@@ -20,7 +20,8 @@ class RunFolder {
  public:
   // Creates and locks the folder (FolderLock: a second writer is refused); throws naming it on failure.
   RunFolder(std::filesystem::path dir, const std::string& command_line);
-  void start(const Graph& graph, const std::string& command_line);
+  // graph.yaml, command.txt and provenance.json (provenance.h); `threads` as given to the run.
+  void start(const Graph& graph, const std::string& command_line, int threads = 0);
   // nodes.json. Each write costs time in proportion to the graph, so a write is skipped when the last
   // one ended less than 9 times its own duration ago: at most a tenth of the run goes to them, and a
   // graph of n nodes costs O(n) writes' worth in all, not O(n^2) (4,000 nodes once took 119 s). A

@@ -32,6 +32,13 @@ std::string closest_match(const std::string& word, const std::vector<std::string
       best = c;
     }
   }
+  if (!best.empty() || word.size() < 2) return best;
+  // An abbreviation ("lin" for "linear") is as clear a slip as a typo, when only one word starts so.
+  for (const auto& c : candidates)
+    if (c.size() > word.size() && c.compare(0, word.size(), word) == 0) {
+      if (!best.empty()) return "";
+      best = c;
+    }
   return best;
 }
 

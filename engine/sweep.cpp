@@ -8,13 +8,17 @@
 #include "engine/folder_lock.h"
 #include "engine/node_key.h"
 #include "engine/node_run.h"
+#include "engine/provenance.h"
+#include "engine/sweep_pins.h"
 #include "engine/sweep_report.h"
+#include "engine/sweep_tables.h"
 
 #include <fmt/format.h>
 #include <oneapi/tbb/task_arena.h>
 
 #include <chrono>
 #include <fstream>
+#include <iostream>
 #include <map>
 #include <memory>
 #include <mutex>
@@ -94,6 +98,18 @@ std::string csv_of(const std::vector<nlohmann::json>& rows, const std::vector<Sw
   return out;
 }
 
+// "12/600 points done (1 failed), 3.1 points/s, about 3 min left"
+std::string progress_text(int done, int failed, int total, double elapsed) {
+  std::string s = fmt::format("{}/{} points done", done, total);
+  if (failed > 0) s += fmt::format(" ({} failed)", failed);
+  if (done == 0) return s + fmt::format(", {:.0f} s so far", elapsed);
+  const double rate = done / std::max(elapsed, 1e-9), left = (total - done) / rate;
+  s += fmt::format(", {:.3g} points/s", rate);
+  if (done < total)
+    s += left < 120 ? fmt::format(", about {:.0f} s left", left) : fmt::format(", about {:.0f} min left", left / 60);
+  return s;
+}
+
 // Rows of an earlier run of this sweep; a torn last line (a run killed mid-write) is dropped.
 std::vector<nlohmann::json> read_rows(const std::filesystem::path& path) {
   std::vector<nlohmann::json> rows;
@@ -125,36 +141,68 @@ SweepSummary run_sweep(const SweepPlan& plan, const SweepOptions& options) {
   const FolderLock lock(dir, options.command_line);  // one writer: a second sweep or --resume is refused
   const auto jsonl_path = dir / "results.jsonl", csv_path = dir / "results.csv";
   refuse_links_below(dir, "results.jsonl");  // appended to in place, so never through a planted link
+  if (options.force)
+    for (const char* name : {"results.jsonl", "results.csv", "report.html", "settings.csv"})
+      std::filesystem::remove(dir / name);
   std::vector<nlohmann::json> rows;
-  std::set<std::string> finished;
   if (std::filesystem::exists(jsonl_path)) {
     if (!options.resume)
       throw std::runtime_error(dir.string() + " holds a sweep's results already; resume it with --resume " +
-                               dir.string() + " or give another --out");
-    for (auto& r : read_rows(jsonl_path))
-      if (finished.insert(r["id"].get<std::string>()).second) rows.push_back(std::move(r));
-    std::string kept;
-    for (const auto& r : rows) kept += dump_json(r) + "\n";
-    write_file_atomically(jsonl_path, kept);
+                               dir.string() + ", start it again with --force, or give another --out");
+    rows = read_rows(jsonl_path);
   }
-  // What the sweep is: a resume must be the same sweep, or the folder would mix two.
+  // Finished points are skipped; failed ones run again, as their cause (a missing mesh) may be fixed.
+  std::set<std::string> finished, failed_before;
+  {
+    std::vector<nlohmann::json> kept_rows;
+    for (auto& r : rows) {
+      const std::string id = r["id"].get<std::string>();
+      if (r["status"] != "ok")
+        failed_before.insert(id);
+      else if (finished.insert(id).second)
+        kept_rows.push_back(std::move(r));
+    }
+    rows = std::move(kept_rows);
+    for (const auto& id : failed_before) summary.retried += !finished.count(id);
+  }
+  // What the sweep is: a resume must be the same sweep, from the same graph text and, for the rows it
+  // keeps, the same input files, or the folder would mix two.
   nlohmann::json identity{{"file", plan.file}, {"base_overrides", plan.base_overrides}, {"axes", nlohmann::json::array()}};
   for (const auto& a : plan.axes) identity["axes"].push_back({{"name", a.name}, {"values", a.labels}});
+  const nlohmann::json pins = sweep_pins(plan);
   const auto identity_path = dir / "sweep.json";
-  if (options.resume && std::filesystem::exists(identity_path)) {
+  if (options.resume && !options.force && std::filesystem::exists(identity_path)) {
     nlohmann::json before;
     try {
       before = nlohmann::json::parse(std::ifstream(identity_path));
     } catch (const nlohmann::json::exception&) {
     }
-    before.erase("arguments");
-    if (before != identity)
+    nlohmann::json same = before;
+    for (const char* key : {"arguments", "graph_sha256", "inputs"}) same.erase(key);
+    if (same != identity)
       throw std::runtime_error(dir.string() + " holds another sweep (other graph, axes or values); resume it with the "
                                "arguments recorded in " + (dir / "command.txt").string());
+    std::vector<const SweepPoint*> kept;
+    for (const auto& p : plan.points)
+      if (finished.count(p.id)) kept.push_back(&p);
+    check_pins(before, pins, plan, kept, dir);
+  }
+  if (std::filesystem::exists(jsonl_path)) {
+    std::string kept;
+    for (const auto& r : rows) kept += dump_json(r) + "\n";
+    write_file_atomically(jsonl_path, kept);
   }
   nlohmann::json recorded = identity;
   recorded["arguments"] = options.arguments;
+  recorded.update(pins);
   write_file_atomically(identity_path, dump_json(recorded, 2) + "\n");
+  write_file_atomically(dir / "graph.yaml", plan.text);
+  {
+    std::vector<const Graph*> graphs;
+    for (const auto& p : plan.points) graphs.push_back(&p.graph);
+    write_file_atomically(dir / "provenance.json",
+                          dump_json(provenance(graphs, plan.file, options.command_line, options.threads), 2) + "\n");
+  }
   write_file_atomically(dir / "command.txt", options.command_line + "\n");
   log.open_file(dir / "sweep.log");
 
@@ -211,24 +259,36 @@ SweepSummary run_sweep(const SweepPlan& plan, const SweepOptions& options) {
     for (int prod : u->producers) nodes[prod]->consumers.fetch_add(1);
 
   const int to_run = static_cast<int>(std::count(todo.begin(), todo.end(), 1));
-  log.info("sweep: {} points ({} finished before), {} node instances share {} computations", plan.points.size(),
-           summary.resumed, summary.reused + static_cast<int>(nodes.size()), nodes.size());
+  log.info("sweep: {} points ({} finished before, {} failed before and run again), {} node instances share {} "
+           "computations", plan.points.size(), summary.resumed, summary.retried, summary.reused + static_cast<int>(nodes.size()), nodes.size());
 
   std::vector<std::atomic<int>> remaining(plan.points.size());
   for (size_t p = 0; p < plan.points.size(); ++p) remaining[p] = static_cast<int>(point_nodes[p].size());
 
-  // Nodes poll one flag; it is raised by a stop request from outside or by --fail-fast.
+  std::atomic<int> done_now{0}, failed_now{0};
+  auto progress = [&] {
+    const double elapsed = std::chrono::duration<double>(Clock::now() - t0).count();
+    return progress_text(done_now.load(), failed_now.load(), to_run, elapsed);
+  };
+
+  // Nodes poll one flag; it is raised by a stop request from outside or by --fail-fast. Without a
+  // terminal (nohup, a job scheduler, CI) the same thread writes a progress line at a steady interval.
   std::atomic<bool> halt{false}, done{false};
   std::thread watcher([&] {
+    auto next_line = Clock::now() + std::chrono::duration_cast<Clock::duration>(
+                                        std::chrono::duration<double>(options.progress_every));
     while (!done.load()) {
       if (options.stop && options.stop->load()) halt.store(true);
+      if (options.progress_every > 0 && Clock::now() >= next_line) {
+        std::cerr << "isoring: sweep: " + progress() + "\n" << std::flush;
+        next_line += std::chrono::duration_cast<Clock::duration>(std::chrono::duration<double>(options.progress_every));
+      }
       std::this_thread::sleep_for(std::chrono::milliseconds(20));
     }
   });
 
   std::mutex mutex;  // guards rows, summary, the result files and the progress line
   auto last_csv = Clock::now();
-  int done_now = 0;
   auto write_csv = [&] { write_file_atomically(csv_path, csv_of(rows, plan.axes)); };
   std::ofstream jsonl(jsonl_path, std::ios::app);
   if (!jsonl) throw std::runtime_error("cannot write " + jsonl_path.string());
@@ -262,21 +322,17 @@ SweepSummary run_sweep(const SweepPlan& plan, const SweepOptions& options) {
     if (status == "ok") {
       ++summary.ok;
     } else {
+      ++failed_now;
       ++summary.failed;
       if (summary.first_error.empty()) summary.first_error = "point " + point.id + ": " + error;
-      log.line(fmt::format("sweep: point {} failed: {}", point.id, error));
+      log.line(fmt::format("[point {}] failed ({}): {}", point.index, point.id, error));
       if (options.fail_fast) halt.store(true);
     }
     if (Clock::now() - last_csv > std::chrono::seconds(1)) {
       write_csv();
       last_csv = Clock::now();
     }
-    if (options.progress) {
-      const double elapsed = std::chrono::duration<double>(Clock::now() - t0).count();
-      const double rate = done_now / std::max(elapsed, 1e-9);
-      std::fprintf(stderr, "\r  %d/%d points, %.1f/s, %.0f s left   ", done_now, to_run, rate, (to_run - done_now) / rate);
-      std::fflush(stderr);
-    }
+    if (options.progress) std::cerr << "\r  " + progress() + "   " << std::flush;
   };
 
   auto run_union = [&](int index) {
@@ -292,8 +348,12 @@ SweepSummary run_sweep(const SweepPlan& plan, const SweepOptions& options) {
     } else {
       std::vector<Value> inputs;
       for (size_t k = 0; k < u.producers.size(); ++k) inputs.push_back(nodes[u.producers[k]]->outputs[u.producer_ports[k]]);
+      // The node's lines name the point it serves, the first of them when points share it.
+      const std::string tag = u.points.size() == 1 ? fmt::format("[point {}] ", u.points[0])
+                                                   : fmt::format("[point {} and {} more] ", u.points[0], u.points.size() - 1);
+      Log tagged(log, tag);
       NodeOutcome outcome =
-          run_node_cached(*u.node, u.key, std::move(inputs), log, {}, &halt, options.disk, options.memory_budget_mib);
+          run_node_cached(*u.node, u.key, std::move(inputs), tagged, {}, &halt, options.disk, options.memory_budget_mib);
       u.seconds = outcome.seconds;
       u.reused = outcome.reused;
       if (outcome.ok) {
@@ -301,9 +361,9 @@ SweepSummary run_sweep(const SweepPlan& plan, const SweepOptions& options) {
         u.metrics = std::move(outcome.metrics);
         u.outputs = std::move(outcome.outputs);
         if (u.reused.empty())
-          log.info("[{}] {} computed in {:.3f} s ({})", u.node->id, u.node->type->name, u.seconds, u.reason);
+          tagged.info("[{}] {} computed in {:.3f} s ({})", u.node->id, u.node->type->name, u.seconds, u.reason);
         else
-          log.info("[{}] {} read from the {} cache in {:.3f} s", u.node->id, u.node->type->name, u.reused, u.seconds);
+          tagged.info("[{}] {} read from the {} cache in {:.3f} s", u.node->id, u.node->type->name, u.reused, u.seconds);
       } else if (outcome.stopped) {
         u.state = State::cancelled;
       } else {
@@ -321,7 +381,13 @@ SweepSummary run_sweep(const SweepPlan& plan, const SweepOptions& options) {
 
   std::vector<std::vector<int>> producers;
   for (const auto& u : nodes) producers.push_back(u->producers);
-  auto body = [&] { run_dag(producers, [&run_union](size_t i) { run_union(static_cast<int>(i)); }); };
+  // Ready nodes of earlier points go first, so points finish in point order, a few at a time, and a
+  // stop keeps the rows of all but the few in flight (all at once, a stop at a third kept none).
+  std::vector<unsigned> priorities;
+  for (const auto& u : nodes) priorities.push_back(static_cast<unsigned>(plan.points.size() - u->points.front()));
+  auto body = [&] {
+    run_dag(producers, [&run_union](size_t i) { run_union(static_cast<int>(i)); }, priorities);
+  };
   try {
     if (options.threads > 0) {
       tbb::task_arena arena(options.threads);
@@ -336,7 +402,8 @@ SweepSummary run_sweep(const SweepPlan& plan, const SweepOptions& options) {
   }
   done.store(true);
   watcher.join();
-  if (options.progress && to_run > 0) std::fprintf(stderr, "\n");
+  if (options.progress && to_run > 0) std::cerr << "\n";
+  if (options.progress_every > 0) std::cerr << "isoring: sweep: " + progress() + "\n";
 
   for (const auto& u : nodes)
     if (u->state == State::ok && u->reused.empty()) ++summary.computed;
@@ -355,7 +422,10 @@ SweepSummary run_sweep(const SweepPlan& plan, const SweepOptions& options) {
   summary.seconds = std::chrono::duration<double>(Clock::now() - t0).count();
   std::sort(rows.begin(), rows.end(), [](const auto& a, const auto& b) { return a["point"] < b["point"]; });
   write_csv();
-  write_file_atomically(options.out_dir / "report.html", sweep_report_html(plan, rows, summary, options.command_line));
+  write_file_atomically(options.out_dir / "report.html",
+                        sweep_report_html(plan, rows, summary, options.command_line, options.report));
+  if (const std::string metric = report_metric(rows, options.report.metric); !metric.empty())
+    write_file_atomically(options.out_dir / "settings.csv", settings_csv(settings_table(plan, rows, metric)));
   return summary;
 }
 

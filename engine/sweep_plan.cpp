@@ -192,6 +192,7 @@ SweepPlan plan_sweep_text(const std::string& text, const std::string& file, cons
   load_graph_text(text, file, {}, registry);
   SweepPlan plan;
   plan.file = file;
+  plan.text = text;
   const YAML::Node root = YAML::Load(text);
   if (const YAML::Node sweep = root["sweep"]; sweep && !sweep.IsNull()) {
     if (!sweep.IsMap()) throw GraphError(at(sweep, file), "sweep", "expected a mapping of axis: values");
@@ -226,7 +227,9 @@ SweepPlan plan_sweep_text(const std::string& text, const std::string& file, cons
     plan.axes.push_back(axis_from(name, n, kCommandLine));
   }
 
-  // Each axis alone first, so a bad name or value is reported where the axis is written.
+  // The pinned values alone, then each axis alone, so a bad name or value is reported where the axis
+  // is written, also when the value is a var's that is used further up the file.
+  load_graph_text(text, file, plan.base_overrides, registry);
   for (const auto& a : plan.axes)
     for (size_t v = 0; v < a.settings.size(); ++v) {
       std::vector<std::string> overrides = plan.base_overrides;
@@ -234,8 +237,16 @@ SweepPlan plan_sweep_text(const std::string& text, const std::string& file, cons
       try {
         load_graph_text(text, file, overrides, registry);
       } catch (const GraphError& e) {
-        if (e.where().file != kCommandLine) throw;
-        throw GraphError(a.where, "sweep." + a.name, fmt::format("value {}: {}: {}", a.labels[v], e.key_path(), e.message()));
+        std::string message = e.message();
+        // The loader takes an axis's value for a command-line override; here it is the axis's.
+        if (const size_t note = message.find(" (var "); note != std::string::npos &&
+                                                       message.find("was set on the command line)", note) != std::string::npos)
+          message.erase(note, message.find(')', note) + 1 - note);
+        std::string used_at;
+        if (e.where().file != kCommandLine && e.where().line > 0)
+          used_at = fmt::format(" (used at {}:{}:{})", e.where().file, e.where().line, e.where().column);
+        throw GraphError(a.where, "sweep." + a.name,
+                         fmt::format("value {}: {}: {}{}", a.labels[v], e.key_path(), message, used_at));
       }
     }
 

@@ -38,6 +38,7 @@ struct SweepPoint {
 
 struct SweepPlan {
   std::string file;
+  std::string text;  // the graph file's text, kept in the sweep folder
   std::vector<SweepAxis> axes;
   std::vector<std::string> base_overrides;
   std::vector<SweepPoint> points;

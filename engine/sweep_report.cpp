@@ -3,6 +3,7 @@
 #include "engine/executor.h"
 #include "engine/html.h"
 #include "engine/svg_plot.h"
+#include "engine/sweep_tables.h"
 
 #include <fmt/format.h>
 
@@ -23,22 +24,6 @@ std::optional<double> number(const std::string& s) {
   return v;
 }
 
-// The metric the plots show: the benchmark's headline error when the points have it.
-std::string plotted_metric(const std::vector<const nlohmann::json*>& ok) {
-  for (const char* m : {"best_error", "mean_error"})
-    for (const auto* r : ok)
-      if ((*r)["metrics"].contains(m)) return m;
-  for (const auto* r : ok)
-    for (const auto& [k, v] : (*r)["metrics"].items())
-      if (v.is_number()) return k;
-  return "";
-}
-
-double median(std::vector<double> v) {
-  std::sort(v.begin(), v.end());
-  const size_t n = v.size();
-  return n % 2 ? v[n / 2] : (v[n / 2 - 1] + v[n / 2]) / 2;
-}
 
 std::string axis_plot(const SweepAxis& axis, const std::vector<const nlohmann::json*>& ok, const std::string& metric) {
   svg::Plot plot;
@@ -80,7 +65,7 @@ std::string axis_plot(const SweepAxis& axis, const std::vector<const nlohmann::j
   for (size_t i : order) {
     if (per_value[i].empty()) continue;
     best.points.push_back({xs[i], *std::min_element(per_value[i].begin(), per_value[i].end())});
-    mid.points.push_back({xs[i], median(per_value[i])});
+    mid.points.push_back({xs[i], median_of(per_value[i])});
   }
   plot.series = {all, best, mid};
   return svg::render_svg(plot);
@@ -114,10 +99,54 @@ std::string best_points_table(const SweepPlan& plan, std::vector<const nlohmann:
   return s + "</table>\n";
 }
 
+std::string number_cell(double v) { return "<td class=\"num\">" + fmt::format("{:.4g}", v) + "</td>"; }
+
+std::string settings_html(const SettingsTable& t) {
+  std::string s = "<table>\n<tr>";
+  for (const auto& a : t.axes) s += "<th>" + html_escape(a) + "</th>";
+  s += "<th>points</th><th>failed</th><th>mean</th><th>median</th><th>worst</th><th>at or under 0.10</th></tr>\n";
+  for (const auto& st : t.settings) {
+    s += "<tr>";
+    for (const auto& v : st.values) s += "<td>" + html_escape(v) + "</td>";
+    s += fmt::format("<td class=\"num\">{}</td><td class=\"num\">{}</td>", st.points, st.failed);
+    if (st.points > 0)
+      s += number_cell(st.mean) + number_cell(st.median) + number_cell(st.worst) +
+           fmt::format("<td class=\"num\">{}</td>", st.at_or_under_010);
+    else
+      s += "<td></td><td></td><td></td><td></td>";
+    s += "</tr>\n";
+  }
+  return s + "</table>\n";
+}
+
+std::string cross_html(const CrossTable& t) {
+  std::string s = "<table>\n<tr><th>" + html_escape(t.row_axis) + " \\ " + html_escape(t.column_axis) + "</th>";
+  for (const auto& c : t.column_labels) s += "<th>" + html_escape(c) + "</th>";
+  s += "</tr>\n";
+  for (size_t i = 0; i < t.row_labels.size(); ++i) {
+    s += "<tr><th>" + html_escape(t.row_labels[i]) + "</th>";
+    for (const auto& cell : t.mean[i]) s += cell ? number_cell(*cell) : "<td></td>";
+    s += "</tr>\n";
+  }
+  return s + "</table>\n";
+}
+
 }  // namespace
 
+std::string report_metric(const std::vector<nlohmann::json>& rows, const std::string& chosen) {
+  if (!chosen.empty()) return chosen;
+  for (const char* m : {"best_error", "mean_error"})
+    for (const auto& r : rows)
+      if (r.value("status", "") == "ok" && r["metrics"].contains(m)) return m;
+  for (const auto& r : rows)
+    if (r.value("status", "") == "ok")
+      for (const auto& [k, v] : r["metrics"].items())
+        if (v.is_number()) return k;
+  return "";
+}
+
 std::string sweep_report_html(const SweepPlan& plan, const std::vector<nlohmann::json>& rows, const SweepSummary& summary,
-                              const std::string& command_line) {
+                              const std::string& command_line, const SweepReportChoices& choices) {
   std::vector<const nlohmann::json*> ok, failed;
   for (const auto& r : rows) (r["status"] == "ok" ? ok : failed).push_back(&r);
   std::string body = "<h1>Sweep of " + html_escape(plan.file) + "</h1>\n";
@@ -131,11 +160,27 @@ std::string sweep_report_html(const SweepPlan& plan, const std::vector<nlohmann:
     body += "<tr><td>" + html_escape(a.name) + "</td><td>" + html_escape(values) + "</td></tr>\n";
   }
   body += "</table>\n";
-  const std::string metric = plotted_metric(ok);
+  std::string metric = report_metric(rows, choices.metric);
+  if (std::none_of(ok.begin(), ok.end(), [&](const auto* r) { return (*r)["metrics"].contains(metric); })) {
+    if (!metric.empty()) body += "<p>No finished point has the metric " + html_escape(metric) + ".</p>\n";
+    metric.clear();
+  }
   if (!metric.empty()) {
     body += "<h2>" + html_escape(metric) + " against each parameter</h2>\n<div class=\"plots\">\n";
     for (const auto& a : plan.axes) body += "<div>" + axis_plot(a, ok, metric) + "</div>\n";
-    body += "</div>\n<h2>Best points by " + html_escape(metric) + "</h2>\n" + best_points_table(plan, ok, metric);
+    body += "</div>\n";
+    const SettingsTable settings = settings_table(plan, rows, metric);
+    const bool pairs = std::any_of(plan.axes.begin(), plan.axes.end(), [](const auto& a) { return a.name == "pairs"; });
+    if (pairs && !settings.axes.empty())
+      body += "<h2>" + html_escape(metric) + " per setting, over the pairs</h2>\n" + settings_html(settings);
+    std::string rows_axis = choices.cross_rows, columns_axis = choices.cross_columns;
+    if (rows_axis.empty() && settings.axes.size() >= 2) rows_axis = settings.axes[0], columns_axis = settings.axes[1];
+    if (!rows_axis.empty()) {
+      const CrossTable cross = cross_table(plan, rows, metric, rows_axis, columns_axis);
+      body += "<h2>Mean " + html_escape(metric) + ", " + html_escape(rows_axis) + " by " + html_escape(columns_axis) +
+              "</h2>\n" + cross_html(cross);
+    }
+    body += "<h2>Best points by " + html_escape(metric) + "</h2>\n" + best_points_table(plan, ok, metric);
   } else {
     body += "<p>No finished point has a metric to plot.</p>\n";
   }

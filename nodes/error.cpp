@@ -1,5 +1,5 @@
 // error: Correspondences x target Geodesics -> Metrics, the geodesic error against ground truth
-// (thesis 5.4; the field's protocol of BENCHMARK.md: errors over sqrt(target area), best of direct and
+// (thesis 5.4; the field's protocol of ../shared/BENCHMARK.md: errors over sqrt(target area), best of direct and
 // left-right flipped ground truth per map).
 #include "algorithms/ground_truth.h"
 #include "algorithms/pair_distances.h"
@@ -10,6 +10,9 @@
 #include <oneapi/tbb/parallel_for.h>
 
 #include <algorithm>
+#include <filesystem>
+#include <string>
+#include <vector>
 #include <tuple>
 #include <cmath>
 
@@ -122,6 +125,37 @@ std::pair<MapErrors, MapErrors> bounded_errors(const Correspondences& c, const G
   return {std::move(d), std::move(s)};
 }
 
+// The form of a ground-truth spec and that its files exist, checked before any node runs (the files'
+// contents are read, and checked against the meshes, when the node runs).
+std::string truth_spec_problem(const std::string& spec) {
+  if (spec.empty() || spec == "identity") return "";
+  std::vector<std::string> files;
+  if (spec.rfind("sym:", 0) == 0) {
+    files.push_back(spec.substr(4));
+  } else if (spec.rfind("vts:", 0) == 0) {
+    const std::string rest = spec.substr(4);
+    const size_t comma = rest.find(',');
+    if (comma == std::string::npos || rest.find(',', comma + 1) != std::string::npos)
+      return "vts ground truth is vts:A.vts,B.vts, got \"" + spec + "\"";
+    files = {rest.substr(0, comma), rest.substr(comma + 1)};
+  } else {
+    return "expected ground truth identity, sym:FILE, vts:A.vts,B.vts or empty, got \"" + spec + "\"";
+  }
+  for (const auto& f : files) {
+    std::error_code ec;
+    if (f.empty()) return "an empty file name in the ground truth \"" + spec + "\"";
+    if (!std::filesystem::exists(std::filesystem::symlink_status(f, ec)))
+      return "no such file \"" + f + "\" (in the ground truth \"" + spec + "\")";
+  }
+  return "";
+}
+
+ParamSpec truth_param(std::string name, std::string doc) {
+  ParamSpec p = string_param(std::move(name), "", std::move(doc));
+  p.check_input = truth_spec_problem;
+  return p;
+}
+
 NodeType error_node_type() {
   NodeType t;
   t.name = "error";
@@ -131,8 +165,8 @@ NodeType error_node_type() {
               port<Geodesics>("geodesics", "the target's geodesics, for the error distances")};
   t.outputs = {port<Metrics>("metrics", "the metrics and the per-correspondence errors")};
   t.params = {
-      string_param("truth", "", "direct ground truth: identity, sym:FILE, vts:A.vts,B.vts, or empty"),
-      string_param("truth_sym", "", "left-right flipped ground truth, same forms (empty: none)"),
+      truth_param("truth", "direct ground truth: identity, sym:FILE, vts:A.vts,B.vts, or empty"),
+      truth_param("truth_sym", "left-right flipped ground truth, same forms (empty: none)"),
       string_param("prefix", "", "put before every metric name (dense_ for a dense map's error node)"),
       bool_param("listed_only", false,
                  "score only the source vertices a .vts file names, not those filled from the nearest named one (the "

@@ -1,6 +1,7 @@
 // laplacian: Mesh -> LaplaceBasis, the first eigenfunctions of the Laplace-Beltrami operator (beyond the
 // thesis: the basis the zoomout node refines maps in).
 #include "algorithms/laplace_basis.h"
+#include "engine/binary_io.h"
 #include "engine/context.h"
 #include "nodes/types.h"
 
@@ -9,6 +10,33 @@ namespace isoring::nodes {
 using namespace engine;
 
 namespace {
+
+// The basis on disk (--cache): its solve is the costliest step after the geodesics, and it depends on
+// the mesh and two params only, so every run and sweep on the same mesh can read it back.
+void save_basis(const std::vector<Value>& outputs, std::ostream& out) {
+  const auto& b = *std::static_pointer_cast<const LaplaceBasis>(outputs.at(0).data);
+  binary::write<std::int64_t>(out, b.vectors.rows());
+  binary::write<std::int64_t>(out, b.vectors.cols());
+  binary::write_vector(out, std::vector<double>(b.eigenvalues.data(), b.eigenvalues.data() + b.eigenvalues.size()));
+  binary::write_vector(out, std::vector<double>(b.vectors.data(), b.vectors.data() + b.vectors.size()));
+}
+
+std::vector<Value> load_basis(std::istream& in, const std::vector<Value>& inputs, const Params& params) {
+  auto mesh = std::static_pointer_cast<const Mesh>(inputs.at(0).data);
+  const auto rows = binary::read<std::int64_t>(in), cols = binary::read<std::int64_t>(in);
+  if (rows != mesh->surface.n_vertices() || cols != params.integer("eigenpairs"))
+    throw std::runtime_error(fmt::format("it holds {} x {} vectors, this node makes {} x {}", rows, cols,
+                                         mesh->surface.n_vertices(), params.integer("eigenpairs")));
+  const auto values = binary::read_vector<double>(in, static_cast<std::uint64_t>(cols));
+  const auto vectors = binary::read_vector<double>(in, static_cast<std::uint64_t>(rows * cols));
+  if (static_cast<std::int64_t>(values.size()) != cols || static_cast<std::int64_t>(vectors.size()) != rows * cols)
+    throw std::runtime_error("inconsistent basis");
+  auto basis = std::make_shared<LaplaceBasis>();
+  basis->mesh = mesh;
+  basis->eigenvalues = Eigen::Map<const Eigen::VectorXd>(values.data(), cols);
+  basis->vectors = Eigen::Map<const Eigen::MatrixXd>(vectors.data(), rows, cols);
+  return {Value{std::move(basis), typeid(LaplaceBasis)}};
+}
 
 NodeType laplacian_node_type() {
   NodeType t;
@@ -60,6 +88,7 @@ NodeType laplacian_node_type() {
     ctx.metric("eigenvalue_last", basis->eigenvalues[k - 1]);
     ctx.out<LaplaceBasis>("basis", std::move(basis));
   };
+  t.persistence = Persistence{save_basis, load_basis};
   return t;
 }
 

@@ -88,6 +88,14 @@ NodeType load_node_type() {
           "procedural one from builtin:NAME (creature, creature-bent, creature-fine, creature-fine-bent)";
   t.outputs = {port<Mesh>("mesh", "the mesh, validated")};
   t.params = {string_param("path", "", "mesh file, relative to the working directory, or builtin:NAME")};
+  // Before any node runs: a missing mesh is named at once, not after the other half of the graph ran.
+  t.params[0].check_input = [](const std::string& path) -> std::string {
+    std::error_code ec;
+    if (path.empty() || path.rfind("builtin:", 0) == 0 ||
+        std::filesystem::exists(std::filesystem::symlink_status(path, ec)))
+      return "";
+    return "no such file \"" + path + "\"";
+  };
   t.run = [](NodeContext& ctx) {
     const std::string& path = ctx.params().string("path");
     if (path.empty()) throw NodeError("param path is empty: give a mesh file or builtin:NAME");

@@ -26,7 +26,7 @@ ROOT = os.path.dirname(os.path.dirname(os.path.abspath(__file__)))
 PAIRS = "graphs/sweeps/ablation-pairs.txt"
 GRID = "graphs/sweeps/thesis_grid.yaml"
 PAPER = "graphs/paper.yaml"
-# The thesis's Table 6.1 errors over sqrt(area) (BENCHMARK.md); TOSCA "human" stands for david and michael.
+# The thesis's Table 6.1 errors over sqrt(area) (../shared/BENCHMARK.md); TOSCA "human" stands for david and michael.
 THESIS = {"cat": 0.24, "centaur": 0.19, "david": 0.25, "michael": 0.25}
 # The thesis's cat settings in scale-free units: rho_B 10.68 and sd2 6.88 over sqrt(area) 140.
 THESIS_POINT = ["radius=0.075", "affinity.sd1=0.1", "affinity.sd2=0.05"]

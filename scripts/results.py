@@ -1,6 +1,6 @@
 #!/usr/bin/env python3
 """Runs a graph (default graphs/paper.yaml) on the shared TOSCA and cactus pairs and prints a Markdown
-table of the BENCHMARK.md metrics, wall time and peak memory per pair.
+table of the ../shared/BENCHMARK.md metrics, wall time and peak memory per pair.
 
     scripts/results.py [--graph G] [--data DIR] [--out DIR] [--quick] [override ...]
 
@@ -15,7 +15,7 @@ import sys
 
 ROOT = os.path.dirname(os.path.dirname(os.path.abspath(__file__)))
 
-# The thesis's Table 6.1 errors over sqrt(area) (BENCHMARK.md), for comparison.
+# The thesis's Table 6.1 errors over sqrt(area) (../shared/BENCHMARK.md), for comparison.
 THESIS = {"cat": 0.24, "michael": 0.25, "david": 0.25, "centaur": 0.19, "victoria": 0.25}
 
 

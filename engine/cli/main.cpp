@@ -1,12 +1,14 @@
-// The isoring command line: run, sweep, validate, nodes, describe and the benchmarks.
+// The isoring command line: run, sweep, validate, resolve, compare, nodes, describe and the benchmarks.
 // Exit codes: 0 success, 1 a user error (bad file, bad graph, a failed node), 2 bad usage.
 #include "engine/cli/bench_descriptor.h"
 #include "engine/cli/bench_geodesic.h"
 #include "engine/cli/process_memory.h"
+#include "engine/compare.h"
 #include "engine/describe.h"
 #include "engine/disk_cache.h"
 #include "engine/executor.h"
 #include "engine/graph_loader.h"
+#include "engine/input_check.h"
 #include "engine/json_dump.h"
 #include "engine/run_folder.h"
 #include "engine/suggest.h"
@@ -14,6 +16,8 @@
 
 #include <CLI/CLI.hpp>
 #include <fmt/format.h>
+#include <fmt/ranges.h>
+#include <yaml-cpp/yaml.h>
 
 #include <atomic>
 #include <csignal>
@@ -84,9 +88,32 @@ std::unique_ptr<DiskCache> open_cache(const std::string& dir) {
   return dir.empty() ? nullptr : std::make_unique<DiskCache>(dir);
 }
 
+// Whether the graph file has a top-level `sweep:` key (the file has been validated already).
+bool has_sweep_block(const std::string& file) {
+  try {
+    const YAML::Node root = YAML::Load(read_graph_file(file));
+    return root.IsMap() && root["sweep"] && !root["sweep"].IsNull();
+  } catch (const std::exception&) {
+    return false;
+  }
+}
+
+// `run` takes one value per name; a list or a range is a sweep's axis.
+void refuse_axes(const std::string& file, const std::vector<std::string>& overrides) {
+  for (const auto& o : overrides) {
+    const size_t eq = o.find('=');
+    if (eq == std::string::npos || eq + 1 >= o.size() || (o[eq + 1] != '[' && o[eq + 1] != '{')) continue;
+    throw GraphError(SourceLocation{"command line", 0, 0}, o.substr(0, eq),
+                     fmt::format("{} is a list or range of values, and `run` runs one; `isoring sweep {} '{}'` runs "
+                                 "one point per value", o.substr(eq + 1), file, o));
+  }
+}
+
 int run_graph(const std::string& file, const std::vector<std::string>& overrides, std::string out_dir, int threads,
               bool quiet, const std::string& cache_dir, double memory_budget, const std::string& command_line) {
+  refuse_axes(file, overrides);
   Graph graph = load_graph_file(file, overrides);
+  check_inputs(graph);
   auto cache = open_cache(cache_dir);
   RunOptions options;
   options.cache = cache.get();
@@ -98,6 +125,9 @@ int run_graph(const std::string& file, const std::vector<std::string>& overrides
   options.log = &log;
   options.stop = &g_stop;
   log.info("isoring: running {} ({} nodes) into {}", file, graph.nodes.size(), options.run_dir.string());
+  if (has_sweep_block(file))
+    log.info("isoring: {} has a sweep: block, which run ignores (it runs the vars' defaults); `isoring sweep {}` runs "
+             "its points", file, file);
   g_stoppable = true;
   RunResult result = execute(graph, options);
   g_stoppable = false;
@@ -115,10 +145,23 @@ int run_graph(const std::string& file, const std::vector<std::string>& overrides
 struct SweepArgs {
   std::vector<std::string> arguments;
   std::string out_dir, resume_dir, cache_dir;
+  std::string metric, cross;  // what the report shows
   int threads = 0;
   double memory_budget = 0;
-  bool fail_fast = false, no_cache = false, quiet = false, verbose = false;
+  double progress_every = 10;
+  bool fail_fast = false, no_cache = false, quiet = false, verbose = false, force = false, dry_run = false;
 };
+
+// What --dry-run prints: each point's index, id and the overrides that `isoring run` would take.
+void print_points(const SweepPlan& plan) {
+  std::cout << fmt::format("{}: {} point{}\n", plan.file, plan.points.size(), plan.points.size() == 1 ? "" : "s");
+  for (const auto& p : plan.points) {
+    std::string overrides;
+    for (const auto& o : p.overrides) overrides += " " + (o.find_first_of(" \t\"'$") == std::string::npos ? o : "'" + o + "'");
+    std::cout << fmt::format("  {:>4}  {}\n        isoring run {}{}\n", p.index, p.id.empty() ? "(no axes)" : p.id,
+                             plan.file, overrides);
+  }
+}
 
 int run_sweep_command(const std::string& file, SweepArgs args, const std::string& command_line) {
   // `--resume DIR` alone takes the arguments the sweep was started with.
@@ -135,9 +178,40 @@ int run_sweep_command(const std::string& file, SweepArgs args, const std::string
     }
   }
   SweepPlan plan = plan_sweep(file, args.arguments);
+  // Missing meshes and bad ground-truth specs, of every point, before any point runs.
+  for (const auto& point : plan.points) {
+    try {
+      check_inputs(point.graph);
+    } catch (const GraphError& e) {
+      const bool pairs = std::any_of(plan.axes.begin(), plan.axes.end(), [](const auto& a) { return a.name == "pairs"; });
+      throw GraphError(e.where(), e.key_path(),
+                       (point.id.empty() ? "" : "sweep point " + point.id + ": ") + e.message() +
+                           (pairs ? "; a pairs file's meshes are looked for beside it unless its dir is given: "
+                                    "pairs='{file: FILE, dir: FOLDER}'"
+                                  : ""));
+    }
+  }
+  SweepReportChoices report;
+  report.metric = args.metric;
+  if (!args.cross.empty()) {
+    const size_t comma = args.cross.find(',');
+    report.cross_rows = args.cross.substr(0, comma);
+    report.cross_columns = comma == std::string::npos ? "" : args.cross.substr(comma + 1);
+    std::vector<std::string> names;
+    for (const auto& a : plan.axes) names.push_back(a.name);
+    for (const auto& axis : {report.cross_rows, report.cross_columns})
+      if (std::find(names.begin(), names.end(), axis) == names.end() || report.cross_rows == report.cross_columns)
+        throw std::runtime_error(fmt::format("--cross {}: give two different axes of the sweep as A,B ({}){}", args.cross,
+                                             fmt::join(names, ", "), did_you_mean(axis, names)));
+  }
+  if (args.dry_run) {
+    print_points(plan);
+    return 0;
+  }
   auto cache = open_cache(args.cache_dir);
   SweepOptions options;
   options.resume = !args.resume_dir.empty();
+  options.force = args.force;
   options.out_dir = options.resume ? std::filesystem::path(args.resume_dir)
                     : args.out_dir.empty() ? default_run_dir("sweep-" + (plan.points.empty() ? "" : plan.points[0].graph.name))
                                            : std::filesystem::path(args.out_dir);
@@ -148,8 +222,11 @@ int run_sweep_command(const std::string& file, SweepArgs args, const std::string
   options.memory_budget_mib = args.memory_budget;
   options.command_line = command_line;
   options.arguments = args.arguments;
+  options.report = report;
   options.stop = &g_stop;
-  options.progress = !args.quiet && ::isatty(STDERR_FILENO);
+  const bool terminal = ::isatty(STDERR_FILENO);
+  options.progress = !args.quiet && terminal;
+  options.progress_every = args.quiet || terminal ? 0 : args.progress_every;
   Log log(args.verbose);
   options.log = &log;
   if (!args.quiet)
@@ -158,14 +235,18 @@ int run_sweep_command(const std::string& file, SweepArgs args, const std::string
   g_stoppable = true;
   SweepSummary s = run_sweep(plan, options);
   g_stoppable = false;
-  std::cout << fmt::format("{}: {} points: {} ok, {} failed, {} finished before, {} unfinished in {:.2f} s "
+  const std::string retried = s.retried ? fmt::format(" ({} failed before, run again)", s.retried) : "";
+  std::cout << fmt::format("{}: {} points: {} ok, {} failed{}, {} finished before, {} unfinished in {:.2f} s "
                            "({} node computations, {} shared); results in {}\n",
-                           file, s.points, s.ok, s.failed, s.resumed, s.unfinished, s.seconds, s.computed, s.reused,
-                           (options.out_dir / "results.csv").string());
+                           file, s.points, s.ok, s.failed, retried, s.resumed, s.unfinished, s.seconds, s.computed,
+                           s.reused, (options.out_dir / "results.csv").string());
   if (!s.first_error.empty()) std::cerr << "isoring: first failure: " << s.first_error << "\n";
   if (s.unfinished > 0)
     std::cerr << fmt::format("isoring: stopped; finish it with: isoring sweep {} --resume {}\n", file,
                              options.out_dir.string());
+  else if (s.failed > 0)
+    std::cerr << fmt::format("isoring: {} point{} failed; once the cause is fixed, `isoring sweep {} --resume {}` runs "
+                             "them again\n", s.failed, s.failed == 1 ? "" : "s", file, options.out_dir.string());
   return s.failed == 0 && s.unfinished == 0 ? 0 : 1;
 }
 
@@ -207,15 +288,27 @@ int main(int argc, char** argv) {
   sweep->add_option("graph", graph_file, "the graph file (YAML)")->required();
   sweep->add_option("arguments", sweep_args.arguments,
                     "NAME=VALUE pins a value; NAME=[a,b,...] or NAME={linspace: [a,b,n]} adds an axis; pairs=FILE "
-                    "sweeps over a pairs list");
+                    "sweeps over a pairs list of meshes beside it, pairs='{file: FILE, dir: FOLDER}' over meshes in "
+                    "FOLDER (docs/sweeps.md)");
   sweep->add_option("--out", sweep_args.out_dir, "the sweep folder (default runs/sweep-GRAPH-DATE-TIME)");
-  sweep->add_option("--resume", sweep_args.resume_dir, "continue the sweep in this folder, skipping finished points");
+  sweep->add_option("--resume", sweep_args.resume_dir,
+                    "continue the sweep in this folder: finished points are skipped, failed ones run again; refused "
+                    "when the graph file or an input file changed since it started");
+  sweep->add_flag("--force", sweep_args.force, "discard the results the folder holds and start the sweep again");
+  sweep->add_flag("--dry-run", sweep_args.dry_run, "check the sweep and list its points, running nothing");
+  sweep->add_option("--progress-every", sweep_args.progress_every,
+                    "seconds between progress lines when stderr is not a terminal (default 10; 0: none)")
+      ->check(CLI::NonNegativeNumber);
   sweep->add_option("--threads", sweep_args.threads, "cap the worker threads (0: all cores)")->check(CLI::Range(0, 1024));
   sweep->add_flag("--fail-fast", sweep_args.fail_fast, "stop at the first failing point");
   sweep->add_flag("--no-cache", sweep_args.no_cache, "compute every node for every point");
   sweep->add_option("--cache", sweep_args.cache_dir, "also keep expensive node outputs in this folder across runs");
   sweep->add_option("--memory-budget", sweep_args.memory_budget, budget_help)->check(CLI::NonNegativeNumber);
   sweep->add_flag("--quiet,-q", sweep_args.quiet, "no progress line");
+  sweep->add_option("--metric", sweep_args.metric,
+                    "the metric report.html plots and settings.csv aggregates (default best_error)");
+  sweep->add_option("--cross", sweep_args.cross,
+                    "A,B: the two axes report.html crosses (default the first two other than pairs)");
   sweep->add_flag("--verbose,-v", sweep_args.verbose, "print each computation and why it ran (always in sweep.log)");
 
   auto* validate = app.add_subcommand("validate", "Check a graph file without running it");
@@ -223,6 +316,18 @@ int main(int argc, char** argv) {
   validate->add_option("overrides", overrides, "NAME=VALUE for a var, NODE.PARAM=VALUE for a node param");
 
   bool markdown = false;
+  auto* resolve = app.add_subcommand("resolve", "Print the graph as it would run: every var and override applied, "
+                                                "every param with its value");
+  resolve->add_option("graph", graph_file, "the graph file (YAML)")->required();
+  resolve->add_option("overrides", overrides, "NAME=VALUE for a var, NODE.PARAM=VALUE for a node param");
+
+  std::string compare_a, compare_b, compare_metric;
+  auto* compare = app.add_subcommand("compare", "Print two run folders' or two sweep folders' metrics side by side, "
+                                                "with the differences");
+  compare->add_option("a", compare_a, "a run or sweep folder")->required();
+  compare->add_option("b", compare_b, "another of the same kind")->required();
+  compare->add_option("--metric", compare_metric, "for sweeps: the metric compared point by point (default best_error)");
+
   auto* nodes = app.add_subcommand("nodes", "List the node types with their ports");
   nodes->add_flag("--markdown", markdown, "print the full reference as Markdown");
 
@@ -273,7 +378,22 @@ int main(int argc, char** argv) {
     if (*bench) return isoring::cli::bench_geodesic(mesh_path, sources, bench_radius);
     if (*validate) {
       Graph graph = load_graph_file(graph_file, overrides);
-      std::cout << fmt::format("{}: ok, {} nodes\n", graph_file, graph.nodes.size());
+      // The sweep block too: every axis name and value, reported where the axis is written.
+      std::string sweep_note;
+      if (has_sweep_block(graph_file)) {
+        const SweepPlan plan = plan_sweep(graph_file, overrides);
+        sweep_note = fmt::format("; its sweep has {} point{} over {} ax{}", plan.points.size(),
+                                 plan.points.size() == 1 ? "" : "s", plan.axes.size(), plan.axes.size() == 1 ? "is" : "es");
+      }
+      std::cout << fmt::format("{}: ok, {} nodes{}\n", graph_file, graph.nodes.size(), sweep_note);
+      return 0;
+    }
+    if (*compare) {
+      std::cout << compare_folders(compare_a, compare_b, compare_metric);
+      return 0;
+    }
+    if (*resolve) {
+      std::cout << load_graph_file(graph_file, overrides).resolved_yaml();
       return 0;
     }
     if (*nodes) {

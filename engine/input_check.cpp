@@ -1,0 +1,37 @@
+#include "engine/input_check.h"
+
+#include <fmt/format.h>
+
+namespace isoring::engine {
+
+namespace {
+// " (var source, set on the command line)" when the value came from a var.
+std::string origin(const Graph& graph, const std::string& text) {
+  const size_t open = text.find("${");
+  if (open == std::string::npos) return "";
+  const size_t close = text.find('}', open);
+  if (close == std::string::npos) return "";
+  const std::string var = text.substr(open + 2, close - open - 2);
+  for (const auto& o : graph.overrides)
+    if (o.rfind(var + "=", 0) == 0) return fmt::format(" (var {}, set to \"{}\")", var, o.substr(var.size() + 1));
+  const auto it = graph.vars.find(var);
+  return it == graph.vars.end() ? "" : fmt::format(" (var {}, \"{}\")", var, it->second);
+}
+}  // namespace
+
+void check_inputs(const Graph& graph) {
+  for (const auto& node : graph.nodes)
+    for (const auto& spec : node.type->params) {
+      if (!spec.check_input) continue;
+      const auto* value = std::get_if<std::string>(&node.params.all().at(spec.name));
+      if (!value) continue;
+      const std::string problem = spec.check_input(*value);
+      if (problem.empty()) continue;
+      const auto given = node.given.find(spec.name);
+      const SourceLocation where = given == node.given.end() ? node.where : given->second.second;
+      throw GraphError(where, "nodes." + node.id + ".params." + spec.name,
+                       problem + (given == node.given.end() ? "" : origin(graph, given->second.first)));
+    }
+}
+
+}  // namespace isoring::engine

@@ -1,0 +1,194 @@
+// Sweeps one can trust, through the binary: the folder pins the graph and the input files, so a resume
+// after either changed is refused (and --force starts again); failed points run again on resume and the
+// exit code stays 1 while one is failed; points finish in point order; progress lines reach a
+// redirected stderr; sweep.log names the point of each line.
+#include "tests/node_runner.h"
+#include "tests/process.h"
+
+#include <doctest/doctest.h>
+#include <fmt/format.h>
+#include <nlohmann/json.hpp>
+
+#include <fstream>
+#include <regex>
+#include <vector>
+
+namespace {
+
+namespace fs = std::filesystem;
+using isoring::testing::read_text;
+
+struct Ran {
+  int code;
+  std::string said;  // stdout and stderr
+};
+
+Ran isoring_run(std::vector<std::string> args, const fs::path& dir) {
+  args.insert(args.begin(), ISORING_BINARY);
+  static int count = 0;
+  const fs::path out = dir / fmt::format("said-{}.txt", count++);
+  const int code = isoring::testing::wait_exit(isoring::testing::spawn(args, out));
+  return {code, read_text(out)};
+}
+
+std::vector<nlohmann::json> rows_of(const fs::path& sweep) {
+  std::vector<nlohmann::json> rows;
+  std::ifstream in(sweep / "results.jsonl");
+  for (std::string line; std::getline(in, line);)
+    if (!line.empty()) rows.push_back(nlohmann::json::parse(line));
+  return rows;
+}
+
+// The builtin creature's vertex count, from a run of the small pair graph.
+int creature_vertices(const fs::path& dir) {
+  const fs::path graph = dir / "pair.yaml";
+  std::ofstream(graph) << isoring::testing::kSmallPairGraph;
+  const Ran r = isoring_run({"run", graph.string(), "--out", (dir / "vertex-count").string(), "-q"}, dir);
+  REQUIRE(r.code == 0);
+  const auto metrics = nlohmann::json::parse(read_text(dir / "vertex-count" / "metrics.json"));
+  return metrics.at("src.vertices").get<int>();
+}
+
+// A .sym file mapping each vertex to itself (1-based), or to the wrong count of vertices.
+void write_sym(const fs::path& path, int lines) {
+  std::ofstream out(path);
+  for (int i = 1; i <= lines; ++i) out << i << "\n";
+}
+
+const std::string kSweep = isoring::testing::kSmallPairGraph + R"(
+sweep:
+  radius: [0.05, 0.06]
+  affinity.sd1: [0.1, 0.2]
+)";
+
+}  // namespace
+
+TEST_CASE("a resume after the graph file or an input file changed is refused; --force starts again") {
+  const fs::path dir = isoring::testing::fresh_dir("trust-pins");
+  const int n = creature_vertices(dir);
+  const fs::path graph = dir / "sweep.yaml", sym = dir / "identity.sym", out = dir / "out";
+  write_sym(sym, n);
+  std::ofstream(graph) << kSweep;
+  const std::string truth = "error.truth=sym:" + sym.string();
+  Ran r = isoring_run({"sweep", graph.string(), truth, "--out", out.string(), "-q"}, dir);
+  REQUIRE(r.code == 0);
+  CHECK(read_text(out / "graph.yaml") == kSweep);
+  const auto pins = nlohmann::json::parse(read_text(out / "sweep.json"));
+  CHECK(pins["graph_sha256"].get<std::string>().size() == 64);
+  bool pinned = false;
+  for (const auto& f : pins["inputs"]) pinned = pinned || f["path"] == sym.string();
+  CHECK(pinned);
+
+  // An edited input: the rows kept were computed from the old one.
+  std::string text = read_text(sym);
+  std::swap(text[0], text[2]);  // "1\n2\n" -> "2\n1\n": vertices 0 and 1 swapped
+  std::ofstream(sym) << text;
+  r = isoring_run({"sweep", graph.string(), "--resume", out.string(), "-q"}, dir);
+  CAPTURE(r.said);
+  CHECK(r.code == 1);
+  CHECK(r.said.find("the input file " + sym.string() + " (error.truth) changed") != std::string::npos);
+  CHECK(r.said.find("--force") != std::string::npos);
+
+  // An edited graph file (as in the report: k_end and max_features changed between stop and resume).
+  write_sym(sym, n);
+  std::string edited = kSweep;
+  edited.replace(edited.find("max_features: 15"), 16, "max_features: 12");
+  std::ofstream(graph) << edited;
+  r = isoring_run({"sweep", graph.string(), "--resume", out.string(), "-q"}, dir);
+  CAPTURE(r.said);
+  CHECK(r.code == 1);
+  CHECK(r.said.find("the graph file " + graph.string() + " changed since the sweep in " + out.string()) != std::string::npos);
+  CHECK(r.said.find((out / "graph.yaml").string()) != std::string::npos);
+  CHECK(rows_of(out).size() == 4);  // a refused resume leaves the folder as it was
+
+  // --force: the same folder, started again with the edited graph.
+  r = isoring_run({"sweep", graph.string(), "--resume", out.string(), "--force", "-q"}, dir);
+  CAPTURE(r.said);
+  CHECK(r.code == 0);
+  CHECK(rows_of(out).size() == 4);
+  CHECK(read_text(out / "graph.yaml") == edited);
+  // And a new sweep into a folder with results is refused with the ways on.
+  r = isoring_run({"sweep", graph.string(), "--out", out.string(), "-q"}, dir);
+  CHECK(r.code == 1);
+  CHECK(r.said.find("--force") != std::string::npos);
+}
+
+TEST_CASE("failed points run again on resume, and the exit code is 1 while one is failed") {
+  const fs::path dir = isoring::testing::fresh_dir("trust-retry");
+  const int n = creature_vertices(dir);
+  const fs::path graph = dir / "sweep.yaml", sym = dir / "truth.sym", out = dir / "out";
+  write_sym(sym, 3);  // too few lines: the error node fails when it runs
+  std::ofstream(graph) << kSweep;
+  const std::vector<std::string> args = {"sweep", graph.string(), "error.truth=[identity, 'sym:" + sym.string() + "']",
+                                         "radius=0.05", "affinity.sd1=0.1"};
+  auto with = [&](std::vector<std::string> more) {
+    std::vector<std::string> all = args;
+    all.insert(all.end(), more.begin(), more.end());
+    return all;
+  };
+  Ran r = isoring_run(with({"--out", out.string(), "-q"}), dir);
+  CAPTURE(r.said);
+  CHECK(r.code == 1);
+  CHECK(r.said.find("1 ok, 1 failed") != std::string::npos);
+  CHECK(r.said.find("--resume") != std::string::npos);
+
+  // Nothing fixed: the failed point runs again, fails again, and the exit code stays 1.
+  r = isoring_run({"sweep", graph.string(), "--resume", out.string(), "-q"}, dir);
+  CAPTURE(r.said);
+  CHECK(r.code == 1);
+  CHECK(r.said.find("0 ok, 1 failed (1 failed before, run again), 1 finished before") != std::string::npos);
+
+  // Fixed (the file only the failed point reads may change): it runs again and succeeds.
+  write_sym(sym, n);
+  r = isoring_run({"sweep", graph.string(), "--resume", out.string(), "-q"}, dir);
+  CAPTURE(r.said);
+  CHECK(r.code == 0);
+  CHECK(r.said.find("1 ok, 0 failed (1 failed before, run again), 1 finished before") != std::string::npos);
+  const auto rows = rows_of(out);
+  REQUIRE(rows.size() == 2);
+  for (const auto& row : rows) CHECK(row["status"] == "ok");
+  CHECK(read_text(out / "results.csv").find(",failed,") == std::string::npos);
+}
+
+TEST_CASE("with one thread, points finish in point order, so a stop keeps every row but the one running") {
+  const fs::path dir = isoring::testing::fresh_dir("trust-order");
+  const fs::path graph = dir / "sweep.yaml", out = dir / "out";
+  std::ofstream(graph) << isoring::testing::kSmallPairGraph + R"(
+sweep:
+  radius: [0.05, 0.06, 0.07]
+  affinity.sd1: [0.1, 0.2, 0.3]
+)";
+  const Ran r = isoring_run({"sweep", graph.string(), "--out", out.string(), "--threads", "1", "-q"}, dir);
+  REQUIRE(r.code == 0);
+  std::vector<int> order;
+  for (const auto& row : rows_of(out)) order.push_back(row["point"].get<int>());
+  CHECK(order == std::vector<int>{0, 1, 2, 3, 4, 5, 6, 7, 8});
+}
+
+TEST_CASE("without a terminal, a sweep writes progress lines at a steady interval; sweep.log names each line's point") {
+  const fs::path dir = isoring::testing::fresh_dir("trust-progress");
+  const fs::path graph = dir / "sweep.yaml", out = dir / "out";
+  std::ofstream(graph) << isoring::testing::kSmallPairGraph + R"(
+sweep:
+  radius: [0.05, 0.06]
+  affinity.sd1: {linspace: [0.05, 0.5, 40]}
+)";
+  // stderr is a file here, as under nohup or a job scheduler.
+  const Ran r = isoring_run({"sweep", graph.string(), "--out", out.string(), "--threads", "1", "--progress-every", "0.05"}, dir);
+  CAPTURE(r.said);
+  REQUIRE(r.code == 0);
+  const std::regex line(R"(isoring: sweep: (\d+)/80 points done(, [0-9.e+]+ points/s(, about \d+ (s|min) left)?|, \d+ s so far)\n)");
+  int lines = 0;
+  for (auto it = std::sregex_iterator(r.said.begin(), r.said.end(), line); it != std::sregex_iterator(); ++it) ++lines;
+  CHECK(lines >= 2);
+  CHECK(r.said.find("isoring: sweep: 80/80 points done") != std::string::npos);
+  CHECK(r.said.find('\r') == std::string::npos);
+  // -q: none.
+  const Ran quiet = isoring_run({"sweep", graph.string(), "--out", (dir / "quiet").string(), "--progress-every", "0.05", "-q"}, dir);
+  CHECK(quiet.said.find("points done") == std::string::npos);
+
+  const std::string log = read_text(out / "sweep.log");
+  CHECK(log.find("[point 0 and 79 more] [src] load computed") != std::string::npos);
+  CHECK(log.find("[point 41] [affinity] affinity computed") != std::string::npos);
+  CHECK(log.find("[point 0 and 39 more] [desc_src] descriptor computed") != std::string::npos);
+}
