@@ -98,6 +98,14 @@ std::string csv_of(const std::vector<nlohmann::json>& rows, const std::vector<Sw
   return out;
 }
 
+// Nodes with an output-file param (exports, pictures) write files; nothing else does.
+bool writes_files(const NodeType& type) {
+  return std::any_of(type.params.begin(), type.params.end(), [](const ParamSpec& p) { return p.output_file; });
+}
+
+// Where --point-folders puts a point's files, relative to the sweep folder.
+std::filesystem::path point_folder(int index) { return std::filesystem::path("points") / fmt::format("{:04d}", index); }
+
 // "12/600 points done (1 failed), 3.1 points/s, about 3 min left"
 std::string progress_text(int done, int failed, int total, double elapsed) {
   std::string s = fmt::format("{}/{} points done", done, total);
@@ -226,6 +234,10 @@ SweepSummary run_sweep(const SweepPlan& plan, const SweepOptions& options) {
     std::vector<std::string> keys = node_keys(point.graph);
     if (!options.cache)
       for (auto& k : keys) k += "#" + std::to_string(p);
+    // A node that writes files writes them into each point's own folder, so it is not shared.
+    if (options.point_folders)
+      for (size_t i = 0; i < keys.size(); ++i)
+        if (writes_files(*point.graph.nodes[i].type)) keys[i] += "#" + std::to_string(p);
     for (size_t i = 0; i < point.graph.nodes.size(); ++i) {
       const GraphNode& gn = point.graph.nodes[i];
       std::vector<std::string> input_keys;
@@ -246,6 +258,7 @@ SweepSummary run_sweep(const SweepPlan& plan, const SweepOptions& options) {
           u->reason = "cache off";
         else
           u->reason = key_difference(gn, *nodes[prev->second.index]->node, input_keys, prev->second.input_keys);
+        if (u->reason.empty()) u->reason = "the point's own files";
         last_of_id[gn.id] = Previous{it->second, input_keys};
         nodes.push_back(std::move(u));
       } else {
@@ -315,6 +328,7 @@ SweepSummary run_sweep(const SweepPlan& plan, const SweepOptions& options) {
                        {"overrides", point.overrides}, {"status", status}, {"error", error},
                        {"seconds", seconds}, {"node_seconds", node_seconds}, {"metrics", status == "ok" ? merge_metrics(records) : nlohmann::json::object()}};
     for (const auto& [name, label] : point.values) row["values"][name] = label;
+    if (options.point_folders) row["folder"] = point_folder(point.index).string();
     std::lock_guard lock(mutex);
     jsonl << dump_json(row) << "\n" << std::flush;
     rows.push_back(std::move(row));
@@ -352,8 +366,13 @@ SweepSummary run_sweep(const SweepPlan& plan, const SweepOptions& options) {
       const std::string tag = u.points.size() == 1 ? fmt::format("[point {}] ", u.points[0])
                                                    : fmt::format("[point {} and {} more] ", u.points[0], u.points.size() - 1);
       Log tagged(log, tag);
-      NodeOutcome outcome =
-          run_node_cached(*u.node, u.key, std::move(inputs), tagged, {}, &halt, options.disk, options.memory_budget_mib);
+      std::filesystem::path run_dir;
+      if (options.point_folders && writes_files(*u.node->type)) {
+        run_dir = dir / point_folder(u.points.front());
+        create_folder(run_dir, "point folder");
+      }
+      NodeOutcome outcome = run_node_cached(*u.node, u.key, std::move(inputs), tagged, run_dir, &halt, options.disk,
+                                            options.memory_budget_mib);
       u.seconds = outcome.seconds;
       u.reused = outcome.reused;
       if (outcome.ok) {

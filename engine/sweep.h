@@ -29,6 +29,7 @@ struct SweepOptions {
   bool force = false;             // discard the results out_dir holds and start again
   bool fail_fast = false;         // stop at the first failing point
   bool cache = true;              // false: every point computes every node itself
+  bool point_folders = false;     // exports and pictures write into points/NNNN/, one folder per point
   const DiskCache* disk = nullptr;
   bool progress = false;          // a progress line on stderr, rewritten in place (a terminal)
   double progress_every = 0;      // seconds between progress lines on stderr (no terminal); 0: none

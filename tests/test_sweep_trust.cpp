@@ -192,3 +192,34 @@ sweep:
   CHECK(log.find("[point 41] [affinity] affinity computed") != std::string::npos);
   CHECK(log.find("[point 0 and 39 more] [desc_src] descriptor computed") != std::string::npos);
 }
+
+TEST_CASE("--point-folders gives each point a folder with the files its exports write, as `isoring run` writes them") {
+  const fs::path dir = isoring::testing::fresh_dir("trust-point-folders");
+  const fs::path graph = dir / "sweep.yaml", out = dir / "out";
+  std::ofstream(graph) << isoring::testing::kSmallPairGraph
+                       << "  export:   {type: export_correspondences, in: {correspondences: match.correspondences, "
+                          "metrics: error.metrics}}\n"
+                       << "sweep:\n  affinity.sd1: [0.1, 0.3]\n";
+  Ran r = isoring_run({"sweep", graph.string(), "--point-folders", "--out", out.string(), "-q"}, dir);
+  CAPTURE(r.said);
+  REQUIRE(r.code == 0);
+  const auto rows = rows_of(out);
+  REQUIRE(rows.size() == 2);
+  for (const auto& row : rows) {
+    const fs::path folder = out / row["folder"].get<std::string>();
+    CHECK(folder == out / "points" / fmt::format("{:04d}", row["point"].get<int>()));
+    REQUIRE(fs::exists(folder / "correspondences.csv"));
+    // The point rerun on its own, with the overrides its row gives, writes the same file.
+    std::vector<std::string> args = {"run", graph.string()};
+    for (const auto& o : row["overrides"]) args.push_back(o.get<std::string>());
+    const fs::path alone = dir / fmt::format("alone-{}", row["point"].get<int>());
+    args.insert(args.end(), {"--out", alone.string(), "-q"});
+    REQUIRE(isoring_run(args, dir).code == 0);
+    CHECK(read_text(folder / "correspondences.csv") == read_text(alone / "correspondences.csv"));
+  }
+  CHECK(read_text(out / "points" / "0000" / "correspondences.csv") != read_text(out / "points" / "0001" / "correspondences.csv"));
+  // Without the option, points write no files.
+  r = isoring_run({"sweep", graph.string(), "--out", (dir / "plain").string(), "-q"}, dir);
+  CHECK(r.code == 0);
+  CHECK_FALSE(fs::exists(dir / "plain" / "points"));
+}

@@ -150,6 +150,7 @@ struct SweepArgs {
   double memory_budget = 0;
   double progress_every = 10;
   bool fail_fast = false, no_cache = false, quiet = false, verbose = false, force = false, dry_run = false;
+  bool point_folders = false;
 };
 
 // What --dry-run prints: each point's index, id and the overrides that `isoring run` would take.
@@ -218,6 +219,7 @@ int run_sweep_command(const std::string& file, SweepArgs args, const std::string
   options.threads = args.threads;
   options.fail_fast = args.fail_fast;
   options.cache = !args.no_cache;
+  options.point_folders = args.point_folders;
   options.disk = cache.get();
   options.memory_budget_mib = args.memory_budget;
   options.command_line = command_line;
@@ -302,6 +304,8 @@ int main(int argc, char** argv) {
   sweep->add_option("--threads", sweep_args.threads, "cap the worker threads (0: all cores)")->check(CLI::Range(0, 1024));
   sweep->add_flag("--fail-fast", sweep_args.fail_fast, "stop at the first failing point");
   sweep->add_flag("--no-cache", sweep_args.no_cache, "compute every node for every point");
+  sweep->add_flag("--point-folders", sweep_args.point_folders,
+                  "give each point a folder, points/NNNN/, for the files its export and picture nodes write");
   sweep->add_option("--cache", sweep_args.cache_dir, "also keep expensive node outputs in this folder across runs");
   sweep->add_option("--memory-budget", sweep_args.memory_budget, budget_help)->check(CLI::NonNegativeNumber);
   sweep->add_flag("--quiet,-q", sweep_args.quiet, "no progress line");
