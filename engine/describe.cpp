@@ -38,6 +38,9 @@ std::string describe_node_type(const NodeType& t) {
                                                                                        : to_string(p.default_value),
                        range.empty() ? "" : ", " + range, p.doc);
   }
+  out += "\nmetrics:\n";
+  if (t.metrics.empty()) out += "  (none)\n";
+  for (const auto& m : t.metrics) out += fmt::format("  {:<22} {}\n", m.name, m.doc);
   return out;
 }
 
@@ -56,6 +59,10 @@ std::string node_reference_markdown(const Registry& registry) {
         out += fmt::format("| `{}` | {} | `{}` | {} | {} |\n", p.name, kind_name(p.kind),
                            to_string(p.default_value).empty() ? "\"\"" : to_string(p.default_value), p.range_text(),
                            p.doc);
+    }
+    if (!t.metrics.empty()) {
+      out += "\n| metric | doc |\n|---|---|\n";
+      for (const auto& m : t.metrics) out += fmt::format("| `{}` | {} |\n", m.name, m.doc);
     }
   }
   return out;

@@ -54,6 +54,12 @@ struct Persistence {
   std::function<std::vector<Value>(std::istream& in, const std::vector<Value>& inputs, const Params& params)> load;
 };
 
+// A key the node writes to metrics.json (and a sweep's results), with what it means.
+struct MetricSpec {
+  std::string name;
+  std::string doc;
+};
+
 struct NodeType {
   std::string name;
   std::string doc;
@@ -62,6 +68,8 @@ struct NodeType {
   std::vector<PortSpec> inputs;
   std::vector<PortSpec> outputs;
   std::vector<ParamSpec> params;
+  // Every metric the node can write; `describe` lists them, and a test checks that runs write no other.
+  std::vector<MetricSpec> metrics;
   std::function<void(NodeContext&)> run;
   // Set for nodes worth keeping on disk (the expensive ones); others are recomputed.
   std::optional<Persistence> persistence;

@@ -35,6 +35,9 @@ NodeType affinity_node_type() {
       choice_param("conflicts", "zero", {"zero", "literal"},
                    "pairs sharing a feature: 0 as in Leordeanu-Hebert, or the thesis's literal formula"),
   };
+  t.metrics = {{"n_candidates", "candidate matches (source feature, target feature) the matrix is over"},
+               {"affinity_nonzeros", "non-zero entries of the affinity matrix"},
+               {"affinity_mib", "the matrix's size in MiB"}};
   t.run = [](NodeContext& ctx) {
     auto src = ctx.in<Features>("source");
     auto tgt = ctx.in<Features>("target");

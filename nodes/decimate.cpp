@@ -48,6 +48,9 @@ NodeType decimate_node_type() {
       real_param("ratio", 1.0, "fraction of the vertices to keep, used when vertices is 0 (1: unchanged)", 0.0, 1.0,
                  /*min_exclusive=*/true),
   };
+  t.metrics = {{"vertices", "vertices after decimation"},
+               {"faces", "faces after decimation"},
+               {"refused_faces", "collapses refused because they would have folded or degenerated a face"}};
   t.run = [](NodeContext& ctx) {
     auto mesh = ctx.in<Mesh>("mesh");
     const std::int64_t vertices = ctx.params().integer("vertices");

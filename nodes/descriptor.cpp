@@ -25,6 +25,7 @@ NodeType descriptor_node_type() {
       choice_param("area", "whole", {"whole", "partial"},
                    "whole triangles only (thesis), or also the part of a triangle inside the isoline"),
   };
+  t.metrics = {{"base_score_mean", "mean of the base ring's normalized area over the vicinities"}};
   t.run = [](NodeContext& ctx) {
     auto geo = ctx.in<Geodesics>("geodesics");
     const Surface& s = geo->mesh->surface;

@@ -36,6 +36,9 @@ NodeType discretize_node_type() {
       real_param("min_score", 0.0, "drop matches whose eigenvector entry is below this fraction of the largest", 0.0,
                  1.0),
   };
+  t.metrics = {{"ipfp_iterations", "refine: ipfp: iterations of the integer projected fixed point"},
+               {"ipfp_score", "refine: ipfp: the affinity score of the assignment it reached"},
+               {"consensus_size", "method: consensus: matches in the grown consensus"}};
   t.run = [](NodeContext& ctx) {
     auto s = ctx.in<Scores>("scores");
     const Affinity& a = *s->affinity;

@@ -176,6 +176,20 @@ NodeType error_node_type() {
                  "middle of them), so a dense map's far errors cost no propagation each (0: every error measured)",
                  0.0),
   };
+  // Each name gets the `prefix` param in front.
+  t.metrics = {{"n_matches", "matches scored (a dense map: one per source vertex)"},
+               {"e_max", "the target's geodesic diameter, in mesh units"},
+               {"mean_error", "mean geodesic error against the direct ground truth, over sqrt(target area)"},
+               {"mean_error_units", "mean_error in mesh units"},
+               {"mean_error_sym", "mean error against the left-right flipped ground truth"},
+               {"best_error", "the lower of mean_error and mean_error_sym"},
+               {"best_is_sym", "true when best_error is the flipped one"},
+               {"hit_0.05", "share of matches with error at or under 0.05 (of best_error's truth)"},
+               {"hit_0.10", "share at or under 0.10"},
+               {"hit_0.25", "share at or under 0.25"},
+               {"curve", "the cumulative error curve: share at or under each threshold 0, 0.01, ..., 0.25"},
+               {"n_with_truth", "matches whose source vertex has ground truth"},
+               {"errors_estimated", "exact_within > 0: errors taken from landmark bounds rather than measured"}};
   t.run = [](NodeContext& ctx) {
     auto c = ctx.in<Correspondences>("correspondences");
     auto g = ctx.in<Geodesics>("geodesics");

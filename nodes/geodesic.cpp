@@ -135,6 +135,8 @@ NodeType geodesic_node_type() {
                  "they are allocated (per node: a graph with two geodesic nodes may use twice as much)",
                  1.0),
   };
+  t.metrics = {{"map_mib", "mode: all_pairs: the distance map's size in MiB"},
+               {"mean_vicinity", "mean vertices per vicinity"}};
   t.run = [](NodeContext& ctx) {
     auto mesh = ctx.in<Mesh>("mesh");
     const Surface& s = mesh->surface;

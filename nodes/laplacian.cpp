@@ -51,6 +51,7 @@ NodeType laplacian_node_type() {
                  0.0, 0.1, true),
       real_param("memory_budget_mib", 4096, "refuse bases larger than this", 0.0),
   };
+  t.metrics = {{"eigenvalue_last", "the largest eigenvalue computed (unit-area shape)"}};
   t.run = [](NodeContext& ctx) {
     auto mesh = ctx.in<Mesh>("mesh");
     const int k = static_cast<int>(ctx.params().integer("eigenpairs"));

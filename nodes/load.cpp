@@ -96,6 +96,7 @@ NodeType load_node_type() {
       return "";
     return "no such file \"" + path + "\"";
   };
+  t.metrics = {{"vertices", "vertices of the mesh"}, {"faces", "faces of the mesh"}, {"area", "surface area, in mesh units squared"}};
   t.run = [](NodeContext& ctx) {
     const std::string& path = ctx.params().string("path");
     if (path.empty()) throw NodeError("param path is empty: give a mesh file or builtin:NAME");

@@ -21,6 +21,7 @@ NodeType nms_node_type() {
       int_param("max_features", 0,
                 "keep at most this many, spread out: the best scoring, then the farthest from those kept (0: all)", 0),
   };
+  t.metrics = {{"n_features", "features kept"}};
   t.run = [](NodeContext& ctx) {
     auto d = ctx.in<Descriptor>("descriptor");
     const auto& balls = d->geodesics->balls;

@@ -53,6 +53,7 @@ NodeType picture_descriptor_node_type() {
   t.outputs = {};
   t.params = picture_params("descriptor.png");
   t.params.push_back(int_param("ring", 0, "the ring to show, 1 = innermost (0: the base ring, the last)", 0));
+  t.metrics = {{"descriptor_range", "[low, high] of the base-ring scores the colours span"}};
   t.run = [](NodeContext& ctx) {
     auto ds = ctx.in<Descriptor>("source");
     auto dt = ctx.in<Descriptor>("target");

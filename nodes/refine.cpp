@@ -39,6 +39,9 @@ NodeType refine_node_type() {
                 1),
       int_param("iterations", 2, "leave-one-out re-placements of the anchors' images", 0, 20),
   };
+  t.metrics = {{"anchors_kept", "matches kept as trilateration anchors"},
+               {"refine_cost", "mean placement cost of the placed vertices (lower is better)"},
+               {"refine_hypotheses", "groups of anchors tried"}};
   t.run = [](NodeContext& ctx) {
     auto c = ctx.in<Correspondences>("correspondences");
     auto src = ctx.in<Geodesics>("source");

@@ -27,6 +27,8 @@ NodeType spectral_node_type() {
       int_param("max_iterations", 1000, "iteration cap", 1),
       real_param("tolerance", 1e-10, "convergence: relative change of the unit vector", 0.0, 1.0, true),
   };
+  t.metrics = {{"eigen_iterations", "iterations of the eigen solver"},
+               {"eigen_residual", "the leading eigenvector's residual"}};
   t.run = [](NodeContext& ctx) {
     auto a = ctx.in<Affinity>("affinity");
     auto s = std::make_shared<Scores>();

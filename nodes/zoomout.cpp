@@ -202,6 +202,22 @@ NodeType zoomout_node_type() {
       int_param("fmap_k", 40, "basis size of those two functional maps (at most the bases' eigenpairs - 1; fewer when the bases have fewer)", 2, 200),
       units_param(),
   };
+  t.metrics = {
+      {"orientation_agreeing", "share of the first start's matches whose orientation agrees with its majority"},
+      {"zoomout_residual", "mean fit of the winning run's samples in the final basis (lower is better)"},
+      {"zoomout_moved", "sparse matches whose target moved"},
+      {"zoomout_start", "the winning run's first basis size"},
+      {"zoomout_hypothesis", "which start map the winning run came from"},
+      {"zoomout_oriented", "1 when the winning start was the orientation-agreeing part of a map"},
+      {"zoomout_region", "1 when the winning start was the region map"},
+      {"zoomout_descriptors", "1 when the winning start was the descriptor functional map"},
+      {"zoomout_flipped", "1 when the winning start was a mirror twin"},
+      {"zoomout_runs", "runs tried (starts x first basis sizes)"},
+      {"zoomout_orthogonality", "|| C^T C - I ||_F / sqrt(k_end) of the winning map: near 0 when area-preserving"},
+      {"map_residual", "the same fit as zoomout_residual, readable without ground truth"},
+      {"map_orientation", "the dense map's orientation vote: +1 direct, -1 mirrored"},
+      {"orientation_trusted", "1 when both meshes' faces turn consistently, so left is told from right"},
+      {"direction_met", "1 when a run met the direction asked for; 0: the best of all won"}};
   t.run = [](NodeContext& ctx) {
     auto c = ctx.in<Correspondences>("correspondences");
     auto bs = ctx.in<LaplaceBasis>("source");

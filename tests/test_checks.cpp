@@ -8,6 +8,7 @@
 #include <doctest/doctest.h>
 #include <fmt/format.h>
 
+#include <algorithm>
 #include <chrono>
 #include <fstream>
 #include <vector>
@@ -173,4 +174,28 @@ TEST_CASE("small slips get messages that say what to do") {
   CHECK(r.said.find(swept.string() + " has a sweep: block, which run ignores") != std::string::npos);
   // sweep --help names the pairs mapping.
   CHECK(isoring_run({"sweep", "--help"}, dir).said.find("pairs='{file: FILE, dir: FOLDER}'") != std::string::npos);
+}
+
+TEST_CASE("describe lists the metrics a node writes, and a run of graphs/paper.yaml writes no undeclared one") {
+  const fs::path dir = isoring::testing::fresh_dir("checks-metrics");
+  const Ran r = isoring_run({"describe", "error"}, dir);
+  CHECK(r.code == 0);
+  CHECK(r.said.find("\nmetrics:\n") != std::string::npos);
+  CHECK(r.said.find("  best_error             the lower of mean_error and mean_error_sym\n") != std::string::npos);
+
+  std::ifstream in(isoring::testing::source_dir() / "graphs" / "paper.yaml");
+  const std::string text((std::istreambuf_iterator<char>(in)), std::istreambuf_iterator<char>());
+  const auto run = isoring::testing::run_snippet(text);
+  REQUIRE_MESSAGE(run.result.ok, run.result.error);
+  for (size_t i = 0; i < run.graph.nodes.size(); ++i) {
+    const auto& node = run.graph.nodes[i];
+    const std::string prefix = node.params.has("prefix") ? node.params.string("prefix") : "";
+    for (const auto& [key, value] : run.result.nodes[i].metrics.items()) {
+      CAPTURE(node.id);
+      CAPTURE(key);
+      const bool declared = std::any_of(node.type->metrics.begin(), node.type->metrics.end(),
+                                        [&](const auto& m) { return prefix + m.name == key; });
+      CHECK(declared);
+    }
+  }
 }

@@ -246,3 +246,19 @@ TEST_CASE("docs/adding-a-node.md: the scale node multiplies coordinates and keep
                                                 "  s: {type: scale, in: {mesh: src.mesh}, params: {factor: 0}}\n"),
                   isoring::engine::GraphError);
 }
+
+// The benchmark protocol lives beside the repository (../shared/BENCHMARK.md), not in it: a bare
+// "BENCHMARK.md" would send a reader looking for a file the repository does not have.
+TEST_CASE("docs and scripts name the benchmark protocol where it is, ../shared/BENCHMARK.md") {
+  std::vector<fs::path> files = {isoring::testing::source_dir() / "README.md"};
+  for (const char* folder : {"docs", "scripts"})
+    for (const auto& f : fs::directory_iterator(isoring::testing::source_dir() / folder))
+      if (f.is_regular_file()) files.push_back(f.path());
+  for (const auto& file : files) {
+    const std::string text = read_text(file);
+    for (size_t at = text.find("BENCHMARK.md"); at != std::string::npos; at = text.find("BENCHMARK.md", at + 1)) {
+      CAPTURE(file.string());
+      CHECK(text.compare(at < 10 ? 0 : at - 10, 10, "../shared/") == 0);
+    }
+  }
+}
