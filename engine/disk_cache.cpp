@@ -7,6 +7,7 @@
 
 #include <fmt/format.h>
 
+#include <algorithm>
 #include <chrono>
 #include <fstream>
 #include <sstream>
@@ -57,8 +58,52 @@ std::string_view verified_payload(const std::string& text, const std::string& ex
 }
 }  // namespace
 
-DiskCache::DiskCache(std::filesystem::path dir) : dir_(std::move(dir)) {
+DiskCache::DiskCache(std::filesystem::path dir, std::uintmax_t max_bytes) : dir_(std::move(dir)), max_bytes_(max_bytes) {
   create_folder(dir_, "cache folder");
+}
+
+namespace {
+// An entry's file: the 32 hex digits of a node key and ".bin"; anything else in the folder is not ours.
+bool is_entry(const std::filesystem::directory_entry& f) {
+  const std::string name = f.path().filename().string();
+  if (name.size() != 36 || name.substr(32) != ".bin") return false;
+  std::error_code ec;
+  return f.is_regular_file(ec) && name.find_first_not_of("0123456789abcdef") == 32;
+}
+}  // namespace
+
+DiskCache::Usage DiskCache::usage() const {
+  Usage u;
+  std::error_code ec;
+  for (const auto& f : std::filesystem::directory_iterator(dir_, ec))
+    if (is_entry(f)) ++u.entries, u.bytes += f.file_size(ec);
+  return u;
+}
+
+int DiskCache::prune(std::uintmax_t max_bytes) const {
+  struct Entry {
+    std::filesystem::file_time_type used;
+    std::uintmax_t bytes;
+    std::filesystem::path path;
+  };
+  std::vector<Entry> entries;
+  std::uintmax_t total = 0;
+  std::error_code ec;
+  for (const auto& f : std::filesystem::directory_iterator(dir_, ec))
+    if (is_entry(f)) {
+      entries.push_back({f.last_write_time(ec), f.file_size(ec), f.path()});
+      total += entries.back().bytes;
+    }
+  std::sort(entries.begin(), entries.end(), [](const Entry& a, const Entry& b) { return a.used < b.used; });
+  int removed = 0;
+  for (const auto& e : entries) {
+    if (total <= max_bytes) break;
+    // Another process may have removed it first: either way it is gone.
+    std::filesystem::remove(e.path, ec);
+    total -= std::min(total, e.bytes);
+    ++removed;
+  }
+  return removed;
 }
 
 std::optional<NodeOutcome> DiskCache::load(const GraphNode& node, const std::string& key,
@@ -81,6 +126,7 @@ std::optional<NodeOutcome> DiskCache::load(const GraphNode& node, const std::str
     if (outcome.outputs.size() != node.type->outputs.size()) throw std::runtime_error("wrong number of outputs");
     outcome.ok = true;
     outcome.reused = "disk";
+    std::filesystem::last_write_time(path, std::filesystem::file_time_type::clock::now(), ec);  // recently used
     outcome.seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
     return outcome;
   } catch (const std::exception& e) {
@@ -100,6 +146,7 @@ void DiskCache::save(const GraphNode& node, const std::string& key, const NodeOu
     AtomicFile file(path_of(key));
     file.stream() << header(node, key) << "\n" << "sha256 " << sha256_hex(body) << " " << body.size() << "\n" << body;
     file.commit();
+    if (max_bytes_ > 0) prune(max_bytes_);
   } catch (const std::exception& e) {
     log.line(fmt::format("[{}] warning: cannot keep it in the cache: {}", node.id, e.what()));
   }

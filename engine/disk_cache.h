@@ -1,6 +1,7 @@
-// The on-disk cache: outputs of node types that declare Persistence (the geodesic node), one file per
-// key in a folder, written atomically, so a later run or sweep with the same key reads them instead
-// of recomputing. An unreadable or stale entry is a miss with a warning, never an error.
+// The on-disk cache: outputs of node types that declare Persistence (the geodesic and laplacian
+// nodes), one file per key in a folder, written atomically, so a later run or sweep with the same key
+// reads them instead of recomputing. An unreadable or stale entry is a miss with a warning, never an
+// error. The folder can be bounded: past the bound, the least recently used entries are removed.
 #pragma once
 
 #include "engine/log.h"
@@ -14,8 +15,19 @@ namespace isoring::engine {
 
 class DiskCache {
  public:
-  explicit DiskCache(std::filesystem::path dir);  // creates the folder; throws naming it on failure
+  // Creates the folder; throws naming it on failure. `max_bytes` 0: no bound.
+  explicit DiskCache(std::filesystem::path dir, std::uintmax_t max_bytes = 0);
   const std::filesystem::path& dir() const { return dir_; }
+
+  struct Usage {
+    int entries = 0;
+    std::uintmax_t bytes = 0;
+  };
+  Usage usage() const;
+  // Removes the least recently used entries (read or written) until the rest fit in `max_bytes`; only
+  // the cache's own entry files are touched. Returns how many were removed.
+  int prune(std::uintmax_t max_bytes) const;
+  int clear() const { return prune(0); }
 
   // The cached outcome of `node` under `key`, or nothing.
   std::optional<NodeOutcome> load(const GraphNode& node, const std::string& key, const std::vector<Value>& inputs,
@@ -26,6 +38,7 @@ class DiskCache {
  private:
   std::filesystem::path path_of(const std::string& key) const { return dir_ / (key + ".bin"); }
   std::filesystem::path dir_;
+  std::uintmax_t max_bytes_;
 };
 
 // Runs `node`, or reads it from `disk` (may be null) when its type persists and the key is there;

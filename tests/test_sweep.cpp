@@ -5,6 +5,7 @@
 #include "engine/graph_loader.h"
 #include "engine/node_key.h"
 #include "engine/sweep.h"
+#include "nodes/types.h"
 #include "tests/node_runner.h"
 
 #include <doctest/doctest.h>
@@ -324,4 +325,32 @@ TEST_CASE("the disk cache keeps geodesics between runs and shrugs off a corrupt 
   REQUIRE(third.ok);
   CHECK(third.nodes[geo].reused.empty());
   CHECK(third.metrics == first.metrics);
+}
+
+TEST_CASE("the disk cache keeps Laplace-Beltrami bases too, read back exactly") {
+  const std::string graph = R"(nodes:
+  src: {type: load, params: {path: builtin:creature}}
+  lap: {type: laplacian, in: {mesh: src.mesh}, params: {eigenpairs: 12}}
+)";
+  Graph g = load_graph_text(graph, "g.yaml", {});
+  fs::path dir = isoring::testing::fresh_dir("sweep-disk-cache-basis");
+  DiskCache cache(dir);
+  RunOptions options;
+  options.cache = &cache;
+  RunResult first = execute(g, options);
+  REQUIRE(first.ok);
+  RunResult second = execute(g, options);
+  REQUIRE(second.ok);
+  const int lap = g.index_of("lap");
+  CHECK(first.nodes[lap].reused.empty());
+  CHECK(second.nodes[lap].reused == "disk");
+  const auto a = first.output<isoring::LaplaceBasis>(g, "lap", "basis"), b = second.output<isoring::LaplaceBasis>(g, "lap", "basis");
+  REQUIRE(a);
+  REQUIRE(b);
+  CHECK(a->eigenvalues == b->eigenvalues);
+  CHECK(a->vectors == b->vectors);
+  CHECK(second.metrics == first.metrics);
+  // Another eigenpair count is another key: computed, not read.
+  Graph other = load_graph_text(graph, "g.yaml", {"lap.eigenpairs=10"});
+  CHECK(execute(other, options).nodes[lap].reused.empty());
 }

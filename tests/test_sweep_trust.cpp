@@ -9,6 +9,8 @@
 #include <fmt/format.h>
 #include <nlohmann/json.hpp>
 
+#include <algorithm>
+#include <chrono>
 #include <fstream>
 #include <regex>
 #include <vector>
@@ -222,4 +224,36 @@ TEST_CASE("--point-folders gives each point a folder with the files its exports 
   r = isoring_run({"sweep", graph.string(), "--out", (dir / "plain").string(), "-q"}, dir);
   CHECK(r.code == 0);
   CHECK_FALSE(fs::exists(dir / "plain" / "points"));
+}
+
+TEST_CASE("the disk cache is bounded by --cache-max-mib, and `isoring cache` shows, trims and clears it") {
+  const fs::path dir = isoring::testing::fresh_dir("trust-cache");
+  const fs::path graph = dir / "pair.yaml", cache = dir / "cache";
+  std::ofstream(graph) << isoring::testing::kSmallPairGraph;
+  REQUIRE(isoring_run({"run", graph.string(), "--cache", cache.string(), "--out", (dir / "run1").string(), "-q"}, dir).code == 0);
+  std::vector<fs::path> entries;
+  std::uintmax_t largest = 0;
+  for (const auto& f : fs::directory_iterator(cache)) entries.push_back(f.path()), largest = std::max(largest, f.file_size());
+  REQUIRE(entries.size() == 2);  // the two geodesic nodes
+  std::ofstream(cache / "notes.txt") << "not an entry\n";
+  Ran r = isoring_run({"cache", cache.string()}, dir);
+  CHECK(r.said.find(cache.string() + ": 2 entries, ") == 0);
+
+  // Trimmed: the least recently used goes first.
+  fs::last_write_time(entries[1], fs::last_write_time(entries[0]) - std::chrono::hours(1));
+  r = isoring_run({"cache", cache.string(), "--max-mib", fmt::format("{}", (largest + 100) / (1024.0 * 1024.0))}, dir);
+  CAPTURE(r.said);
+  CHECK(r.said.find(": 1 entry, ") != std::string::npos);
+  CHECK(r.said.find("(1 removed)") != std::string::npos);
+  CHECK(fs::exists(entries[0]));
+  CHECK_FALSE(fs::exists(entries[1]));
+  r = isoring_run({"cache", cache.string(), "--clear"}, dir);
+  CHECK(r.said.find(": 0 entries, 0.0 MiB (1 removed)") != std::string::npos);
+  CHECK(fs::exists(cache / "notes.txt"));
+
+  // Bounded while it runs: room for one entry, so the other is removed as the second is written.
+  const std::string bound = fmt::format("{}", (largest + 100) / (1024.0 * 1024.0));
+  REQUIRE(isoring_run({"run", graph.string(), "--cache", cache.string(), "--cache-max-mib", bound, "--out",
+                       (dir / "run2").string(), "-q"}, dir).code == 0);
+  CHECK(isoring_run({"cache", cache.string()}, dir).said.find(": 1 entry, ") != std::string::npos);
 }

@@ -84,8 +84,25 @@ void print_metrics(const nlohmann::json& metrics) {
   }
 }
 
+double g_cache_max_mib = 0;  // --cache-max-mib of run and sweep
+
 std::unique_ptr<DiskCache> open_cache(const std::string& dir) {
-  return dir.empty() ? nullptr : std::make_unique<DiskCache>(dir);
+  return dir.empty() ? nullptr
+                     : std::make_unique<DiskCache>(dir, static_cast<std::uintmax_t>(g_cache_max_mib * 1024 * 1024));
+}
+
+// `isoring cache DIR`: what the cache holds; --max-mib trims it, --clear empties it.
+int cache_command(const std::string& dir, bool clear, double max_mib) {
+  std::error_code ec;
+  if (!std::filesystem::is_directory(dir, ec)) throw std::runtime_error(dir + ": no such cache folder");
+  const DiskCache cache(dir);
+  int removed = 0;
+  if (clear) removed = cache.clear();
+  else if (max_mib >= 0) removed = cache.prune(static_cast<std::uintmax_t>(max_mib * 1024 * 1024));
+  const DiskCache::Usage u = cache.usage();
+  std::cout << fmt::format("{}: {} entr{}, {:.1f} MiB{}\n", dir, u.entries, u.entries == 1 ? "y" : "ies",
+                           u.bytes / (1024.0 * 1024.0), removed ? fmt::format(" ({} removed)", removed) : "");
+  return 0;
 }
 
 // Whether the graph file has a top-level `sweep:` key (the file has been validated already).
@@ -278,7 +295,11 @@ int main(int argc, char** argv) {
       ->check(CLI::Range(0, 1024));
   run->add_flag("--quiet,-q", quiet, "no progress log on stderr");
   std::string cache_dir;
-  run->add_option("--cache", cache_dir, "keep expensive node outputs (geodesics) in this folder and reuse them");
+  run->add_option("--cache", cache_dir,
+                  "keep expensive node outputs (geodesics, Laplacian bases) in this folder and reuse them");
+  const char* cache_max_help = "bound the --cache folder: past this many MiB the least recently used entries are "
+                               "removed (0: no bound)";
+  run->add_option("--cache-max-mib", g_cache_max_mib, cache_max_help)->check(CLI::NonNegativeNumber);
   double memory_budget = 0;
   const char* budget_help = "refuse, before allocating, any node's big allocation (a mesh, geodesics, a basis, an "
                             "affinity matrix) that would take the process past this many MiB (0: no limit)";
@@ -307,6 +328,7 @@ int main(int argc, char** argv) {
   sweep->add_flag("--point-folders", sweep_args.point_folders,
                   "give each point a folder, points/NNNN/, for the files its export and picture nodes write");
   sweep->add_option("--cache", sweep_args.cache_dir, "also keep expensive node outputs in this folder across runs");
+  sweep->add_option("--cache-max-mib", g_cache_max_mib, cache_max_help)->check(CLI::NonNegativeNumber);
   sweep->add_option("--memory-budget", sweep_args.memory_budget, budget_help)->check(CLI::NonNegativeNumber);
   sweep->add_flag("--quiet,-q", sweep_args.quiet, "no progress line");
   sweep->add_option("--metric", sweep_args.metric,
@@ -331,6 +353,15 @@ int main(int argc, char** argv) {
   compare->add_option("a", compare_a, "a run or sweep folder")->required();
   compare->add_option("b", compare_b, "another of the same kind")->required();
   compare->add_option("--metric", compare_metric, "for sweeps: the metric compared point by point (default best_error)");
+
+  std::string cache_folder;
+  bool cache_clear = false;
+  double cache_max_mib = -1;
+  auto* cache = app.add_subcommand("cache", "Show what a --cache folder holds; trim or empty it");
+  cache->add_option("dir", cache_folder, "the cache folder")->required();
+  cache->add_flag("--clear", cache_clear, "remove every entry (other files in the folder are left)");
+  cache->add_option("--max-mib", cache_max_mib, "remove the least recently used entries until the rest fit")
+      ->check(CLI::NonNegativeNumber);
 
   auto* nodes = app.add_subcommand("nodes", "List the node types with their ports");
   nodes->add_flag("--markdown", markdown, "print the full reference as Markdown");
@@ -392,6 +423,7 @@ int main(int argc, char** argv) {
       std::cout << fmt::format("{}: ok, {} nodes{}\n", graph_file, graph.nodes.size(), sweep_note);
       return 0;
     }
+    if (*cache) return cache_command(cache_folder, cache_clear, cache_max_mib);
     if (*compare) {
       std::cout << compare_folders(compare_a, compare_b, compare_metric);
       return 0;
