@@ -258,7 +258,7 @@ SweepSummary run_sweep(const SweepPlan& plan, const SweepOptions& options) {
           u->reason = "cache off";
         else
           u->reason = key_difference(gn, *nodes[prev->second.index]->node, input_keys, prev->second.input_keys);
-        if (u->reason.empty()) u->reason = "the point's own files";
+        if (u->reason.empty() && options.point_folders && writes_files(*gn.type)) u->reason = "the point's own files";
         last_of_id[gn.id] = Previous{it->second, input_keys};
         nodes.push_back(std::move(u));
       } else {
