@@ -11,8 +11,11 @@
 
 #include <algorithm>
 #include <chrono>
+#include <csignal>
 #include <fstream>
 #include <regex>
+#include <sys/wait.h>
+#include <thread>
 #include <vector>
 
 namespace {
@@ -256,4 +259,40 @@ TEST_CASE("the disk cache is bounded by --cache-max-mib, and `isoring cache` sho
   REQUIRE(isoring_run({"run", graph.string(), "--cache", cache.string(), "--cache-max-mib", bound, "--out",
                        (dir / "run2").string(), "-q"}, dir).code == 0);
   CHECK(isoring_run({"cache", cache.string()}, dir).said.find(": 1 entry, ") != std::string::npos);
+}
+
+TEST_CASE("a sweep stopped, its graph edited, then resumed: the resume is refused and the kept rows stay") {
+  const fs::path dir = isoring::testing::fresh_dir("trust-stop-edit");
+  const fs::path graph = dir / "sweep.yaml", out = dir / "out";
+  const std::string text = isoring::testing::kSmallPairGraph + "\nsweep:\n  affinity.sd1: {linspace: [0.05, 0.5, 600]}\n";
+  std::ofstream(graph) << text;
+  const pid_t pid = isoring::testing::spawn({ISORING_BINARY, "sweep", graph.string(), "--out", out.string(), "--threads", "1", "-q"});
+  // Stopped once a few rows are in.
+  const auto deadline = std::chrono::steady_clock::now() + std::chrono::seconds(120);
+  while (rows_of(out).size() < 3 && std::chrono::steady_clock::now() < deadline) {
+    int status = 0;
+    if (waitpid(pid, &status, WNOHANG) == pid) FAIL("the sweep ended before it could be stopped");
+    std::this_thread::sleep_for(std::chrono::milliseconds(5));
+  }
+  kill(pid, SIGINT);
+  CHECK(isoring::testing::wait_exit(pid) == 1);
+  const std::string kept = read_text(out / "results.jsonl");
+  const size_t rows = rows_of(out).size();
+  REQUIRE(rows >= 3);
+  REQUIRE(rows < 600);
+  std::string edited = text;
+  edited.replace(edited.find("max_features: 15"), 16, "max_features: 14");
+  std::ofstream(graph) << edited;
+  const Ran r = isoring_run({"sweep", graph.string(), "--resume", out.string(), "-q"}, dir);
+  CAPTURE(r.said);
+  CHECK(r.code == 1);
+  CHECK(r.said.find("changed since the sweep in " + out.string() + " started") != std::string::npos);
+  CHECK(read_text(out / "results.jsonl") == kept);
+  // Restored, it resumes where it stopped.
+  std::ofstream(graph) << text;
+  const Ran resumed = isoring_run({"sweep", graph.string(), "--resume", out.string(), "-q"}, dir);
+  CAPTURE(resumed.said);
+  CHECK(resumed.code == 0);
+  CHECK(resumed.said.find(fmt::format("{} finished before", rows)) != std::string::npos);
+  CHECK(rows_of(out).size() == 600);
 }

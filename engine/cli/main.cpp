@@ -339,7 +339,7 @@ int main(int argc, char** argv) {
                     "A,B: the two axes report.html crosses (default the first two other than pairs)");
   sweep->add_flag("--verbose,-v", sweep_args.verbose, "print each computation and why it ran (always in sweep.log)");
 
-  auto* validate = app.add_subcommand("validate", "Check a graph file without running it");
+  auto* validate = app.add_subcommand("validate", "Check a graph file, and its sweep block, without running it");
   validate->add_option("graph", graph_file, "the graph file (YAML)")->required();
   validate->add_option("overrides", overrides, "NAME=VALUE for a var, NODE.PARAM=VALUE for a node param");
 
@@ -369,7 +369,7 @@ int main(int argc, char** argv) {
   nodes->add_flag("--markdown", markdown, "print the full reference as Markdown");
 
   std::string type_name;
-  auto* describe = app.add_subcommand("describe", "Show a node type's ports and params");
+  auto* describe = app.add_subcommand("describe", "Show a node type's ports, params and metrics");
   describe->add_option("type", type_name, "the node type")->required();
 
   std::string mesh_path;
