@@ -2,6 +2,8 @@
 
 #include <fmt/format.h>
 
+#include <algorithm>
+
 namespace isoring::engine {
 
 namespace {
@@ -32,6 +34,23 @@ void check_inputs(const Graph& graph) {
       throw GraphError(where, "nodes." + node.id + ".params." + spec.name,
                        problem + (given == node.given.end() ? "" : origin(graph, given->second.first)));
     }
+}
+
+void check_inputs(const SweepPlan& plan) {
+  const bool pairs = std::any_of(plan.axes.begin(), plan.axes.end(), [](const auto& a) { return a.name == "pairs"; });
+  for (const auto& point : plan.points) {
+    try {
+      check_inputs(point.graph);
+    } catch (const GraphError& e) {
+      // A mesh that a pairs line names is missing: perhaps the list lives away from the meshes.
+      const bool mesh = pairs && e.key_path().ends_with(".params.path");
+      throw GraphError(e.where(), e.key_path(),
+                       (point.id.empty() ? "" : "sweep point " + point.id + ": ") + e.message() +
+                           (mesh ? "; a pairs file's meshes are looked for beside it unless its dir is given: "
+                                   "pairs='{file: FILE, dir: FOLDER}'"
+                                 : ""));
+    }
+  }
 }
 
 }  // namespace isoring::engine

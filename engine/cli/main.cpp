@@ -196,21 +196,7 @@ int run_sweep_command(const std::string& file, SweepArgs args, const std::string
     }
   }
   SweepPlan plan = plan_sweep(file, args.arguments);
-  // Missing meshes and bad ground-truth specs, of every point, before any point runs.
-  for (const auto& point : plan.points) {
-    try {
-      check_inputs(point.graph);
-    } catch (const GraphError& e) {
-      // A mesh that a pairs line names is missing: perhaps the list lives away from the meshes.
-      const bool pairs = std::any_of(plan.axes.begin(), plan.axes.end(), [](const auto& a) { return a.name == "pairs"; }) &&
-                         e.key_path().ends_with(".params.path");
-      throw GraphError(e.where(), e.key_path(),
-                       (point.id.empty() ? "" : "sweep point " + point.id + ": ") + e.message() +
-                           (pairs ? "; a pairs file's meshes are looked for beside it unless its dir is given: "
-                                    "pairs='{file: FILE, dir: FOLDER}'"
-                                  : ""));
-    }
-  }
+  check_inputs(plan);
   SweepReportChoices report;
   report.metric = args.metric;
   if (!args.cross.empty()) {
