@@ -102,6 +102,8 @@ std::string table(const std::vector<std::vector<std::string>>& rows) {
 
 std::string compare_runs(const fs::path& a, const fs::path& b) {
   const nlohmann::json ma = read_json(a / "metrics.json"), mb = read_json(b / "metrics.json");
+  for (const auto& [dir, m] : {std::pair{a, &ma}, std::pair{b, &mb}})
+    if (!m->is_object()) throw std::runtime_error((dir / "metrics.json").string() + ": not a JSON object of metrics");
   std::vector<std::vector<std::string>> rows{{"metric", "A", "B", "B - A"}};
   for (const auto& m : metric_names(ma, mb)) {
     const nlohmann::json va = ma.contains(m) ? ma[m] : nlohmann::json(), vb = mb.contains(m) ? mb[m] : nlohmann::json();
@@ -114,7 +116,7 @@ std::string compare_sweeps(const fs::path& a, const fs::path& b, std::string met
   const auto ra = read_rows(a / "results.jsonl"), rb = read_rows(b / "results.jsonl");
   auto has = [](const std::map<std::string, nlohmann::json>& rows, const std::string& m) {
     for (const auto& [_, r] : rows)
-      if (r.contains("metrics") && r["metrics"].contains(m)) return true;
+      if (r.contains("metrics") && r["metrics"].is_object() && r["metrics"].contains(m)) return true;
     return false;
   };
   if (metric.empty()) metric = has(ra, "best_error") || has(rb, "best_error") ? "best_error" : "mean_error";
@@ -122,7 +124,8 @@ std::string compare_sweeps(const fs::path& a, const fs::path& b, std::string met
     throw std::runtime_error(fmt::format("no row of {} or {} has the metric \"{}\"", a.string(), b.string(), metric));
   auto value = [&](const nlohmann::json& r) -> nlohmann::json {
     if (r.value("status", "") != "ok") return r.value("status", "");
-    return r["metrics"].contains(metric) ? r["metrics"][metric] : nlohmann::json();
+    return r.contains("metrics") && r["metrics"].is_object() && r["metrics"].contains(metric) ? r["metrics"][metric]
+                                                                                             : nlohmann::json();
   };
   std::vector<std::vector<std::string>> rows{{"point", "A " + metric, "B " + metric, "B - A"}};
   std::vector<double> va, vb;

@@ -32,6 +32,8 @@ void check_pins(const nlohmann::json& recorded, const nlohmann::json& now, const
   for (const auto* p : kept) graphs.push_back(&p->graph);
   const std::set<std::string> read_by_kept = input_names(graphs);
   for (const auto& f : recorded["inputs"]) {
+    if (!f.is_object() || !f.contains("path") || !f["path"].is_string() || !f.contains("sha256") || !f["sha256"].is_string())
+      continue;  // a hand-edited record: nothing to compare
     const std::string path = f.value("path", ""), before = f.value("sha256", "");
     if (path.empty() || !read_by_kept.count(path)) continue;
     const std::string digest = file_content_hash(path);

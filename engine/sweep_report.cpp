@@ -135,11 +135,14 @@ std::string cross_html(const CrossTable& t) {
 
 std::string report_metric(const std::vector<nlohmann::json>& rows, const std::string& chosen) {
   if (!chosen.empty()) return chosen;
+  auto has_metrics = [](const nlohmann::json& r) {
+    return r.value("status", "") == "ok" && r.contains("metrics") && r["metrics"].is_object();
+  };
   for (const char* m : {"best_error", "mean_error"})
     for (const auto& r : rows)
-      if (r.value("status", "") == "ok" && r["metrics"].contains(m)) return m;
+      if (has_metrics(r) && r["metrics"].contains(m)) return m;
   for (const auto& r : rows)
-    if (r.value("status", "") == "ok")
+    if (has_metrics(r))
       for (const auto& [k, v] : r["metrics"].items())
         if (v.is_number()) return k;
   return "";
