@@ -1,5 +1,5 @@
 // Running a graph's nodes on a oneTBB flow graph: each node once all of its producers have finished,
-// independent branches at once. The executor (with critical-path priorities) and the sweep (without)
+// independent branches at once. The executor (with critical-path priorities) and the sweep (with point-order ones)
 // both schedule through this.
 #pragma once
 
@@ -20,7 +20,7 @@ std::vector<unsigned> chain_priorities(const std::vector<std::vector<int>>& prod
 // Calls task(i) for every node, each after all of its producers' tasks returned. Throws
 // std::invalid_argument, before running anything, for a producer that is not another node or a cycle. Among ready nodes, a
 // higher `priorities[i]` goes first; empty: no priorities (oneTBB's own order, which finishes a branch
-// it has started before it starts another: what a sweep wants, so that its points end one by one).
+// it has started before it starts another, but picks among ready branches last first).
 // An exception thrown by a task cancels the nodes not yet started and is rethrown here once the running
 // ones have finished.
 void run_dag(const std::vector<std::vector<int>>& producers, const std::function<void(size_t)>& task,

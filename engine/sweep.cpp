@@ -401,7 +401,7 @@ SweepSummary run_sweep(const SweepPlan& plan, const SweepOptions& options) {
   std::vector<std::vector<int>> producers;
   for (const auto& u : nodes) producers.push_back(u->producers);
   // Ready nodes of earlier points go first, so points finish in point order, a few at a time, and a
-  // stop keeps the rows of all but the few in flight (all at once, a stop at a third kept none).
+  // stop keeps a prefix of the points (oneTBB's own order finished one thread's points last first).
   std::vector<unsigned> priorities;
   for (const auto& u : nodes) priorities.push_back(static_cast<unsigned>(plan.points.size() - u->points.front()));
   auto body = [&] {
