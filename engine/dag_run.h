@@ -1,6 +1,6 @@
 // Running a graph's nodes on a oneTBB flow graph: each node once all of its producers have finished,
-// independent branches at once. The executor (with critical-path priorities) and the sweep (with point-order ones)
-// both schedule through this.
+// independent branches at once. The executor (with critical-path priorities) and the sweep (with
+// point-order ones) both schedule through this.
 #pragma once
 
 #include <cstddef>
