@@ -150,6 +150,15 @@ endif()
 file(GLOB ISORING_ENGINE_SOURCES CONFIGURE_DEPENDS engine/*.cpp)
 add_library(isoring_engine OBJECT ${ISORING_ENGINE_SOURCES})
 target_link_libraries(isoring_engine PUBLIC isoring_interface PRIVATE isoring_internal)
+# The git commit, for the provenance run and sweep folders record: regenerated at every build.
+find_package(Git QUIET)
+set(ISORING_BUILD_INFO ${CMAKE_CURRENT_BINARY_DIR}/generated/isoring_build_info.h)
+add_custom_target(isoring_build_info
+                  COMMAND ${CMAKE_COMMAND} -DSOURCE_DIR=${CMAKE_CURRENT_SOURCE_DIR} -DOUT=${ISORING_BUILD_INFO}
+                          -DGIT_EXECUTABLE=${GIT_EXECUTABLE} -P ${CMAKE_CURRENT_SOURCE_DIR}/cmake/build_info.cmake
+                  BYPRODUCTS ${ISORING_BUILD_INFO} VERBATIM)
+add_dependencies(isoring_engine isoring_build_info)
+target_include_directories(isoring_engine PRIVATE ${CMAKE_CURRENT_BINARY_DIR}/generated)
 file(GLOB ISORING_NODE_SOURCES CONFIGURE_DEPENDS nodes/*.cpp)
 add_library(isoring_nodes OBJECT ${ISORING_NODE_SOURCES})
 target_link_libraries(isoring_nodes PUBLIC isoring_interface PRIVATE isoring_internal)

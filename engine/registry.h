@@ -62,6 +62,12 @@ struct ContractProblem {
 };
 class ContractView;  // engine/contract.h
 
+// A key the node writes to metrics.json (and a sweep's results), with what it means.
+struct MetricSpec {
+  std::string name;
+  std::string doc;
+};
+
 struct NodeType {
   std::string name;
   std::string doc;
@@ -70,6 +76,8 @@ struct NodeType {
   std::vector<PortSpec> inputs;
   std::vector<PortSpec> outputs;
   std::vector<ParamSpec> params;
+  // Every metric the node can write; `describe` lists them, and a test checks that runs write no other.
+  std::vector<MetricSpec> metrics;
   std::function<void(NodeContext&)> run;
   // Checks that no single param's spec can make (one param against another, against the build, or
   // against an upstream node's params), run by the loader so `isoring validate` reports them before

@@ -89,6 +89,15 @@ NodeType load_node_type() {
           "procedural one from builtin:NAME (creature, creature-bent, creature-fine, creature-fine-bent)";
   t.outputs = {port<Mesh>("mesh", "the mesh, validated")};
   t.params = {string_param("path", "", "mesh file, relative to the working directory, or builtin:NAME")};
+  // Before any node runs: a missing mesh is named at once, not after the other half of the graph ran.
+  t.params[0].check_input = [](const std::string& path) -> std::string {
+    std::error_code ec;
+    if (path.empty() || path.rfind("builtin:", 0) == 0 ||
+        std::filesystem::exists(std::filesystem::symlink_status(path, ec)))
+      return "";
+    return "no such file \"" + path + "\"";
+  };
+  t.metrics = {{"vertices", "vertices of the mesh"}, {"faces", "faces of the mesh"}, {"area", "surface area, in mesh units squared"}};
   t.check = [](const ContractView& view) -> std::optional<ContractProblem> {
     if (view.params().string("path").empty())
       return ContractProblem{"path", "param path is empty: give a mesh file or builtin:NAME"};

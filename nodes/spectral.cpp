@@ -28,6 +28,8 @@ NodeType spectral_node_type() {
       int_param("max_iterations", 1000, "iteration cap", 1),
       real_param("tolerance", 1e-10, "convergence: relative change of the unit vector", 0.0, 1.0, true),
   };
+  t.metrics = {{"eigen_iterations", "iterations of the eigen solver"},
+               {"eigen_residual", "the leading eigenvector's residual"}};
   t.check = [](const ContractView& view) -> std::optional<ContractProblem> {
     if (view.params().string("solver") == "lanczos" && !spectral::lanczos_available())
       return ContractProblem{"solver", "solver lanczos needs Spectra, and this build has none; use solver: power"};
