@@ -54,7 +54,6 @@ class NodeContext {
   bool has_run_folder() const { return !run_dir_.empty(); }
   const std::filesystem::path& run_folder() const { return run_dir_; }
   void write_file(const std::string& name, const std::string& contents);
-  void note_file(const std::string& name) { files_.push_back(name); }  // for files a node wrote itself
 
   void info(const std::string& message) { log_.line("[" + id() + "] " + message); }
   void warn(const std::string& message) { log_.line("[" + id() + "] warning: " + message); }

@@ -23,7 +23,6 @@ class Log {
   // Throws std::runtime_error naming the file when it cannot be opened, or is a symbolic link.
   void open_file(const std::filesystem::path& path);
   void line(const std::string& text);
-  void set_quiet(bool quiet) { to_stderr_ = !quiet; }
 
   template <class... Args>
   void info(fmt::format_string<Args...> f, Args&&... args) {

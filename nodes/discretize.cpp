@@ -29,6 +29,8 @@ NodeType discretize_node_type() {
                    "candidates that agree geodesically, grown from the strongest eigenvector entries"),
       real_param("tolerance", 0.1, "consensus: mean relative distortion against the group that still agrees", 0.0,
                  std::nullopt, true),
+      real_param("floor", 0.01, "consensus: added to the distances in the relative distortion, over sqrt(target "
+                 "area), so that near features are not held to a tolerance finer than the mesh", 0.0),
       int_param("seeds", 20, "consensus: strongest candidates tried as seeds", 1),
       int_param("groups", 1, "consensus: how many distinct groups to pass on as hypotheses (a refine node picks)", 1),
       choice_param("refine", "none", {"none", "ipfp"}, "ipfp: integer projected fixed point from the eigenvector, each step projected by `method` "
@@ -64,7 +66,7 @@ NodeType discretize_node_type() {
       consensus::Options o;
       o.tolerance = p.real("tolerance");
       o.seeds = static_cast<int>(p.integer("seeds"));
-      o.floor = 0.01 * std::sqrt(a.target->descriptor->geodesics->mesh->surface.area);
+      o.floor = p.real("floor") * std::sqrt(a.target->descriptor->geodesics->mesh->surface.area);
       Eigen::VectorXd start = s->vector;
       if (p.string("refine") == "ipfp") {
         // Seeds from the refined discrete solution, strongest first.

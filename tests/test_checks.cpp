@@ -190,7 +190,8 @@ TEST_CASE("describe lists the metrics a node writes, and a run of graphs/paper.y
   for (size_t i = 0; i < run.graph.nodes.size(); ++i) {
     const auto& node = run.graph.nodes[i];
     const std::string prefix = node.params.has("prefix") ? node.params.string("prefix") : "";
-    for (const auto& [key, value] : run.result.nodes[i].metrics.items()) {
+    for (const auto& item : run.result.nodes[i].metrics.items()) {
+      const std::string key = item.key();  // a named copy: clang 14 cannot capture a structured binding
       CAPTURE(node.id);
       CAPTURE(key);
       const bool declared = std::any_of(node.type->metrics.begin(), node.type->metrics.end(),

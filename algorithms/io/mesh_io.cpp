@@ -219,7 +219,7 @@ void check_obj(const std::string& path, std::istream& in, Counts& c) {
 
 // Reads the element counts a header announces, so that lies and absurd sizes are caught before
 // OpenMesh's readers loop over them.
-Counts announced_counts(const std::string& path, const std::string& ext, long long file_size) {
+Counts announced_counts(const std::string& path, const std::string& ext) {
   Counts c;
   std::ifstream in(path, std::ios::binary);
   if (ext == ".off") {
@@ -227,7 +227,6 @@ Counts announced_counts(const std::string& path, const std::string& ext, long lo
   } else if (ext == ".obj") {
     check_obj(path, in, c);
   }
-  (void)file_size;
   return c;
 }
 
@@ -238,7 +237,7 @@ namespace {
 // OBJ and binary OFF, through OpenMesh's readers after the checks above.
 RawMesh read_with_openmesh(const std::string& path, const std::string& ext, long long size,
                            const LoadOptions& options) {
-  Counts counts = announced_counts(path, ext, size);
+  Counts counts = announced_counts(path, ext);
   if (counts.vertices > options.max_elements || counts.faces > options.max_elements)
     throw MeshError(path, fmt::format("the header announces {} vertices and {} faces, more than the limit of {}",
                                       counts.vertices, counts.faces, options.max_elements));
