@@ -199,7 +199,8 @@ if(ISORING_WITH_PYTHON)
 endif()
 if(ISORING_HAVE_PYTHON)
   set(ISORING_PYTHON_DIR ${CMAKE_BINARY_DIR}/python/isoring)
-  pybind11_add_module(isoring_python python/isoring_module.cpp)
+  # NO_EXTRAS: no link-time optimization of the module (it is a thin layer over libisoring; LTO only adds link time).
+  pybind11_add_module(isoring_python NO_EXTRAS python/isoring_module.cpp)
   target_link_libraries(isoring_python PRIVATE isoring_library isoring_internal)
   set(ISORING_PYTHON_INSTALL_DIR "${CMAKE_INSTALL_LIBDIR}/python${Python_VERSION_MAJOR}.${Python_VERSION_MINOR}/site-packages"
       CACHE STRING "Where cmake --install puts the isoring Python package, under the prefix")
