@@ -2,7 +2,9 @@
 #pragma once
 
 #include <doctest/doctest.h>
+#include <nlohmann/json.hpp>
 
+#include <chrono>
 #include <cstdlib>
 #include <fcntl.h>
 #include <filesystem>
@@ -51,6 +53,37 @@ inline std::string read_text(const std::filesystem::path& p) {
 }
 
 // The first executable called `name` on PATH, or empty.
+// A finished command: its exit code, what it said (stdout and stderr together) and its wall time.
+struct Ran {
+  int code;
+  std::string said;
+  double seconds;
+};
+
+// Runs `args` (the program first) with its output in a numbered file under `dir`, and waits.
+inline Ran run_command(const std::vector<std::string>& args, const std::filesystem::path& dir) {
+  static int count = 0;
+  const std::filesystem::path out = dir / ("said-" + std::to_string(count++) + ".txt");
+  const auto start = std::chrono::steady_clock::now();
+  const int code = wait_exit(spawn(args, out));
+  return {code, read_text(out), std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count()};
+}
+
+// The isoring binary with `args`.
+inline Ran isoring_run(std::vector<std::string> args, const std::filesystem::path& dir) {
+  args.insert(args.begin(), ISORING_BINARY);
+  return run_command(args, dir);
+}
+
+// A sweep folder's rows as results.jsonl holds them.
+inline std::vector<nlohmann::json> sweep_rows(const std::filesystem::path& sweep) {
+  std::vector<nlohmann::json> rows;
+  std::ifstream in(sweep / "results.jsonl");
+  for (std::string line; std::getline(in, line);)
+    if (!line.empty()) rows.push_back(nlohmann::json::parse(line));
+  return rows;
+}
+
 inline std::filesystem::path find_program(const std::string& name) {
   const char* path = std::getenv("PATH");
   std::stringstream dirs(path ? path : "");

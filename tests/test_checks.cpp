@@ -16,22 +16,10 @@
 namespace {
 
 namespace fs = std::filesystem;
+using isoring::testing::Ran;
+using isoring::testing::isoring_run;
 using isoring::testing::read_text;
-
-struct Ran {
-  int code;
-  std::string said;  // stdout and stderr
-  double seconds;
-};
-
-Ran isoring_run(std::vector<std::string> args, const fs::path& dir) {
-  args.insert(args.begin(), ISORING_BINARY);
-  static int count = 0;
-  const fs::path out = dir / fmt::format("said-{}.txt", count++);
-  const auto start = std::chrono::steady_clock::now();
-  const int code = isoring::testing::wait_exit(isoring::testing::spawn(args, out));
-  return {code, read_text(out), std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count()};
-}
+using isoring::testing::sweep_rows;
 
 // The small pair graph with its meshes and ground truth as vars, as graphs/paper.yaml has them.
 std::string pair_graph_with_vars() {

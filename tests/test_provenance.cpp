@@ -19,28 +19,10 @@
 namespace {
 
 namespace fs = std::filesystem;
+using isoring::testing::Ran;
+using isoring::testing::isoring_run;
 using isoring::testing::read_text;
-
-struct Ran {
-  int code;
-  std::string said;  // stdout and stderr
-};
-
-Ran isoring_run(std::vector<std::string> args, const fs::path& dir) {
-  if (args.front().find("sha256sum") == std::string::npos) args.insert(args.begin(), ISORING_BINARY);
-  static int count = 0;
-  const fs::path out = dir / fmt::format("said-{}.txt", count++);
-  const int code = isoring::testing::wait_exit(isoring::testing::spawn(args, out));
-  return {code, read_text(out)};
-}
-
-std::vector<nlohmann::json> rows_of(const fs::path& sweep) {
-  std::vector<nlohmann::json> rows;
-  std::ifstream in(sweep / "results.jsonl");
-  for (std::string line; std::getline(in, line);)
-    if (!line.empty()) rows.push_back(nlohmann::json::parse(line));
-  return rows;
-}
+using isoring::testing::sweep_rows;
 
 // The small pair graph with its meshes and ground truth as vars, for pairs files.
 std::string pair_graph_with_vars() {
@@ -91,7 +73,7 @@ TEST_CASE("run and sweep folders record provenance: build, command line, threads
   if (sha256sum.empty()) {
     MESSAGE("sha256sum is not on PATH: the digest is not compared with it");
   } else {
-    const Ran sum = isoring_run({sha256sum.string(), vts.string(), graph.string()}, dir);
+    const Ran sum = isoring::testing::run_command({sha256sum.string(), vts.string(), graph.string()}, dir);
     CHECK(sum.said.find(input["sha256"].get<std::string>() + "  " + vts.string()) != std::string::npos);
     CHECK(sum.said.find(p["graph_file"]["sha256"].get<std::string>() + "  " + graph.string()) != std::string::npos);
   }
@@ -154,7 +136,7 @@ TEST_CASE("the sweep report aggregates each setting over the pairs, crosses two 
   REQUIRE(r.code == 0);
   // By hand: the mean, median and worst of mean_error over the three pairs of each setting.
   std::map<std::pair<std::string, std::string>, std::vector<double>> by_setting;
-  for (const auto& row : rows_of(out))
+  for (const auto& row : sweep_rows(out))
     by_setting[{row["values"]["radius"], row["values"]["affinity.sd1"]}].push_back(row["metrics"]["mean_error"].get<double>());
   REQUIRE(by_setting.size() == 4);
   std::istringstream csv(read_text(out / "settings.csv"));

@@ -21,28 +21,10 @@
 namespace {
 
 namespace fs = std::filesystem;
+using isoring::testing::Ran;
+using isoring::testing::isoring_run;
 using isoring::testing::read_text;
-
-struct Ran {
-  int code;
-  std::string said;  // stdout and stderr
-};
-
-Ran isoring_run(std::vector<std::string> args, const fs::path& dir) {
-  args.insert(args.begin(), ISORING_BINARY);
-  static int count = 0;
-  const fs::path out = dir / fmt::format("said-{}.txt", count++);
-  const int code = isoring::testing::wait_exit(isoring::testing::spawn(args, out));
-  return {code, read_text(out)};
-}
-
-std::vector<nlohmann::json> rows_of(const fs::path& sweep) {
-  std::vector<nlohmann::json> rows;
-  std::ifstream in(sweep / "results.jsonl");
-  for (std::string line; std::getline(in, line);)
-    if (!line.empty()) rows.push_back(nlohmann::json::parse(line));
-  return rows;
-}
+using isoring::testing::sweep_rows;
 
 // The builtin creature's vertex count, from a run of the small pair graph.
 int creature_vertices(const fs::path& dir) {
@@ -104,13 +86,13 @@ TEST_CASE("a resume after the graph file or an input file changed is refused; --
   CHECK(r.code == 1);
   CHECK(r.said.find("the graph file " + graph.string() + " changed since the sweep in " + out.string()) != std::string::npos);
   CHECK(r.said.find((out / "graph.yaml").string()) != std::string::npos);
-  CHECK(rows_of(out).size() == 4);  // a refused resume leaves the folder as it was
+  CHECK(sweep_rows(out).size() == 4);  // a refused resume leaves the folder as it was
 
   // --force: the same folder, started again with the edited graph.
   r = isoring_run({"sweep", graph.string(), "--resume", out.string(), "--force", "-q"}, dir);
   CAPTURE(r.said);
   CHECK(r.code == 0);
-  CHECK(rows_of(out).size() == 4);
+  CHECK(sweep_rows(out).size() == 4);
   CHECK(read_text(out / "graph.yaml") == edited);
   // And a new sweep into a folder with results is refused with the ways on.
   r = isoring_run({"sweep", graph.string(), "--out", out.string(), "-q"}, dir);
@@ -149,7 +131,7 @@ TEST_CASE("failed points run again on resume, and the exit code is 1 while one i
   CAPTURE(r.said);
   CHECK(r.code == 0);
   CHECK(r.said.find("1 ok, 0 failed (1 failed before, run again), 1 finished before") != std::string::npos);
-  const auto rows = rows_of(out);
+  const auto rows = sweep_rows(out);
   REQUIRE(rows.size() == 2);
   for (const auto& row : rows) CHECK(row["status"] == "ok");
   CHECK(read_text(out / "results.csv").find(",failed,") == std::string::npos);
@@ -166,7 +148,7 @@ sweep:
   const Ran r = isoring_run({"sweep", graph.string(), "--out", out.string(), "--threads", "1", "-q"}, dir);
   REQUIRE(r.code == 0);
   std::vector<int> order;
-  for (const auto& row : rows_of(out)) order.push_back(row["point"].get<int>());
+  for (const auto& row : sweep_rows(out)) order.push_back(row["point"].get<int>());
   CHECK(order == std::vector<int>{0, 1, 2, 3, 4, 5, 6, 7, 8});
 }
 
@@ -208,7 +190,7 @@ TEST_CASE("--point-folders gives each point a folder with the files its exports 
   Ran r = isoring_run({"sweep", graph.string(), "--point-folders", "--out", out.string(), "-q"}, dir);
   CAPTURE(r.said);
   REQUIRE(r.code == 0);
-  const auto rows = rows_of(out);
+  const auto rows = sweep_rows(out);
   REQUIRE(rows.size() == 2);
   for (const auto& row : rows) {
     const fs::path folder = out / row["folder"].get<std::string>();
@@ -269,7 +251,7 @@ TEST_CASE("a sweep stopped, its graph edited, then resumed: the resume is refuse
   const pid_t pid = isoring::testing::spawn({ISORING_BINARY, "sweep", graph.string(), "--out", out.string(), "--threads", "1", "-q"});
   // Stopped once a few rows are in.
   const auto deadline = std::chrono::steady_clock::now() + std::chrono::seconds(120);
-  while (rows_of(out).size() < 3 && std::chrono::steady_clock::now() < deadline) {
+  while (sweep_rows(out).size() < 3 && std::chrono::steady_clock::now() < deadline) {
     int status = 0;
     if (waitpid(pid, &status, WNOHANG) == pid) FAIL("the sweep ended before it could be stopped");
     std::this_thread::sleep_for(std::chrono::milliseconds(5));
@@ -277,7 +259,7 @@ TEST_CASE("a sweep stopped, its graph edited, then resumed: the resume is refuse
   kill(pid, SIGINT);
   CHECK(isoring::testing::wait_exit(pid) == 1);
   const std::string kept = read_text(out / "results.jsonl");
-  const size_t rows = rows_of(out).size();
+  const size_t rows = sweep_rows(out).size();
   REQUIRE(rows >= 3);
   REQUIRE(rows < 600);
   std::string edited = text;
@@ -294,5 +276,5 @@ TEST_CASE("a sweep stopped, its graph edited, then resumed: the resume is refuse
   CAPTURE(resumed.said);
   CHECK(resumed.code == 0);
   CHECK(resumed.said.find(fmt::format("{} finished before", rows)) != std::string::npos);
-  CHECK(rows_of(out).size() == 600);
+  CHECK(sweep_rows(out).size() == 600);
 }
