@@ -60,6 +60,18 @@ nodes:
   error:    {type: error, in: {correspondences: match.correspondences, geodesics: geo_tgt.geodesics}, params: {truth: identity}}
 )";
 
+// The small pair graph with its meshes and ground truth as vars, as graphs/paper.yaml has them (for
+// pairs files and input checks).
+inline std::string small_pair_graph_with_vars() {
+  std::string g = kSmallPairGraph;
+  g.replace(g.find("vars:\n"), 6,
+            "vars:\n  source: builtin:creature\n  target: builtin:creature-bent\n  truth: identity\n  truth_sym: \"\"\n");
+  g.replace(g.find("path: builtin:creature}"), 23, "path: \"${source}\"}");
+  g.replace(g.find("path: builtin:creature-bent}"), 28, "path: \"${target}\"}");
+  g.replace(g.find("params: {truth: identity}"), 25, "params: {truth: \"${truth}\", truth_sym: \"${truth_sym}\"}");
+  return g;
+}
+
 // An empty folder TMP/isoring-test-NAME, created afresh (left afterwards, to look at after a failure).
 inline std::filesystem::path fresh_dir(const std::string& name) {
   const auto d = std::filesystem::temp_directory_path() / ("isoring-test-" + name);

@@ -21,17 +21,6 @@ using isoring::testing::isoring_run;
 using isoring::testing::read_text;
 using isoring::testing::sweep_rows;
 
-// The small pair graph with its meshes and ground truth as vars, as graphs/paper.yaml has them.
-std::string pair_graph_with_vars() {
-  std::string g = isoring::testing::kSmallPairGraph;
-  g.replace(g.find("vars:\n"), 6,
-            "vars:\n  source: builtin:creature\n  target: builtin:creature-bent\n  truth: identity\n  truth_sym: \"\"\n");
-  g.replace(g.find("path: builtin:creature}"), 23, "path: \"${source}\"}");
-  g.replace(g.find("path: builtin:creature-bent}"), 28, "path: \"${target}\"}");
-  g.replace(g.find("params: {truth: identity}"), 25, "params: {truth: \"${truth}\", truth_sym: \"${truth_sym}\"}");
-  return g;
-}
-
 }  // namespace
 
 TEST_CASE("validate checks the sweep block: a bad axis name or value is reported at the axis's line and column") {
@@ -97,7 +86,7 @@ TEST_CASE("sweep --dry-run lists the points and runs nothing; resolve prints the
 TEST_CASE("missing inputs and bad ground-truth specs are refused before any node runs, naming the var") {
   const fs::path dir = isoring::testing::fresh_dir("checks-inputs");
   const fs::path graph = dir / "pair.yaml";
-  std::ofstream(graph) << pair_graph_with_vars();
+  std::ofstream(graph) << isoring::testing::small_pair_graph_with_vars();
   Ran r = isoring_run({"run", graph.string(), "target=" + (dir / "nosuch.off").string(), "--out", (dir / "run1").string(), "-q"}, dir);
   CAPTURE(r.said);
   CHECK(r.code == 1);
@@ -132,7 +121,7 @@ TEST_CASE("missing inputs and bad ground-truth specs are refused before any node
 TEST_CASE("small slips get messages that say what to do") {
   const fs::path dir = isoring::testing::fresh_dir("checks-slips");
   const fs::path graph = dir / "pair.yaml";
-  std::ofstream(graph) << pair_graph_with_vars();
+  std::ofstream(graph) << isoring::testing::small_pair_graph_with_vars();
   auto said = [&](std::vector<std::string> args) {
     const Ran r = isoring_run(args, dir);
     CHECK(r.code == 1);
@@ -156,7 +145,7 @@ TEST_CASE("small slips get messages that say what to do") {
         std::string::npos);
   // run on a graph with a sweep block says that it ignores the block.
   const fs::path swept = dir / "swept.yaml";
-  std::ofstream(swept) << pair_graph_with_vars() << "sweep:\n  radius: [0.05, 0.06]\n";
+  std::ofstream(swept) << isoring::testing::small_pair_graph_with_vars() << "sweep:\n  radius: [0.05, 0.06]\n";
   const Ran r = isoring_run({"run", swept.string(), "--out", (dir / "run").string()}, dir);
   CHECK(r.code == 0);
   CHECK(r.said.find(swept.string() + " has a sweep: block, which run ignores") != std::string::npos);

@@ -24,17 +24,6 @@ using isoring::testing::isoring_run;
 using isoring::testing::read_text;
 using isoring::testing::sweep_rows;
 
-// The small pair graph with its meshes and ground truth as vars, for pairs files.
-std::string pair_graph_with_vars() {
-  std::string g = isoring::testing::kSmallPairGraph;
-  g.replace(g.find("vars:\n"), 6,
-            "vars:\n  source: builtin:creature\n  target: builtin:creature-bent\n  truth: identity\n  truth_sym: \"\"\n");
-  g.replace(g.find("path: builtin:creature}"), 23, "path: \"${source}\"}");
-  g.replace(g.find("path: builtin:creature-bent}"), 28, "path: \"${target}\"}");
-  g.replace(g.find("params: {truth: identity}"), 25, "params: {truth: \"${truth}\", truth_sym: \"${truth_sym}\"}");
-  return g;
-}
-
 void check_build(const nlohmann::json& p) {
   CHECK(p["isoring_version"] == ISORING_VERSION);
   const std::string commit = p["git_commit"].get<std::string>();
@@ -46,7 +35,7 @@ void check_build(const nlohmann::json& p) {
 TEST_CASE("run and sweep folders record provenance: build, command line, threads, node versions, input hashes") {
   const fs::path dir = isoring::testing::fresh_dir("provenance");
   const fs::path graph = dir / "pair.yaml", vts = dir / "a.vts", run = dir / "run";
-  std::ofstream(graph) << pair_graph_with_vars();
+  std::ofstream(graph) << isoring::testing::small_pair_graph_with_vars();
   std::ofstream(vts) << "1\n2\n3\n";
   // A relative path as typed; the record makes it absolute.
   const fs::path cwd = fs::current_path();
@@ -126,7 +115,7 @@ TEST_CASE("compare prints two runs' metrics side by side with the differences, a
 TEST_CASE("the sweep report aggregates each setting over the pairs, crosses two axes and plots a chosen metric") {
   const fs::path dir = isoring::testing::fresh_dir("settings-table");
   const fs::path graph = dir / "pair.yaml", pairs = dir / "pairs.txt", out = dir / "out";
-  std::ofstream(graph) << pair_graph_with_vars();
+  std::ofstream(graph) << isoring::testing::small_pair_graph_with_vars();
   std::ofstream(pairs) << "creature creature-bent\ncreature creature\ncreature-bent creature-bent\n";
   const std::string pairs_arg = "pairs={file: " + pairs.string() +
                                 ", source: \"builtin:{a}\", target: \"builtin:{b}\", truth: identity, truth_sym: \"\"}";
