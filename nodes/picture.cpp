@@ -59,7 +59,7 @@ bool picture_wanted(NodeContext& ctx) {
 #if ISORING_HAVE_PICTURES
   return true;
 #else
-  ctx.warn("isoring was built without pictures (OSMesa or libpng missing at configure time): no " +
+  ctx.warn("isoring was built without pictures (ISORING_WITH_PICTURES off, or OSMesa or libpng missing): no " +
            ctx.params().string("file"));
   return false;
 #endif
@@ -76,7 +76,7 @@ std::string write_picture(NodeContext& ctx, const render::Scene& scene) {
     ctx.write_file(file, encode_png(render::render(scene, options)));
 #else
     (void)scene;
-    throw NodeError("isoring was built without pictures (OSMesa or libpng missing at configure time)");
+    throw NodeError("isoring was built without pictures (ISORING_WITH_PICTURES off, or OSMesa or libpng missing)");
 #endif
   } catch (const std::runtime_error& e) {
     if (dynamic_cast<const NodeError*>(&e)) throw;
