@@ -6,6 +6,7 @@
 #include <istream>
 #include <ostream>
 #include <stdexcept>
+#include <string>
 #include <type_traits>
 #include <vector>
 
@@ -40,6 +41,19 @@ std::vector<T> read_vector(std::istream& in, std::uint64_t max_elements) {
   if (!in.read(reinterpret_cast<char*>(v.data()), static_cast<std::streamsize>(n * sizeof(T))))
     throw std::runtime_error("truncated cache entry");
   return v;
+}
+
+inline void write_string(std::ostream& out, const std::string& s) {
+  write<std::uint64_t>(out, s.size());
+  out.write(s.data(), static_cast<std::streamsize>(s.size()));
+}
+
+inline std::string read_string(std::istream& in, std::uint64_t max_bytes) {
+  const auto n = read<std::uint64_t>(in);
+  if (n > max_bytes) throw std::runtime_error("corrupt cache entry: a string of " + std::to_string(n) + " bytes");
+  std::string s(n, '\0');
+  if (!in.read(s.data(), static_cast<std::streamsize>(n))) throw std::runtime_error("truncated cache entry");
+  return s;
 }
 
 }  // namespace isoring::engine::binary

@@ -58,8 +58,13 @@ std::string_view verified_payload(const std::string& text, const std::string& ex
 }
 }  // namespace
 
-DiskCache::DiskCache(std::filesystem::path dir, std::uintmax_t max_bytes) : dir_(std::move(dir)), max_bytes_(max_bytes) {
+DiskCache::DiskCache(std::filesystem::path dir, std::uintmax_t max_bytes, bool keep_all)
+    : dir_(std::move(dir)), max_bytes_(max_bytes), keep_all_(keep_all) {
   create_folder(dir_, "cache folder");
+}
+
+bool DiskCache::keeps(const GraphNode& node) const {
+  return node.type->persistence && (node.type->persistence->by_default || keep_all_);
 }
 
 namespace {
@@ -108,7 +113,7 @@ int DiskCache::prune(std::uintmax_t max_bytes) const {
 
 std::optional<NodeOutcome> DiskCache::load(const GraphNode& node, const std::string& key,
                                            const std::vector<Value>& inputs, Log& log) const {
-  if (!node.type->persistence) return std::nullopt;
+  if (!keeps(node)) return std::nullopt;
   const auto path = path_of(key);
   std::error_code ec;
   if (!std::filesystem::exists(std::filesystem::symlink_status(path, ec))) return std::nullopt;
@@ -137,7 +142,7 @@ std::optional<NodeOutcome> DiskCache::load(const GraphNode& node, const std::str
 }
 
 void DiskCache::save(const GraphNode& node, const std::string& key, const NodeOutcome& outcome, Log& log) const {
-  if (!node.type->persistence || !outcome.ok) return;
+  if (!keeps(node) || !outcome.ok) return;
   try {
     std::ostringstream payload;
     payload << dump_json(outcome.metrics) << "\n";

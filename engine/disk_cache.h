@@ -1,5 +1,5 @@
-// The on-disk cache: outputs of node types that declare Persistence (the geodesic and laplacian
-// nodes), one file per key in a folder, written atomically, so a later run or sweep with the same key
+// The on-disk cache: outputs of node types that declare Persistence (every node that computes
+// something, save loading a file and writing one), one file per key in a folder, written atomically, so a later run or sweep with the same key
 // reads them instead of recomputing. An unreadable or stale entry is a miss with a warning, never an
 // error. The folder can be bounded: past the bound, the least recently used entries are removed.
 #pragma once
@@ -15,9 +15,12 @@ namespace isoring::engine {
 
 class DiskCache {
  public:
-  // Creates the folder; throws naming it on failure. `max_bytes` 0: no bound.
-  explicit DiskCache(std::filesystem::path dir, std::uintmax_t max_bytes = 0);
+  // Creates the folder; throws naming it on failure. `max_bytes` 0: no bound. `keep_all`: also the node
+  // types whose Persistence is not by_default.
+  explicit DiskCache(std::filesystem::path dir, std::uintmax_t max_bytes = 0, bool keep_all = false);
   const std::filesystem::path& dir() const { return dir_; }
+  // Whether this cache reads and writes the outputs of `node`.
+  bool keeps(const GraphNode& node) const;
 
   struct Usage {
     int entries = 0;
@@ -39,6 +42,7 @@ class DiskCache {
   std::filesystem::path path_of(const std::string& key) const { return dir_ / (key + ".bin"); }
   std::filesystem::path dir_;
   std::uintmax_t max_bytes_;
+  bool keep_all_;
 };
 
 // Runs `node`, or reads it from `disk` (may be null) when its type persists and the key is there;

@@ -52,6 +52,9 @@ PortSpec port(std::string name, std::string doc) {
 struct Persistence {
   std::function<void(const std::vector<Value>& outputs, std::ostream& out)> save;
   std::function<std::vector<Value>(std::istream& in, const std::vector<Value>& inputs, const Params& params)> load;
+  // false: kept only when the cache is asked to keep everything (--cache-all), for outputs that are
+  // bigger on disk than they are slow to compute, such as the affinity matrix.
+  bool by_default = true;
 };
 
 // A problem a node type's contract finds among its params (or with the nodes upstream of it), reported

@@ -2,6 +2,7 @@
 #include "algorithms/matching/affinity.h"
 #include "engine/context.h"
 #include "nodes/scale.h"
+#include "nodes/persisted.h"
 #include "nodes/types.h"
 
 namespace isoring::nodes {
@@ -99,6 +100,12 @@ NodeType affinity_node_type() {
     ctx.metric("affinity_mib", mib);
     ctx.out<Affinity>("affinity", std::move(a));
   };
+  t.persistence = persisted::one_output<Affinity>(persisted::write_affinity, [](std::istream& in, const auto& inputs) {
+    return persisted::read_affinity(in, persisted::input<Features>(inputs, 0), persisted::input<Features>(inputs, 1));
+  });
+  // Measured on the thesis grid (729 points, tosca5k cats): 3.2 GB of matrices, and slower to read back,
+  // checksum and all, than to compute (docs/sweeps.md); kept only with --cache-all.
+  t.persistence->by_default = false;
   return t;
 }
 

@@ -4,6 +4,7 @@
 #include "algorithms/io/mesh_io.h"
 #include "engine/context.h"
 #include "engine/contract.h"
+#include "nodes/persisted.h"
 
 #include <algorithm>
 #include <chrono>
@@ -93,6 +94,9 @@ NodeType decimate_node_type() {
     ctx.metric("refused_faces", d.refused_faces);
     ctx.out<Mesh>("mesh", std::move(d.mesh));
   };
+  t.persistence = persisted::one_output<Mesh>(persisted::write_decimated, [](std::istream& in, const auto& inputs) {
+    return persisted::read_decimated(in, persisted::input<Mesh>(inputs, 0));
+  });
   return t;
 }
 

@@ -2,6 +2,7 @@
 #include "algorithms/descriptor/vicinity_area.h"
 #include "engine/context.h"
 #include "nodes/scale.h"
+#include "nodes/persisted.h"
 #include "nodes/types.h"
 
 namespace isoring::nodes {
@@ -48,6 +49,9 @@ NodeType descriptor_node_type() {
     ctx.metric("base_score_mean", d->scores.col(d->scores.cols() - 1).mean());
     ctx.out<Descriptor>("descriptor", std::move(d));
   };
+  t.persistence = persisted::one_output<Descriptor>(persisted::write_descriptor, [](std::istream& in, const auto& inputs) {
+    return persisted::read_descriptor(in, persisted::input<Geodesics>(inputs, 0));
+  });
   return t;
 }
 

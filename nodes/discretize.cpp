@@ -5,6 +5,7 @@
 #include "algorithms/spectral/spectral.h"
 #include "engine/context.h"
 #include "engine/contract.h"
+#include "nodes/persisted.h"
 #include "nodes/types.h"
 
 #include <cmath>
@@ -121,6 +122,12 @@ NodeType discretize_node_type() {
     }
     ctx.out<Correspondences>("correspondences", std::move(c));
   };
+  t.persistence = persisted::one_output<Correspondences>(
+      persisted::write_correspondences, [](std::istream& in, const auto& inputs) {
+        const Affinity& a = *persisted::input<Scores>(inputs, 0)->affinity;
+        return persisted::read_correspondences(in, a.source->descriptor->geodesics->mesh,
+                                               a.target->descriptor->geodesics->mesh);
+      });
   return t;
 }
 

@@ -5,6 +5,7 @@
 #include "algorithms/geodesic/pair_distances.h"
 #include "algorithms/geometry/sampling.h"
 #include "engine/context.h"
+#include "nodes/persisted.h"
 #include "nodes/types.h"
 
 #include <oneapi/tbb/parallel_for.h>
@@ -266,6 +267,8 @@ NodeType error_node_type() {
     ctx.metric(prefix + "curve", m.contains(prefix + "curve") ? m[prefix + "curve"] : nlohmann::json::array());
     ctx.out<Metrics>("metrics", std::move(metrics));
   };
+  t.persistence = persisted::one_output<Metrics>(persisted::write_metrics,
+                                                 [](std::istream& in, const auto&) { return persisted::read_metrics(in); });
   return t;
 }
 

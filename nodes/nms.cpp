@@ -1,6 +1,7 @@
 // nms: Descriptor -> Features, the local maxima of the base-ring score (thesis 4.4, Algorithm 1).
 #include "algorithms/descriptor/nms.h"
 #include "engine/context.h"
+#include "nodes/persisted.h"
 #include "nodes/types.h"
 
 namespace isoring::nodes {
@@ -45,6 +46,9 @@ NodeType nms_node_type() {
     ctx.metric("n_features", static_cast<int>(f->vertices.size()));
     ctx.out<Features>("features", std::move(f));
   };
+  t.persistence = persisted::one_output<Features>(persisted::write_features, [](std::istream& in, const auto& inputs) {
+    return persisted::read_features(in, persisted::input<Descriptor>(inputs, 0));
+  });
   return t;
 }
 

@@ -4,6 +4,7 @@
 #include "algorithms/geometry/sampling.h"
 #include "engine/context.h"
 #include "nodes/scale.h"
+#include "nodes/persisted.h"
 #include "nodes/types.h"
 
 #include <cmath>
@@ -90,6 +91,11 @@ NodeType refine_node_type() {
     ctx.metric("refine_hypotheses", r.hypotheses);
     ctx.out<Correspondences>("correspondences", std::move(out));
   };
+  t.persistence = persisted::one_output<Correspondences>(
+      persisted::write_correspondences, [](std::istream& in, const auto& inputs) {
+        auto c = persisted::input<Correspondences>(inputs, 0);
+        return persisted::read_correspondences(in, c->source, c->target);
+      });
   return t;
 }
 

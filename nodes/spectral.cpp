@@ -2,6 +2,7 @@
 #include "algorithms/spectral/spectral.h"
 #include "engine/context.h"
 #include "engine/contract.h"
+#include "nodes/persisted.h"
 #include "nodes/types.h"
 
 namespace isoring::nodes {
@@ -62,6 +63,9 @@ NodeType spectral_node_type() {
     ctx.metric("eigen_residual", s->residual);
     ctx.out<Scores>("scores", std::move(s));
   };
+  t.persistence = persisted::one_output<Scores>(persisted::write_scores, [](std::istream& in, const auto& inputs) {
+    return persisted::read_scores(in, persisted::input<Affinity>(inputs, 0));
+  });
   return t;
 }
 

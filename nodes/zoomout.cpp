@@ -10,6 +10,7 @@
 #include "engine/context.h"
 #include "engine/contract.h"
 #include "nodes/scale.h"
+#include "nodes/persisted.h"
 #include "nodes/types.h"
 
 #include <fmt/ranges.h>
@@ -464,6 +465,18 @@ NodeType zoomout_node_type() {
     ctx.out<Correspondences>("dense_map", std::move(dense));
     ctx.out<Correspondences>("correspondences", std::move(out));
   };
+  // The refined matches and the dense map, both between the input map's meshes.
+  t.persistence = Persistence{
+      [](const std::vector<Value>& outputs, std::ostream& out) {
+        for (const Value& v : outputs) persisted::write_correspondences(out, *std::static_pointer_cast<const Correspondences>(v.data));
+      },
+      [](std::istream& in, const std::vector<Value>& inputs, const Params&) {
+        auto c = persisted::input<Correspondences>(inputs, 0);
+        std::vector<Value> outputs;
+        for (int k = 0; k < 2; ++k)
+          outputs.push_back(Value{persisted::read_correspondences(in, c->source, c->target), typeid(Correspondences)});
+        return outputs;
+      }};
   return t;
 }
 

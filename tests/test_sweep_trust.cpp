@@ -217,30 +217,58 @@ TEST_CASE("the disk cache is bounded by --cache-max-mib, and `isoring cache` sho
   std::ofstream(graph) << isoring::testing::kSmallPairGraph;
   REQUIRE(isoring_run({"run", graph.string(), "--cache", cache.string(), "--out", (dir / "run1").string(), "-q"}, dir).code == 0);
   std::vector<fs::path> entries;
-  std::uintmax_t largest = 0;
-  for (const auto& f : fs::directory_iterator(cache)) entries.push_back(f.path()), largest = std::max(largest, f.file_size());
-  REQUIRE(entries.size() == 2);  // the two geodesic nodes
+  fs::path largest;
+  for (const auto& f : fs::directory_iterator(cache)) {
+    entries.push_back(f.path());
+    if (largest.empty() || f.file_size() > fs::file_size(largest)) largest = f.path();
+  }
+  // Every node that computes something, two each of geodesic, descriptor and nms, then spectral,
+  // discretize and error; not the loads (a file read) nor the affinity (kept only with --cache-all).
+  REQUIRE(entries.size() == 9);
   std::ofstream(cache / "notes.txt") << "not an entry\n";
   Ran r = isoring_run({"cache", cache.string()}, dir);
-  CHECK(r.said.find(cache.string() + ": 2 entries, ") == 0);
+  CHECK(r.said.find(cache.string() + ": 9 entries, ") == 0);
 
-  // Trimmed: the least recently used goes first.
-  fs::last_write_time(entries[1], fs::last_write_time(entries[0]) - std::chrono::hours(1));
-  r = isoring_run({"cache", cache.string(), "--max-mib", fmt::format("{}", (largest + 100) / (1024.0 * 1024.0))}, dir);
+  // Trimmed: the least recently used go first, so with room for one, the newest stays.
+  for (const auto& e : entries)
+    if (e != largest) fs::last_write_time(e, fs::last_write_time(largest) - std::chrono::hours(1));
+  const std::uintmax_t largest_bytes = fs::file_size(largest);
+  const std::string room_for_one = fmt::format("{}", (largest_bytes + 100) / (1024.0 * 1024.0));
+  r = isoring_run({"cache", cache.string(), "--max-mib", room_for_one}, dir);
   CAPTURE(r.said);
   CHECK(r.said.find(": 1 entry, ") != std::string::npos);
-  CHECK(r.said.find("(1 removed)") != std::string::npos);
-  CHECK(fs::exists(entries[0]));
-  CHECK_FALSE(fs::exists(entries[1]));
+  CHECK(r.said.find("(8 removed)") != std::string::npos);
+  CHECK(fs::exists(largest));
   r = isoring_run({"cache", cache.string(), "--clear"}, dir);
   CHECK(r.said.find(": 0 entries, 0.0 MiB (1 removed)") != std::string::npos);
   CHECK(fs::exists(cache / "notes.txt"));
 
-  // Bounded while it runs: room for one entry, so the other is removed as the second is written.
-  const std::string bound = fmt::format("{}", (largest + 100) / (1024.0 * 1024.0));
-  REQUIRE(isoring_run({"run", graph.string(), "--cache", cache.string(), "--cache-max-mib", bound, "--out",
+  // Bounded while it runs: what stays fits in the bound.
+  REQUIRE(isoring_run({"run", graph.string(), "--cache", cache.string(), "--cache-max-mib", room_for_one, "--out",
                        (dir / "run2").string(), "-q"}, dir).code == 0);
-  CHECK(isoring_run({"cache", cache.string()}, dir).said.find(": 1 entry, ") != std::string::npos);
+  std::uintmax_t kept = 0;
+  int n_kept = 0;
+  for (const auto& f : fs::directory_iterator(cache))
+    if (f.path().extension() == ".bin") kept += f.file_size(), ++n_kept;
+  CHECK(n_kept >= 1);
+  CHECK(n_kept < 9);
+  CHECK(kept <= largest_bytes + 100);
+
+  // --cache-all keeps the affinity matrix too, and a run from the full cache computes nothing it kept.
+  REQUIRE(isoring_run({"cache", cache.string(), "--clear"}, dir).code == 0);
+  REQUIRE(isoring_run({"run", graph.string(), "--cache", cache.string(), "--cache-all", "--out", (dir / "run3").string(),
+                       "-q"}, dir).code == 0);
+  CHECK(isoring_run({"cache", cache.string()}, dir).said.find(": 10 entries, ") != std::string::npos);
+  REQUIRE(isoring_run({"run", graph.string(), "--cache", cache.string(), "--cache-all", "--out", (dir / "run4").string(),
+                       "-q"}, dir).code == 0);
+  const std::string log = read_text(dir / "run4" / "run.log");
+  size_t from_disk = 0;
+  for (size_t at = log.find("from the disk cache"); at != std::string::npos; at = log.find("from the disk cache", at + 1))
+    ++from_disk;
+  CHECK(from_disk == 10);
+  auto metrics = [&](const char* run) { return nlohmann::json::parse(read_text(dir / run / "metrics.json")); };
+  CHECK(metrics("run3")["best_error"] == metrics("run4")["best_error"]);
+  CHECK(metrics("run3")["eigen_residual"] == metrics("run4")["eigen_residual"]);
 }
 
 TEST_CASE("a sweep stopped, its graph edited, then resumed: the resume is refused and the kept rows stay") {

@@ -85,10 +85,12 @@ void print_metrics(const nlohmann::json& metrics) {
 }
 
 double g_cache_max_mib = 0;  // --cache-max-mib of run and sweep
+bool g_cache_all = false;    // --cache-all of run and sweep
 
 std::unique_ptr<DiskCache> open_cache(const std::string& dir) {
   return dir.empty() ? nullptr
-                     : std::make_unique<DiskCache>(dir, static_cast<std::uintmax_t>(g_cache_max_mib * 1024 * 1024));
+                     : std::make_unique<DiskCache>(dir, static_cast<std::uintmax_t>(g_cache_max_mib * 1024 * 1024),
+                                                   g_cache_all);
 }
 
 // `isoring cache DIR`: what the cache holds; --max-mib trims it, --clear empties it.
@@ -284,10 +286,14 @@ int main(int argc, char** argv) {
   run->add_flag("--quiet,-q", quiet, "no progress log on stderr");
   std::string cache_dir;
   run->add_option("--cache", cache_dir,
-                  "keep expensive node outputs (geodesics, Laplacian bases) in this folder and reuse them");
+                  "keep node outputs (meshes decimated, geodesics, descriptors, features, bases, scores, maps, "
+                  "errors) in this folder and reuse them");
   const char* cache_max_help = "bound the --cache folder: past this many MiB the least recently used entries are "
                                "removed (0: no bound)";
   run->add_option("--cache-max-mib", g_cache_max_mib, cache_max_help)->check(CLI::NonNegativeNumber);
+  const char* cache_all_help = "also keep the affinity matrices in the --cache folder, which are bigger on disk than "
+                               "they are slow to compute";
+  run->add_flag("--cache-all", g_cache_all, cache_all_help);
   double memory_budget = 0;
   const char* budget_help = "refuse, before allocating, any node's big allocation (a mesh, geodesics, a basis, an "
                             "affinity matrix) that would take the process past this many MiB (0: no limit)";
@@ -317,6 +323,7 @@ int main(int argc, char** argv) {
                   "give each point a folder, points/NNNN/, for the files its export and picture nodes write");
   sweep->add_option("--cache", sweep_args.cache_dir, "also keep expensive node outputs in this folder across runs");
   sweep->add_option("--cache-max-mib", g_cache_max_mib, cache_max_help)->check(CLI::NonNegativeNumber);
+  sweep->add_flag("--cache-all", g_cache_all, cache_all_help);
   sweep->add_option("--memory-budget", sweep_args.memory_budget, budget_help)->check(CLI::NonNegativeNumber);
   sweep->add_flag("--quiet,-q", sweep_args.quiet, "no progress line");
   sweep->add_option("--metric", sweep_args.metric,
