@@ -96,7 +96,7 @@ struct NodeType {
 
 class Registry {
  public:
-  // The registry that nodes/ fills from static initializers.
+  // The registry the built-in node types are in (nodes/builtin.cpp) and ISORING_REGISTER_NODE adds to.
   static Registry& global();
 
   void add(NodeType type);  // throws std::logic_error on a duplicate name
@@ -107,8 +107,9 @@ class Registry {
   std::map<std::string, NodeType> types_;
 };
 
-// Registers a node type at static-initialization time:
-//   ISORING_REGISTER_NODE(load_node_type);   // a function returning NodeType
+// Registers a node type of one's own in the global registry at static-initialization time (the
+// built-in ones are listed in nodes/builtin.cpp instead):
+//   ISORING_REGISTER_NODE(scale_node_type);   // a function returning NodeType
 #define ISORING_REGISTER_NODE(factory)                                              \
   namespace {                                                                      \
   const bool isoring_registered_##factory = [] {                                   \

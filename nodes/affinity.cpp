@@ -1,4 +1,5 @@
 // affinity: Features x2 -> Affinity, the candidate assignments and the spectral matching matrix.
+#include "nodes/builtin.h"
 #include "algorithms/matching/affinity.h"
 #include "engine/context.h"
 #include "nodes/scale.h"
@@ -8,8 +9,6 @@
 namespace isoring::nodes {
 
 using namespace engine;
-
-namespace {
 
 NodeType affinity_node_type() {
   NodeType t;
@@ -108,9 +107,5 @@ NodeType affinity_node_type() {
   t.persistence->by_default = false;
   return t;
 }
-
-}  // namespace
-
-ISORING_REGISTER_NODE(affinity_node_type)
 
 }  // namespace isoring::nodes

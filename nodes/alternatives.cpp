@@ -1,13 +1,12 @@
 // alternatives: two Correspondences -> one, labelled as two hypotheses (group 0 and 1), for a node that
 // chooses among maps (zoomout keeps the one that fits best).
+#include "nodes/builtin.h"
 #include "engine/context.h"
 #include "nodes/types.h"
 
 namespace isoring::nodes {
 
 using namespace engine;
-
-namespace {
 
 NodeType alternatives_node_type() {
   NodeType t;
@@ -37,9 +36,5 @@ NodeType alternatives_node_type() {
   };
   return t;
 }
-
-}  // namespace
-
-ISORING_REGISTER_NODE(alternatives_node_type)
 
 }  // namespace isoring::nodes

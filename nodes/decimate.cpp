@@ -1,6 +1,7 @@
 // decimate: quadric edge collapse to a target vertex count, keeping the map to the file's vertices.
 #include "nodes/decimate.h"
 
+#include "nodes/builtin.h"
 #include "algorithms/io/mesh_io.h"
 #include "engine/context.h"
 #include "engine/contract.h"
@@ -34,8 +35,6 @@ DecimatedMesh decimate_mesh(const std::shared_ptr<const Mesh>& mesh, const decim
   out->inconsistent_edges = topo.inconsistent_edges;
   return {std::move(out), r.refused_faces};
 }
-
-namespace {
 
 NodeType decimate_node_type() {
   NodeType t;
@@ -99,9 +98,5 @@ NodeType decimate_node_type() {
   });
   return t;
 }
-
-}  // namespace
-
-ISORING_REGISTER_NODE(decimate_node_type)
 
 }  // namespace isoring::nodes

@@ -1,4 +1,5 @@
 // descriptor: Geodesics -> Descriptor, the multi-ring vicinity area of every vertex.
+#include "nodes/builtin.h"
 #include "algorithms/descriptor/vicinity_area.h"
 #include "engine/context.h"
 #include "nodes/scale.h"
@@ -8,8 +9,6 @@
 namespace isoring::nodes {
 
 using namespace engine;
-
-namespace {
 
 NodeType descriptor_node_type() {
   NodeType t;
@@ -54,9 +53,5 @@ NodeType descriptor_node_type() {
   });
   return t;
 }
-
-}  // namespace
-
-ISORING_REGISTER_NODE(descriptor_node_type)
 
 }  // namespace isoring::nodes

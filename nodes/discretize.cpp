@@ -1,5 +1,6 @@
 // discretize: Scores -> Correspondences, one-to-one assignments from the eigenvector (thesis 5.3),
 // optionally refined by integer projected fixed point (IPFP).
+#include "nodes/builtin.h"
 #include "algorithms/matching/assignment.h"
 #include "algorithms/matching/consensus.h"
 #include "algorithms/spectral/spectral.h"
@@ -13,8 +14,6 @@
 namespace isoring::nodes {
 
 using namespace engine;
-
-namespace {
 
 NodeType discretize_node_type() {
   NodeType t;
@@ -130,9 +129,5 @@ NodeType discretize_node_type() {
       });
   return t;
 }
-
-}  // namespace
-
-ISORING_REGISTER_NODE(discretize_node_type)
 
 }  // namespace isoring::nodes

@@ -1,6 +1,7 @@
 // error: Correspondences x target Geodesics -> Metrics, the geodesic error against ground truth
 // (thesis 5.4; the field's protocol of ../shared/BENCHMARK.md: errors over sqrt(target area), best of direct and
 // left-right flipped ground truth per map).
+#include "nodes/builtin.h"
 #include "algorithms/evaluation/ground_truth.h"
 #include "algorithms/geodesic/pair_distances.h"
 #include "algorithms/geometry/sampling.h"
@@ -157,6 +158,8 @@ ParamSpec truth_param(std::string name, std::string doc) {
   return p;
 }
 
+}  // namespace
+
 NodeType error_node_type() {
   NodeType t;
   t.name = "error";
@@ -271,9 +274,5 @@ NodeType error_node_type() {
                                                  [](std::istream& in, const auto&) { return persisted::read_metrics(in); });
   return t;
 }
-
-}  // namespace
-
-ISORING_REGISTER_NODE(error_node_type)
 
 }  // namespace isoring::nodes

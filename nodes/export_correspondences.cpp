@@ -1,5 +1,6 @@
 // export_correspondences: Correspondences x Metrics -> correspondences.csv (source vertex, target
 // vertex, score, error over sqrt(target area)).
+#include "nodes/builtin.h"
 #include "engine/context.h"
 #include "nodes/types.h"
 
@@ -8,8 +9,6 @@
 namespace isoring::nodes {
 
 using namespace engine;
-
-namespace {
 
 NodeType export_correspondences_node_type() {
   NodeType t;
@@ -35,9 +34,5 @@ NodeType export_correspondences_node_type() {
   };
   return t;
 }
-
-}  // namespace
-
-ISORING_REGISTER_NODE(export_correspondences_node_type)
 
 }  // namespace isoring::nodes

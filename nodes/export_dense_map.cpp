@@ -1,13 +1,12 @@
 // export_dense_map: a dense map (Correspondences with one match per source vertex, in vertex order, as
 // the zoomout node's dense_map output) -> dense_map.csv, the file a user loads as the map.
+#include "nodes/builtin.h"
 #include "engine/context.h"
 #include "nodes/types.h"
 
 namespace isoring::nodes {
 
 using namespace engine;
-
-namespace {
 
 NodeType export_dense_map_node_type() {
   NodeType t;
@@ -37,9 +36,5 @@ NodeType export_dense_map_node_type() {
   };
   return t;
 }
-
-}  // namespace
-
-ISORING_REGISTER_NODE(export_dense_map_node_type)
 
 }  // namespace isoring::nodes

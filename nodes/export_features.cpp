@@ -1,5 +1,6 @@
 // export_features: Features -> files: features.csv (vertex, x, y, z, ring scores) and the mesh as PLY
 // coloured by the base-ring score.
+#include "nodes/builtin.h"
 #include "algorithms/geometry/sampling.h"
 #include "engine/context.h"
 #include "nodes/types.h"
@@ -73,6 +74,8 @@ std::string coloured_ply(const Descriptor& d) {
   return out;
 }
 
+}  // namespace
+
 NodeType export_features_node_type() {
   NodeType t;
   t.name = "export_features";
@@ -91,9 +94,5 @@ NodeType export_features_node_type() {
   };
   return t;
 }
-
-}  // namespace
-
-ISORING_REGISTER_NODE(export_features_node_type)
 
 }  // namespace isoring::nodes

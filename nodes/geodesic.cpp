@@ -1,5 +1,6 @@
 // geodesic: Mesh -> Geodesics, a distance oracle with every vertex's vicinity (local mode) or the
 // thesis's all-pairs distance map.
+#include "nodes/builtin.h"
 #include "algorithms/geodesic/field_cache.h"
 #include "algorithms/geometry/sampling.h"
 #include "engine/binary_io.h"
@@ -112,6 +113,8 @@ geodesic::Balls balls_from_map(const Surface& s, const std::vector<float>& d, do
   return balls;
 }
 
+}  // namespace
+
 NodeType geodesic_node_type() {
   NodeType t;
   t.name = "geodesic";
@@ -186,9 +189,5 @@ NodeType geodesic_node_type() {
   t.persistence = Persistence{save_geodesics, load_geodesics};
   return t;
 }
-
-}  // namespace
-
-ISORING_REGISTER_NODE(geodesic_node_type)
 
 }  // namespace isoring::nodes

@@ -1,5 +1,6 @@
 // laplacian: Mesh -> LaplaceBasis, the first eigenfunctions of the Laplace-Beltrami operator (beyond the
 // thesis: the basis the zoomout node refines maps in).
+#include "nodes/builtin.h"
 #include "engine/binary_io.h"
 #include "algorithms/spectral/laplace.h"
 #include "engine/context.h"
@@ -37,6 +38,8 @@ std::vector<Value> load_basis(std::istream& in, const std::vector<Value>& inputs
   basis->vectors = Eigen::Map<const Eigen::MatrixXd>(vectors.data(), rows, cols);
   return {Value{std::move(basis), typeid(LaplaceBasis)}};
 }
+
+}  // namespace
 
 NodeType laplacian_node_type() {
   NodeType t;
@@ -92,9 +95,5 @@ NodeType laplacian_node_type() {
   t.persistence = Persistence{save_basis, load_basis};
   return t;
 }
-
-}  // namespace
-
-ISORING_REGISTER_NODE(laplacian_node_type)
 
 }  // namespace isoring::nodes

@@ -1,6 +1,7 @@
 // load: a mesh file (OFF, PLY, OBJ) or a procedural shape ("builtin:NAME") -> Mesh.
 #include "nodes/load.h"
 
+#include "nodes/builtin.h"
 #include "algorithms/io/mesh_io.h"
 #include "algorithms/geometry/outward_orientation.h"
 #include "algorithms/geometry/procedural.h"
@@ -82,6 +83,8 @@ double load_estimate_mib(const std::string& path) {
   return bytes * (binary ? 16 : 10) / (1024.0 * 1024.0);
 }
 
+}  // namespace
+
 NodeType load_node_type() {
   NodeType t;
   t.name = "load";
@@ -118,9 +121,5 @@ NodeType load_node_type() {
   };
   return t;
 }
-
-}  // namespace
-
-ISORING_REGISTER_NODE(load_node_type)
 
 }  // namespace isoring::nodes

@@ -1,4 +1,5 @@
 // nms: Descriptor -> Features, the local maxima of the base-ring score (thesis 4.4, Algorithm 1).
+#include "nodes/builtin.h"
 #include "algorithms/descriptor/nms.h"
 #include "engine/context.h"
 #include "nodes/persisted.h"
@@ -7,8 +8,6 @@
 namespace isoring::nodes {
 
 using namespace engine;
-
-namespace {
 
 NodeType nms_node_type() {
   NodeType t;
@@ -51,9 +50,5 @@ NodeType nms_node_type() {
   });
   return t;
 }
-
-}  // namespace
-
-ISORING_REGISTER_NODE(nms_node_type)
 
 }  // namespace isoring::nodes

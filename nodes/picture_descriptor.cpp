@@ -1,6 +1,7 @@
 // picture_descriptor: source Descriptor x target Descriptor -> descriptor.png (thesis figure 6.2): one
 // ring's vicinity area score as a heat map on both meshes, side by side, on one colour scale so the
 // two can be compared. Scores known only at sampled centres are spread to the nearest centre.
+#include "nodes/builtin.h"
 #include "algorithms/geometry/sampling.h"
 #include "engine/context.h"
 #include "nodes/picture.h"
@@ -44,6 +45,8 @@ std::pair<double, double> robust_range(std::vector<double> values) {
   return {lo, hi > lo ? hi : lo + 1e-12};
 }
 
+}  // namespace
+
 NodeType picture_descriptor_node_type() {
   NodeType t;
   t.name = "picture_descriptor";
@@ -84,9 +87,5 @@ NodeType picture_descriptor_node_type() {
   };
   return t;
 }
-
-}  // namespace
-
-ISORING_REGISTER_NODE(picture_descriptor_node_type)
 
 }  // namespace isoring::nodes

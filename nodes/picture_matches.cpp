@@ -3,6 +3,7 @@
 // joined by a line. A match's colour follows where its source feature sits in the picture, so a good
 // map shows the same colour pattern on both meshes. Also writes the scene as JSON for the report's
 // interactive view.
+#include "nodes/builtin.h"
 #include "engine/context.h"
 #include "engine/json_dump.h"
 #include "nodes/picture.h"
@@ -39,6 +40,8 @@ nlohmann::json view_json(const PicturePair& pair, const render::Scene& scene, si
   for (const auto& s : scene.segments) segments.push_back({xyz(s.a), xyz(s.b), hex(s.colour)});
   return {{"shapes", shapes}, {"spheres", spheres}, {"segments", segments}};
 }
+
+}  // namespace
 
 NodeType picture_matches_node_type() {
   NodeType t;
@@ -102,9 +105,5 @@ NodeType picture_matches_node_type() {
   };
   return t;
 }
-
-}  // namespace
-
-ISORING_REGISTER_NODE(picture_matches_node_type)
 
 }  // namespace isoring::nodes

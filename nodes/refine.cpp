@@ -1,5 +1,6 @@
 // refine: Correspondences (anchors) x source and target Geodesics -> Correspondences placed on any
 // target vertex by geodesic trilateration, after dropping inconsistent anchors.
+#include "nodes/builtin.h"
 #include "algorithms/matching/trilateration.h"
 #include "algorithms/geometry/sampling.h"
 #include "engine/context.h"
@@ -12,8 +13,6 @@
 namespace isoring::nodes {
 
 using namespace engine;
-
-namespace {
 
 NodeType refine_node_type() {
   NodeType t;
@@ -98,9 +97,5 @@ NodeType refine_node_type() {
       });
   return t;
 }
-
-}  // namespace
-
-ISORING_REGISTER_NODE(refine_node_type)
 
 }  // namespace isoring::nodes

@@ -1,4 +1,5 @@
 // spectral: Affinity -> Scores, the principal eigenvector of the affinity matrix (thesis 3.3, 5.3).
+#include "nodes/builtin.h"
 #include "algorithms/spectral/spectral.h"
 #include "engine/context.h"
 #include "engine/contract.h"
@@ -17,6 +18,8 @@ bool is_diagonal(const Eigen::SparseMatrix<double>& m) {
       if (it.row() != it.col()) return false;
   return true;
 }
+
+}  // namespace
 
 NodeType spectral_node_type() {
   NodeType t;
@@ -68,9 +71,5 @@ NodeType spectral_node_type() {
   });
   return t;
 }
-
-}  // namespace
-
-ISORING_REGISTER_NODE(spectral_node_type)
 
 }  // namespace isoring::nodes

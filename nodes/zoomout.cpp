@@ -1,5 +1,6 @@
 // zoomout: Correspondences x source and target LaplaceBasis -> Correspondences, the map made smooth and
 // near-isometric by ZoomOut in the Laplace-Beltrami bases (beyond the thesis).
+#include "nodes/builtin.h"
 #include "algorithms/matching/zoomout.h"
 #include "algorithms/spectral/functional_map.h"
 #include "algorithms/spectral/intrinsic_symmetry.h"
@@ -145,6 +146,8 @@ int add_region_starts(std::vector<Start>& starts, const std::vector<zoomout::Pai
   }
   return added;
 }
+
+}  // namespace
 
 NodeType zoomout_node_type() {
   NodeType t;
@@ -480,8 +483,4 @@ NodeType zoomout_node_type() {
   return t;
 }
 
-} // namespace
-
-ISORING_REGISTER_NODE(zoomout_node_type)
-
-} // namespace isoring::nodes
+}  // namespace isoring::nodes

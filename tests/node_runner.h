@@ -29,16 +29,26 @@ struct SnippetRun {
 };
 
 // `yaml` is the `nodes:` mapping's content or a whole graph file (when it has a `nodes:` key).
+// `registry` must outlive the run (a test's own types: with_types below).
 inline SnippetRun run_snippet(const std::string& yaml, const std::vector<std::string>& overrides = {},
-                              int threads = 0, const std::filesystem::path& run_dir = {}) {
+                              int threads = 0, const std::filesystem::path& run_dir = {},
+                              const engine::Registry& registry = engine::Registry::global()) {
   const bool whole = yaml.find("nodes:") != std::string::npos;
   std::string text = whole ? yaml : "nodes:\n" + yaml;
-  SnippetRun run{engine::load_graph_text(text, "snippet.yaml", overrides), {}};
+  SnippetRun run{engine::load_graph_text(text, "snippet.yaml", overrides, registry), {}};
   engine::RunOptions options;
   options.threads = threads;
   options.run_dir = run_dir;
   run.result = engine::execute(run.graph, options);
   return run;
+}
+
+// The built-in node types and a test's own, in a registry of the test's, so that fake types never
+// reach the global one the other tests (and `isoring nodes`) see.
+inline engine::Registry with_types(const std::vector<engine::NodeType>& types) {
+  engine::Registry registry = engine::Registry::global();
+  for (const auto& t : types) registry.add(t);
+  return registry;
 }
 
 // The procedural pair matched end to end on few features: a whole graph of a dozen nodes that runs in

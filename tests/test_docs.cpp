@@ -90,13 +90,12 @@ std::vector<FencedBlock> fenced_blocks(const std::string& markdown) {
   return blocks;
 }
 
-// Whether `isoring` itself has this node type. The test binary also has the test-only types of tests/
-// (named test_*) and the example node of examples/scale_node.cpp, which is compiled into the tests only.
-bool in_isoring_binary(const std::string& type_name) {
-  return type_name.rfind("test_", 0) != 0 && type_name != "scale";
-}
+// Whether `isoring` itself has this node type. The test binary's global registry also has the example
+// node of examples/scale_node.cpp, which is compiled into the tests only (the tests' fake types are in
+// registries of their own).
+bool in_isoring_binary(const std::string& type_name) { return type_name != "scale"; }
 
-// What `isoring nodes --markdown` prints: the reference of the registry without the test-only types.
+// What `isoring nodes --markdown` prints: the reference of the registry without the example type.
 std::string isoring_reference_markdown() {
   const engine::Registry& global = engine::Registry::global();
   engine::Registry registry;

@@ -102,13 +102,16 @@ NodeType test_forget() {
   return t;
 }
 
-ISORING_REGISTER_NODE(test_constant)
-ISORING_REGISTER_NODE(test_add)
-ISORING_REGISTER_NODE(test_rendezvous)
-ISORING_REGISTER_NODE(test_fail)
-ISORING_REGISTER_NODE(test_forget)
+const Registry& fakes() {
+  static const Registry registry =
+      isoring::testing::with_types({test_constant(), test_add(), test_rendezvous(), test_fail(), test_forget()});
+  return registry;
+}
 
-using isoring::testing::run_snippet;
+isoring::testing::SnippetRun run_snippet(const std::string& yaml, const std::vector<std::string>& overrides = {},
+                                         int threads = 0, const std::filesystem::path& run_dir = {}) {
+  return isoring::testing::run_snippet(yaml, overrides, threads, run_dir, fakes());
+}
 
 }  // namespace
 
@@ -202,7 +205,7 @@ TEST_CASE("the run folder holds the resolved graph, the statuses and the metrics
 
 TEST_CASE("a run stopped by a signal marks the rest cancelled and keeps what finished") {
   std::atomic<bool> stop{true};
-  Graph g = load_graph_text("nodes:\n  x: {type: test_constant}\n", "g.yaml");
+  Graph g = load_graph_text("nodes:\n  x: {type: test_constant}\n", "g.yaml", {}, fakes());
   RunOptions options;
   options.stop = &stop;
   RunResult r = execute(g, options);

@@ -11,7 +11,6 @@
 #include <cmath>
 
 using namespace isoring;
-using isoring::testing::run_snippet;
 
 namespace {
 
@@ -51,8 +50,15 @@ engine::NodeType test_shift_map() {
   return t;
 }
 
-ISORING_REGISTER_NODE(test_grid)
-ISORING_REGISTER_NODE(test_shift_map)
+const engine::Registry& fakes() {
+  static const engine::Registry registry = isoring::testing::with_types({test_grid(), test_shift_map()});
+  return registry;
+}
+
+isoring::testing::SnippetRun run_snippet(const std::string& yaml, const std::vector<std::string>& overrides = {},
+                                         int threads = 0) {
+  return isoring::testing::run_snippet(yaml, overrides, threads, {}, fakes());
+}
 
 const char* kErrorGraph = R"(
   grid:  {type: test_grid}
