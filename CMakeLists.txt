@@ -236,6 +236,18 @@ if(ISORING_BUILD_TESTS)
   find_package(doctest REQUIRED)
   enable_testing()
   file(GLOB ISORING_TEST_SOURCES CONFIGURE_DEPENDS tests/*.cpp)
+  # A subset of the test files (names without .cpp; tests/main.cpp always), so the sanitizer build
+  # compiles only the fast set it runs (scripts/sanitize.sh --fast). Empty: every file.
+  set(ISORING_TEST_FILES "" CACHE STRING "test files to build into isoring_tests, e.g. test_cli;test_sweep (empty: all)")
+  if(ISORING_TEST_FILES)
+    set(ISORING_TEST_SOURCES ${CMAKE_CURRENT_SOURCE_DIR}/tests/main.cpp)
+    foreach(name ${ISORING_TEST_FILES})
+      if(NOT EXISTS ${CMAKE_CURRENT_SOURCE_DIR}/tests/${name}.cpp)
+        message(FATAL_ERROR "ISORING_TEST_FILES names tests/${name}.cpp, which does not exist")
+      endif()
+      list(APPEND ISORING_TEST_SOURCES ${CMAKE_CURRENT_SOURCE_DIR}/tests/${name}.cpp)
+    endforeach()
+  endif()
   add_executable(isoring_tests ${ISORING_TEST_SOURCES} examples/scale_node.cpp)
   target_link_libraries(isoring_tests PRIVATE isoring_library doctest::doctest isoring_internal)
   # The command-line tests (signals, kills) run the isoring binary as a child process.
@@ -244,6 +256,17 @@ if(ISORING_BUILD_TESTS)
                                                    ISORING_BINARY="$<TARGET_FILE:isoring>")
   include(doctest)
   doctest_discover_tests(isoring_tests WORKING_DIRECTORY ${CMAKE_CURRENT_SOURCE_DIR})
+  # The examples, one feature a file, each built and run as a test (not in a subset build).
+  if(NOT ISORING_TEST_FILES)
+    foreach(example custom_node_in_graph sweep_from_code)
+      add_executable(example_${example} examples/${example}.cpp)
+      target_link_libraries(example_${example} PRIVATE isoring_library isoring_internal)
+    endforeach()
+    add_test(NAME example_custom_node_in_graph COMMAND example_custom_node_in_graph)
+    set_tests_properties(example_custom_node_in_graph PROPERTIES PASS_REGULAR_EXPRESSION "largest difference after translating")
+    add_test(NAME example_sweep_from_code COMMAND example_sweep_from_code ${CMAKE_BINARY_DIR}/example-sweep)
+    set_tests_properties(example_sweep_from_code PROPERTIES PASS_REGULAR_EXPRESSION "4 ok, 0 failed")
+  endif()
   # Installs into a scratch prefix, then builds and runs examples/consumer against it.
   add_test(NAME install_and_consume
            COMMAND ${CMAKE_COMMAND} -DBUILD_DIR=${CMAKE_BINARY_DIR} -DSOURCE_DIR=${CMAKE_CURRENT_SOURCE_DIR}
