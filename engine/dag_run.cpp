@@ -1,5 +1,7 @@
 #include "engine/dag_run.h"
 
+#include "engine/topo_order.h"
+
 #include <oneapi/tbb/flow_graph.h>
 
 #include <algorithm>
@@ -20,52 +22,16 @@ std::vector<std::vector<int>> distinct(const std::vector<std::vector<int>>& prod
   return out;
 }
 
-// Kahn's algorithm from the sources: every node is reached exactly when there is no cycle.
-bool acyclic(const std::vector<std::vector<int>>& preds) {
-  std::vector<int> waiting(preds.size());
-  std::vector<std::vector<size_t>> consumers(preds.size());
-  for (size_t i = 0; i < preds.size(); ++i) {
-    waiting[i] = static_cast<int>(preds[i].size());
-    for (int p : preds[i]) consumers[static_cast<size_t>(p)].push_back(i);
-  }
-  std::vector<size_t> ready;
-  for (size_t i = 0; i < preds.size(); ++i)
-    if (waiting[i] == 0) ready.push_back(i);
-  size_t reached = 0;
-  while (!ready.empty()) {
-    const size_t i = ready.back();
-    ready.pop_back();
-    ++reached;
-    for (size_t c : consumers[i])
-      if (--waiting[c] == 0) ready.push_back(c);
-  }
-  return reached == preds.size();
-}
-
 }  // namespace
 
 std::vector<unsigned> chain_priorities(const std::vector<std::vector<int>>& producers) {
-  const size_t n = producers.size();
-  const std::vector<std::vector<int>> preds = distinct(producers);
-  std::vector<int> pending(n, 0);  // consumers not yet given their depth
-  for (const auto& p : preds)
-    for (int q : p) ++pending[static_cast<size_t>(q)];
-  // Kahn's order from the sinks up: a node's depth is final once all its consumers have theirs.
-  std::vector<unsigned> depth(n, 1);
-  std::vector<size_t> ready;
-  for (size_t i = 0; i < n; ++i)
-    if (pending[i] == 0) ready.push_back(i);
-  while (!ready.empty()) {
-    const size_t i = ready.back();
-    ready.pop_back();
-    for (int q : preds[i]) {
-      const auto u = static_cast<size_t>(q);
-      depth[u] = std::max(depth[u], depth[i] + 1);
-      if (--pending[u] == 0) ready.push_back(u);
-    }
-  }
-  for (size_t i = 0; i < n; ++i)
-    if (pending[i] > 0) depth[i] = 1;
+  // From the sinks up (the reverse of dependence order): a node's consumers all have their depth
+  // before it gets its own. Nodes on or behind a cycle are not in the order and keep 1.
+  std::vector<unsigned> depth(producers.size(), 1);
+  const std::vector<int> order = topological_order(producers).order;
+  for (auto it = order.rbegin(); it != order.rend(); ++it)
+    for (int q : producers[static_cast<size_t>(*it)])
+      depth[static_cast<size_t>(q)] = std::max(depth[static_cast<size_t>(q)], depth[static_cast<size_t>(*it)] + 1);
   return depth;
 }
 
@@ -79,7 +45,7 @@ void run_dag(const std::vector<std::vector<int>>& producers, const std::function
       if (p < 0 || static_cast<size_t>(p) >= preds.size() || static_cast<size_t>(p) == i)
         throw std::invalid_argument("run_dag: node " + std::to_string(i) + " has producer " + std::to_string(p) +
                                     ", not another node of the graph");
-  if (!acyclic(preds)) throw std::invalid_argument("run_dag: the graph has a cycle; its nodes could never run");
+  if (!topological_order(preds).cycle.empty()) throw std::invalid_argument("run_dag: the graph has a cycle; its nodes could never run");
   using Node = tbb::flow::continue_node<tbb::flow::continue_msg>;
   tbb::flow::graph g;
   std::vector<std::unique_ptr<Node>> nodes;

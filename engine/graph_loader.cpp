@@ -1,9 +1,9 @@
 #include "engine/graph_loader.h"
 
 #include "engine/contract.h"
-
 #include "engine/run_folder.h"
 #include "engine/suggest.h"
+#include "engine/topo_order.h"
 #include "engine/yaml_duplicates.h"
 
 #include <fmt/format.h>
@@ -13,8 +13,6 @@
 #include <filesystem>
 #include <fstream>
 #include <functional>
-#include <queue>
-#include <set>
 #include <sstream>
 
 namespace isoring::engine {
@@ -375,56 +373,20 @@ Graph Loader::load(const std::string& text, const std::vector<std::string>& over
     }
   }
 
-  // Topological order (Kahn, stable in file order); anything left is on or behind a cycle.
+  // Dependence order, stable in file order; a cycle is an error at the node it closes on.
   const size_t n = graph.nodes.size();
-  std::vector<std::vector<int>> consumers(n);
-  std::vector<int> indegree(n, 0);
+  std::vector<std::vector<int>> producers(n);
   for (size_t i = 0; i < n; ++i)
-    for (const auto& in : graph.nodes[i].inputs) {
-      consumers[in.producer].push_back(static_cast<int>(i));
-      ++indegree[i];
-    }
-  // The ready node earliest in the file goes first: a min-heap keeps that order in O(n log n).
-  std::vector<int> order;
-  std::vector<bool> done(n, false);
-  std::priority_queue<int, std::vector<int>, std::greater<int>> ready;
-  for (size_t i = 0; i < n; ++i)
-    if (indegree[i] == 0) ready.push(static_cast<int>(i));
-  while (!ready.empty()) {
-    const int next = ready.top();
-    ready.pop();
-    done[next] = true;
-    order.push_back(next);
-    for (int c : consumers[next])
-      if (--indegree[c] == 0) ready.push(c);
+    for (const auto& in : graph.nodes[i].inputs) producers[i].push_back(in.producer);
+  const TopoOrder sorted_order = topological_order(producers);
+  if (!sorted_order.cycle.empty()) {
+    std::string text;
+    for (int i : sorted_order.cycle) text += graph.nodes[i].id + " -> ";
+    text += graph.nodes[sorted_order.cycle.front()].id;
+    const GraphNode& last = graph.nodes[sorted_order.cycle.back()];
+    fail(last.where, "nodes." + last.id, "cycle: " + text);
   }
-  if (order.size() < n) {
-    // Walk producers from an unfinished node until a node repeats: that is a cycle.
-    int start = 0;
-    while (done[start]) ++start;
-    std::vector<int> walk{start};
-    std::set<int> seen{start};
-    int cur = start;
-    while (true) {
-      int prev = -1;
-      for (const auto& in : graph.nodes[cur].inputs)
-        if (!done[in.producer]) {
-          prev = in.producer;
-          break;
-        }
-      if (seen.count(prev)) {
-        auto from = std::find(walk.begin(), walk.end(), prev);
-        std::vector<int> cycle(from, walk.end());
-        std::string text;
-        for (auto it = cycle.rbegin(); it != cycle.rend(); ++it) text += graph.nodes[*it].id + " -> ";
-        text += graph.nodes[cycle.back()].id;
-        fail(graph.nodes[prev].where, "nodes." + graph.nodes[prev].id, "cycle: " + text);
-      }
-      seen.insert(prev);
-      walk.push_back(prev);
-      cur = prev;
-    }
-  }
+  const std::vector<int>& order = sorted_order.order;
   std::vector<int> new_index(n);
   for (size_t k = 0; k < n; ++k) new_index[order[k]] = static_cast<int>(k);
   std::vector<GraphNode> sorted;

@@ -1,10 +1,12 @@
 // run_dag and its critical-path priorities: each node once, after its producers; failures cancel the
 // rest; the start of the longest chain to a sink is picked first when one thread has a choice.
 #include "engine/dag_run.h"
+#include "engine/topo_order.h"
 
 #include <doctest/doctest.h>
 #include <oneapi/tbb/task_arena.h>
 
+#include <algorithm>
 #include <atomic>
 #include <mutex>
 #include <stdexcept>
@@ -12,6 +14,27 @@
 
 using isoring::engine::chain_priorities;
 using isoring::engine::run_dag;
+using isoring::engine::topological_order;
+
+TEST_CASE("topological_order: producers first, smallest ready index first, and one cycle named when there is one") {
+  // 0 <- 2, 1 <- 0 and 2 (twice), 3 alone: 2, then 0, then 1; 3 is ready from the start.
+  auto t = topological_order({{2}, {0, 2, 2}, {}, {}});
+  CHECK(t.cycle.empty());
+  CHECK(t.order == std::vector<int>{2, 0, 1, 3});
+  // Already in order: kept.
+  CHECK(topological_order({{}, {0}, {1}, {0, 2}}).order == std::vector<int>{0, 1, 2, 3});
+  // 1 -> 2 -> 3 -> 1 (each a producer of the next), with 0 before it and 4 behind it.
+  const std::vector<std::vector<int>> ring = {{}, {0, 3}, {1}, {2}, {3}};
+  t = topological_order(ring);
+  CHECK(t.order == std::vector<int>{0});
+  REQUIRE(t.cycle.size() == 3);
+  for (size_t k = 0; k < t.cycle.size(); ++k) {
+    const auto& consumer_producers = ring[t.cycle[(k + 1) % 3]];
+    CHECK(std::count(consumer_producers.begin(), consumer_producers.end(), t.cycle[k]) == 1);
+  }
+  // A node its own producer.
+  CHECK(topological_order({{0}}).cycle == std::vector<int>{0});
+}
 
 TEST_CASE("chain_priorities: the nodes on the longest chain down to a sink, 1 for a sink") {
   // 0 -> 1 -> 2 -> 3, 4 -> 3, 5 alone; 2 reads 1 twice (two ports of one producer).
