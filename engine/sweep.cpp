@@ -5,13 +5,9 @@
 #include "engine/atomic_file.h"
 #include "engine/dag_run.h"
 #include "engine/executor.h"
-#include "engine/folder_lock.h"
 #include "engine/node_key.h"
 #include "engine/node_run.h"
-#include "engine/provenance.h"
-#include "engine/sweep_pins.h"
-#include "engine/sweep_report.h"
-#include "engine/sweep_tables.h"
+#include "engine/sweep_folder.h"
 
 #include <fmt/format.h>
 #include <oneapi/tbb/task_arena.h>
@@ -50,54 +46,6 @@ struct UnionNode {
   std::vector<Value> outputs;
 };
 
-std::string csv_field(const std::string& s) {
-  if (s.find_first_of(",\"\n") == std::string::npos) return s;
-  std::string q = "\"";
-  for (char c : s) q += c == '"' ? std::string("\"\"") : std::string(1, c);
-  return q + "\"";
-}
-
-std::string json_text(const nlohmann::json& v) {
-  if (v.is_string()) return v.get<std::string>();
-  if (v.is_number_float()) return fmt::format("{:.6g}", v.get<double>());
-  return dump_json(v);
-}
-
-std::string csv_of(const std::vector<nlohmann::json>& rows, const std::vector<SweepAxis>& axes) {
-  std::set<std::string> seen;
-  std::vector<std::string> metrics;
-  for (const auto& m : benchmark_metrics())  // first, in this order
-    for (const auto& r : rows)
-      if (r["metrics"].contains(m)) {
-        metrics.push_back(m), seen.insert(m);
-        break;
-      }
-  std::set<std::string> rest;
-  for (const auto& r : rows)
-    for (const auto& [k, v] : r["metrics"].items())
-      if (!seen.count(k) && !v.is_structured()) rest.insert(k);
-  metrics.insert(metrics.end(), rest.begin(), rest.end());
-
-  // Appended piece by piece: GCC 12 warns (-Wrestrict, falsely) on `"," + std::string&&`.
-  std::string out = "point";
-  auto cell = [&out](const std::string& s) {
-    out += ',';
-    out += csv_field(s);
-  };
-  for (const auto& a : axes) cell(a.name);
-  out += ",status";
-  for (const auto& m : metrics) cell(m);
-  out += ",seconds,error\n";
-  for (const auto& r : rows) {
-    out += std::to_string(r["point"].get<int>());
-    for (const auto& a : axes) cell(r["values"].contains(a.name) ? json_text(r["values"][a.name]) : "");
-    cell(r["status"].get<std::string>());
-    for (const auto& m : metrics) cell(r["metrics"].contains(m) ? json_text(r["metrics"][m]) : "");
-    out += fmt::format(",{:.4f},{}\n", r["seconds"].get<double>(), csv_field(r["error"].get<std::string>()));
-  }
-  return out;
-}
-
 // Nodes with an output-file param (exports, pictures) write files; nothing else does.
 bool writes_files(const NodeType& type) {
   return std::any_of(type.params.begin(), type.params.end(), [](const ParamSpec& p) { return p.output_file; });
@@ -106,114 +54,26 @@ bool writes_files(const NodeType& type) {
 // Where --point-folders puts a point's files, relative to the sweep folder.
 std::filesystem::path point_folder(int index) { return std::filesystem::path("points") / fmt::format("{:04d}", index); }
 
-// "12/600 points done (1 failed), 3.1 points/s, about 3 min left"
-std::string progress_text(int done, int failed, int total, double elapsed) {
-  std::string s = fmt::format("{}/{} points done", done, total);
-  if (failed > 0) s += fmt::format(" ({} failed)", failed);
-  if (done == 0) return s + fmt::format(", {:.0f} s so far", elapsed);
-  const double rate = done / std::max(elapsed, 1e-9), left = (total - done) / rate;
-  s += fmt::format(", {:.3g} points/s", rate);
-  if (done < total)
-    s += left < 120 ? fmt::format(", about {:.0f} s left", left) : fmt::format(", about {:.0f} min left", left / 60);
-  return s;
-}
-
-// Rows of an earlier run of this sweep; a torn last line (a run killed mid-write) is dropped.
-std::vector<nlohmann::json> read_rows(const std::filesystem::path& path) {
-  std::vector<nlohmann::json> rows;
-  std::ifstream in(path);
-  std::string line;
-  while (std::getline(in, line)) {
-    if (line.empty()) continue;
-    try {
-      auto j = nlohmann::json::parse(line);
-      if (j.contains("id") && j.contains("status")) rows.push_back(std::move(j));
-    } catch (const nlohmann::json::exception&) {
-    }
-  }
-  return rows;
+// The keys point `p`'s nodes are merged by: their node keys, made the point's own where a node must
+// not be shared (no cache, or a node writing into the point's folder).
+std::vector<std::string> merge_keys(const SweepPlan& plan, size_t p, const SweepOptions& options) {
+  const SweepPoint& point = plan.points[p];
+  std::vector<std::string> keys = node_keys(point.graph);
+  if (!options.cache)
+    for (auto& k : keys) k += "#" + std::to_string(p);
+  // A node that writes files writes them into each point's own folder, so it is not shared.
+  if (options.point_folders)
+    for (size_t i = 0; i < keys.size(); ++i)
+      if (writes_files(*point.graph.nodes[i].type)) keys[i] += "#" + std::to_string(p);
+  return keys;
 }
 
 }  // namespace
 
-SweepSummary run_sweep(const SweepPlan& plan, const SweepOptions& options) {
-  Log quiet(false);
-  Log& log = options.log ? *options.log : quiet;
-  const auto t0 = Clock::now();
-  SweepSummary summary;
-  summary.points = static_cast<int>(plan.points.size());
-
-  // The sweep folder; results of an earlier run are kept and their points skipped only on --resume.
+BatchStats run_points(const SweepPlan& plan, const std::vector<int>& points, const SweepOptions& options, Log& log,
+                      std::atomic<bool>& halt, const std::function<void(nlohmann::json)>& on_row, KeptOutputs* kept) {
+  BatchStats stats;
   const auto& dir = options.out_dir;
-  create_folder(dir, "sweep folder");
-  const FolderLock lock(dir, options.command_line);  // one writer: a second sweep or --resume is refused
-  const auto jsonl_path = dir / "results.jsonl", csv_path = dir / "results.csv";
-  refuse_links_below(dir, "results.jsonl");  // appended to in place, so never through a planted link
-  if (options.force)
-    for (const char* name : {"results.jsonl", "results.csv", "report.html", "settings.csv"})
-      std::filesystem::remove(dir / name);
-  std::vector<nlohmann::json> rows;
-  if (std::filesystem::exists(jsonl_path)) {
-    if (!options.resume)
-      throw std::runtime_error(dir.string() + " holds a sweep's results already; resume it with --resume " +
-                               dir.string() + ", start it again with --force, or give another --out");
-    rows = read_rows(jsonl_path);
-  }
-  // Finished points are skipped; failed ones run again, as their cause (a missing mesh) may be fixed.
-  std::set<std::string> finished, failed_before;
-  {
-    std::vector<nlohmann::json> kept_rows;
-    for (auto& r : rows) {
-      const std::string id = r["id"].get<std::string>();
-      if (r["status"] != "ok")
-        failed_before.insert(id);
-      else if (finished.insert(id).second)
-        kept_rows.push_back(std::move(r));
-    }
-    rows = std::move(kept_rows);
-    for (const auto& id : failed_before) summary.retried += !finished.count(id);
-  }
-  // What the sweep is: a resume must be the same sweep, from the same graph text and, for the rows it
-  // keeps, the same input files, or the folder would mix two.
-  nlohmann::json identity{{"file", plan.file}, {"base_overrides", plan.base_overrides}, {"axes", nlohmann::json::array()}};
-  for (const auto& a : plan.axes) identity["axes"].push_back({{"name", a.name}, {"values", a.labels}});
-  const nlohmann::json pins = sweep_pins(plan);
-  const auto identity_path = dir / "sweep.json";
-  if (options.resume && !options.force && std::filesystem::exists(identity_path)) {
-    nlohmann::json before;
-    try {
-      before = nlohmann::json::parse(std::ifstream(identity_path));
-    } catch (const nlohmann::json::exception&) {
-    }
-    nlohmann::json same = before;
-    for (const char* key : {"arguments", "graph_sha256", "inputs"}) same.erase(key);
-    if (same != identity)
-      throw std::runtime_error(dir.string() + " holds another sweep (other graph, axes or values); resume it with the "
-                               "arguments recorded in " + (dir / "command.txt").string());
-    std::vector<const SweepPoint*> kept;
-    for (const auto& p : plan.points)
-      if (finished.count(p.id)) kept.push_back(&p);
-    check_pins(before, pins, plan, kept, dir);
-  }
-  if (std::filesystem::exists(jsonl_path)) {
-    std::string kept;
-    for (const auto& r : rows) kept += dump_json(r) + "\n";
-    write_file_atomically(jsonl_path, kept);
-  }
-  nlohmann::json recorded = identity;
-  recorded["arguments"] = options.arguments;
-  recorded.update(pins);
-  write_file_atomically(identity_path, dump_json(recorded, 2) + "\n");
-  write_file_atomically(dir / "graph.yaml", plan.text);
-  {
-    std::vector<const Graph*> graphs;
-    for (const auto& p : plan.points) graphs.push_back(&p.graph);
-    write_file_atomically(dir / "provenance.json",
-                          dump_json(provenance(graphs, plan.file, options.command_line, options.threads), 2) + "\n");
-  }
-  write_file_atomically(dir / "command.txt", options.command_line + "\n");
-  log.open_file(dir / "sweep.log");
-
   // Merge the points' graphs by node key.
   std::vector<std::unique_ptr<UnionNode>> nodes;
   std::map<std::string, int> by_key;
@@ -222,22 +82,11 @@ SweepSummary run_sweep(const SweepPlan& plan, const SweepOptions& options) {
     std::vector<std::string> input_keys;
   };
   std::map<std::string, Previous> last_of_id;
-  std::vector<std::vector<int>> point_nodes(plan.points.size());
-  std::vector<char> todo(plan.points.size(), 0);
-  for (size_t p = 0; p < plan.points.size(); ++p) {
+  std::map<int, std::vector<int>> point_nodes;  // per point of the batch, its union nodes in graph order
+  for (const int p : points) {
     const SweepPoint& point = plan.points[p];
-    if (finished.count(point.id)) {
-      ++summary.resumed;
-      continue;
-    }
-    todo[p] = 1;
-    std::vector<std::string> keys = node_keys(point.graph);
-    if (!options.cache)
-      for (auto& k : keys) k += "#" + std::to_string(p);
-    // A node that writes files writes them into each point's own folder, so it is not shared.
-    if (options.point_folders)
-      for (size_t i = 0; i < keys.size(); ++i)
-        if (writes_files(*point.graph.nodes[i].type)) keys[i] += "#" + std::to_string(p);
+    const std::vector<std::string> keys = merge_keys(plan, p, options);
+    std::vector<int>& own = point_nodes[p];
     for (size_t i = 0; i < point.graph.nodes.size(); ++i) {
       const GraphNode& gn = point.graph.nodes[i];
       std::vector<std::string> input_keys;
@@ -248,7 +97,7 @@ SweepSummary run_sweep(const SweepPlan& plan, const SweepOptions& options) {
         u->node = &gn;
         u->key = keys[i];
         for (const auto& in : gn.inputs) {
-          u->producers.push_back(point_nodes[p][in.producer]);
+          u->producers.push_back(own[in.producer]);
           u->producer_ports.push_back(in.producer_port_index);
         }
         auto prev = last_of_id.find(gn.id);
@@ -262,58 +111,33 @@ SweepSummary run_sweep(const SweepPlan& plan, const SweepOptions& options) {
         last_of_id[gn.id] = Previous{it->second, input_keys};
         nodes.push_back(std::move(u));
       } else {
-        ++summary.reused;
+        ++stats.reused;
       }
-      nodes[it->second]->points.push_back(static_cast<int>(p));
-      point_nodes[p].push_back(it->second);
+      nodes[it->second]->points.push_back(p);
+      own.push_back(it->second);
     }
   }
   for (auto& u : nodes)
     for (int prod : u->producers) nodes[prod]->consumers.fetch_add(1);
+  if (kept) {  // what the previous batch left that this one does not need goes now
+    std::lock_guard lock(kept->mutex);
+    std::erase_if(kept->by_key, [&](const auto& entry) { return !by_key.count(entry.first); });
+  }
+  log.info("sweep: {} points, {} node instances share {} computations", points.size(),
+           stats.reused + static_cast<int>(nodes.size()), nodes.size());
 
-  const int to_run = static_cast<int>(std::count(todo.begin(), todo.end(), 1));
-  log.info("sweep: {} points ({} finished before, {} failed before and run again), {} node instances share {} "
-           "computations", plan.points.size(), summary.resumed, summary.retried, summary.reused + static_cast<int>(nodes.size()), nodes.size());
+  std::map<int, std::atomic<int>> remaining;
+  for (const auto& [p, own] : point_nodes) remaining[p] = static_cast<int>(own.size());
 
-  std::vector<std::atomic<int>> remaining(plan.points.size());
-  for (size_t p = 0; p < plan.points.size(); ++p) remaining[p] = static_cast<int>(point_nodes[p].size());
-
-  std::atomic<int> done_now{0}, failed_now{0};
-  auto progress = [&] {
-    const double elapsed = std::chrono::duration<double>(Clock::now() - t0).count();
-    return progress_text(done_now.load(), failed_now.load(), to_run, elapsed);
-  };
-
-  // Nodes poll one flag; it is raised by a stop request from outside or by --fail-fast. Without a
-  // terminal (nohup, a job scheduler, CI) the same thread writes a progress line at a steady interval.
-  std::atomic<bool> halt{false}, done{false};
-  std::thread watcher([&] {
-    auto next_line = Clock::now() + std::chrono::duration_cast<Clock::duration>(
-                                        std::chrono::duration<double>(options.progress_every));
-    while (!done.load()) {
-      if (options.stop && options.stop->load()) halt.store(true);
-      if (options.progress_every > 0 && Clock::now() >= next_line) {
-        std::cerr << "isoring: sweep: " + progress() + "\n" << std::flush;
-        next_line += std::chrono::duration_cast<Clock::duration>(std::chrono::duration<double>(options.progress_every));
-      }
-      std::this_thread::sleep_for(std::chrono::milliseconds(20));
-    }
-  });
-
-  std::mutex mutex;  // guards rows, summary, the result files and the progress line
-  auto last_csv = Clock::now();
-  auto write_csv = [&] { write_file_atomically(csv_path, csv_of(rows, plan.axes)); };
-  std::ofstream jsonl(jsonl_path, std::ios::app);
-  if (!jsonl) throw std::runtime_error("cannot write " + jsonl_path.string());
-
-  auto finish_point = [&](size_t p) {
+  auto finish_point = [&](int p) {
     const SweepPoint& point = plan.points[p];
     std::vector<NodeRecord> records;
     std::string status = "ok", error;
     double seconds = 0;
     nlohmann::json node_seconds = nlohmann::json::object();
-    for (size_t i = 0; i < point_nodes[p].size(); ++i) {
-      const UnionNode& u = *nodes[point_nodes[p][i]];
+    const std::vector<int>& own = point_nodes.at(p);
+    for (size_t i = 0; i < own.size(); ++i) {
+      const UnionNode& u = *nodes[own[i]];
       if (u.state == State::cancelled) return;  // unfinished: no row, so --resume runs it again
       if (u.state != State::ok && status == "ok") status = "failed", error = u.error;
       NodeRecord r;
@@ -329,24 +153,8 @@ SweepSummary run_sweep(const SweepPlan& plan, const SweepOptions& options) {
                        {"seconds", seconds}, {"node_seconds", node_seconds}, {"metrics", status == "ok" ? merge_metrics(records) : nlohmann::json::object()}};
     for (const auto& [name, label] : point.values) row["values"][name] = label;
     if (options.point_folders) row["folder"] = point_folder(point.index).string();
-    std::lock_guard lock(mutex);
-    jsonl << dump_json(row) << "\n" << std::flush;
-    rows.push_back(std::move(row));
-    ++done_now;
-    if (status == "ok") {
-      ++summary.ok;
-    } else {
-      ++failed_now;
-      ++summary.failed;
-      if (summary.first_error.empty()) summary.first_error = "point " + point.id + ": " + error;
-      log.line(fmt::format("[point {}] failed ({}): {}", point.index, point.id, error));
-      if (options.fail_fast) halt.store(true);
-    }
-    if (Clock::now() - last_csv > std::chrono::seconds(1)) {
-      write_csv();
-      last_csv = Clock::now();
-    }
-    if (options.progress) std::cerr << "\r  " + progress() + "   " << std::flush;
+    on_row(std::move(row));
+    if (status != "ok" && options.fail_fast) halt.store(true);
   };
 
   auto run_union = [&](int index) {
@@ -371,8 +179,23 @@ SweepSummary run_sweep(const SweepPlan& plan, const SweepOptions& options) {
         run_dir = dir / point_folder(u.points.front());
         create_folder(run_dir, "point folder");
       }
-      NodeOutcome outcome = run_node_cached(*u.node, u.key, std::move(inputs), tagged, run_dir, &halt, options.disk,
-                                            options.memory_budget_mib);
+      std::optional<NodeOutcome> earlier;
+      if (kept) {
+        std::lock_guard lock(kept->mutex);
+        if (auto it = kept->by_key.find(u.key); it != kept->by_key.end()) earlier = it->second;
+      }
+      NodeOutcome outcome;
+      if (earlier) {
+        outcome = std::move(*earlier);
+        outcome.reused = "batch";
+      } else {
+        outcome = run_node_cached(*u.node, u.key, std::move(inputs), tagged, run_dir, &halt, options.disk,
+                                  options.memory_budget_mib);
+        if (kept && outcome.ok && (u.points.size() > 1 || u.node->type->persistence)) {
+          std::lock_guard lock(kept->mutex);
+          kept->by_key[u.key] = outcome;
+        }
+      }
       u.seconds = outcome.seconds;
       u.reused = outcome.reused;
       if (outcome.ok) {
@@ -381,6 +204,8 @@ SweepSummary run_sweep(const SweepPlan& plan, const SweepOptions& options) {
         u.outputs = std::move(outcome.outputs);
         if (u.reused.empty())
           tagged.info("[{}] {} computed in {:.3f} s ({})", u.node->id, u.node->type->name, u.seconds, u.reason);
+        else if (u.reused == "batch")
+          tagged.info("[{}] {} kept from this process's previous batch", u.node->id, u.node->type->name);
         else
           tagged.info("[{}] {} read from the {} cache in {:.3f} s", u.node->id, u.node->type->name, u.reused, u.seconds);
       } else if (outcome.stopped) {
@@ -395,7 +220,7 @@ SweepSummary run_sweep(const SweepPlan& plan, const SweepOptions& options) {
       if (nodes[prod]->consumers.fetch_sub(1) == 1) nodes[prod]->outputs.clear();
     if (u.consumers.load() == 0) u.outputs.clear();
     for (int p : u.points)
-      if (remaining[p].fetch_sub(1) == 1) finish_point(static_cast<size_t>(p));
+      if (remaining.at(p).fetch_sub(1) == 1) finish_point(p);
   };
 
   std::vector<std::vector<int>> producers;
@@ -407,13 +232,64 @@ SweepSummary run_sweep(const SweepPlan& plan, const SweepOptions& options) {
   auto body = [&] {
     run_dag(producers, [&run_union](size_t i) { run_union(static_cast<int>(i)); }, priorities);
   };
-  try {
-    if (options.threads > 0) {
-      tbb::task_arena arena(options.threads);
-      arena.execute(body);
-    } else {
-      body();
+  if (options.threads > 0) {
+    tbb::task_arena arena(options.threads);
+    arena.execute(body);
+  } else {
+    body();
+  }
+
+  for (const auto& u : nodes)
+    if (u->state == State::ok && u->reused.empty()) ++stats.computed;
+    else if (u->state == State::ok) ++stats.reused;
+  // Per node id: how often it was computed and how often shared, for the log.
+  std::map<std::string, std::pair<int, int>> per_id;
+  for (const auto& [p, own] : point_nodes)
+    for (size_t i = 0; i < own.size(); ++i) ++per_id[plan.points[p].graph.nodes[i].id].second;
+  for (const auto& u : nodes)
+    if (u->state == State::ok && u->reused.empty()) ++per_id[u->node->id].first;
+  for (const auto& [id, counts] : per_id)
+    log.info("sweep: {} computed {} time{} for {} point{}", id, counts.first, counts.first == 1 ? "" : "s",
+             counts.second, counts.second == 1 ? "" : "s");
+  return stats;
+}
+
+int distinct_computations(const SweepPlan& plan, const std::vector<int>& points, const SweepOptions& options) {
+  std::set<std::string> keys;
+  for (const int p : points)
+    for (auto& k : merge_keys(plan, p, options)) keys.insert(std::move(k));
+  return static_cast<int>(keys.size());
+}
+
+SweepSummary run_sweep(const SweepPlan& plan, const SweepOptions& options) {
+  Log quiet(false);
+  Log& log = options.log ? *options.log : quiet;
+  const auto t0 = Clock::now();
+  SweepSummary summary;
+  summary.points = static_cast<int>(plan.points.size());
+  SweepFolder folder(plan, options, summary);
+  const std::vector<int> todo = folder.todo();
+  log.info("sweep: {} points ({} finished before, {} failed before and run again)", plan.points.size(),
+           summary.resumed, summary.retried);
+
+  // Nodes poll one flag; it is raised by a stop request from outside or by --fail-fast. Without a
+  // terminal (nohup, a job scheduler, CI) the same thread writes a progress line at a steady interval.
+  std::atomic<bool> halt{false}, done{false};
+  std::thread watcher([&] {
+    auto next_line = Clock::now() + std::chrono::duration_cast<Clock::duration>(
+                                        std::chrono::duration<double>(options.progress_every));
+    while (!done.load()) {
+      if (options.stop && options.stop->load()) halt.store(true);
+      if (options.progress_every > 0 && Clock::now() >= next_line) {
+        std::cerr << "isoring: sweep: " + folder.progress() + "\n" << std::flush;
+        next_line += std::chrono::duration_cast<Clock::duration>(std::chrono::duration<double>(options.progress_every));
+      }
+      std::this_thread::sleep_for(std::chrono::milliseconds(20));
     }
+  });
+  BatchStats stats;
+  try {
+    stats = run_points(plan, todo, options, log, halt, [&folder](nlohmann::json row) { folder.add_row(std::move(row)); });
   } catch (...) {
     done.store(true);
     watcher.join();
@@ -421,30 +297,14 @@ SweepSummary run_sweep(const SweepPlan& plan, const SweepOptions& options) {
   }
   done.store(true);
   watcher.join();
-  if (options.progress && to_run > 0) std::cerr << "\n";
-  if (options.progress_every > 0) std::cerr << "isoring: sweep: " + progress() + "\n";
+  if (options.progress && !todo.empty()) std::cerr << "\n";
+  if (options.progress_every > 0) std::cerr << "isoring: sweep: " + folder.progress() + "\n";
 
-  for (const auto& u : nodes)
-    if (u->state == State::ok && u->reused.empty()) ++summary.computed;
-    else if (u->state == State::ok) ++summary.reused;
-  // Per node id: how often it was computed and how often shared, for the log.
-  std::map<std::string, std::pair<int, int>> per_id;
-  for (size_t p = 0; p < plan.points.size(); ++p)
-    for (size_t i = 0; i < point_nodes[p].size(); ++i) ++per_id[plan.points[p].graph.nodes[i].id].second;
-  for (const auto& u : nodes)
-    if (u->state == State::ok && u->reused.empty()) ++per_id[u->node->id].first;
-  for (const auto& [id, counts] : per_id)
-    log.info("sweep: {} computed {} time{} for {} point{}", id, counts.first, counts.first == 1 ? "" : "s",
-             counts.second, counts.second == 1 ? "" : "s");
-
+  summary.computed = stats.computed;
+  summary.reused = stats.reused;
   summary.unfinished = summary.points - summary.resumed - summary.ok - summary.failed;
   summary.seconds = std::chrono::duration<double>(Clock::now() - t0).count();
-  std::sort(rows.begin(), rows.end(), [](const auto& a, const auto& b) { return a["point"] < b["point"]; });
-  write_csv();
-  write_file_atomically(options.out_dir / "report.html",
-                        sweep_report_html(plan, rows, summary, options.command_line, options.report));
-  if (const std::string metric = report_metric(rows, options.report.metric); !metric.empty())
-    write_file_atomically(options.out_dir / "settings.csv", settings_csv(settings_table(plan, rows, metric)));
+  folder.finish();
   return summary;
 }
 

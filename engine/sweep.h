@@ -10,8 +10,13 @@
 #include "engine/log.h"
 #include "engine/sweep_plan.h"
 
+#include <nlohmann/json.hpp>
+
 #include <atomic>
 #include <filesystem>
+#include <functional>
+#include <map>
+#include <mutex>
 #include <string>
 
 namespace isoring::engine {
@@ -41,6 +46,17 @@ struct SweepOptions {
   SweepReportChoices report;
 };
 
+// One rank's share of an MPI sweep, for the report.
+struct RankShare {
+  int rank = 0;
+  std::string host;
+  int points = 0;       // rows it finished
+  int batches = 0;      // batches of points it was handed
+  double seconds = 0;   // wall time spent running its batches
+  int computed = 0;     // node computations
+  int reused = 0;       // node instances served by a shared computation, the disk or an earlier batch
+};
+
 struct SweepSummary {
   int points = 0;
   int ok = 0;
@@ -52,8 +68,36 @@ struct SweepSummary {
   int reused = 0;      // node instances served by another point's computation or the disk
   double seconds = 0;
   std::string first_error;
+  std::vector<RankShare> ranks;      // an MPI sweep's ranks; empty for one process
+  int one_process_computations = 0;  // an MPI sweep: what one process would compute for the same points
 };
 
 SweepSummary run_sweep(const SweepPlan& plan, const SweepOptions& options);
+
+// Outputs a process keeps from one batch of points to the next: those of nodes that several points of a
+// batch shared, or of a type that persists (geodesics, bases). A rank of an MPI sweep, handed the batches
+// of one group in turn, then computes a shared node once rather than once per batch. At the start of
+// each batch the outputs it does not need are dropped, so at most one batch's shared nodes are held.
+struct KeptOutputs {
+  std::mutex mutex;
+  std::map<std::string, NodeOutcome> by_key;
+};
+
+struct BatchStats {
+  int computed = 0;  // node computations
+  int reused = 0;    // node instances served by another point's computation, the disk or `kept`
+};
+
+// Runs the points `points` (indices into plan.points) of a sweep: their graphs merged by node key into
+// one dependence graph, run on oneTBB (options.threads). `on_row` is called, from a worker thread, with
+// each finished point's row (what results.jsonl holds); points cut short by `halt` get none. With
+// options.fail_fast a failed row raises `halt`. Node lines go to `log`.
+BatchStats run_points(const SweepPlan& plan, const std::vector<int>& points, const SweepOptions& options, Log& log,
+                      std::atomic<bool>& halt, const std::function<void(nlohmann::json)>& on_row,
+                      KeptOutputs* kept = nullptr);
+
+// The node computations a one-process sweep of `points` would make (the distinct node keys): what an
+// MPI sweep's split is measured against.
+int distinct_computations(const SweepPlan& plan, const std::vector<int>& points, const SweepOptions& options);
 
 }  // namespace isoring::engine
