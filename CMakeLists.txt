@@ -14,6 +14,7 @@ option(ISORING_WITH_CGAL "Exact geodesics through CGAL (GPL: see README)" ON)
 option(ISORING_WITH_SPECTRA "Lanczos eigen solver through Spectra" ON)
 option(ISORING_WITH_PICTURES "Offscreen pictures of the matches and descriptors (OSMesa, libpng)" ON)
 option(ISORING_WITH_PYTHON "The Python module (pybind11, numpy)" ON)
+option(ISORING_WITH_MPI "Sweeps over many processes and hosts under mpirun (OpenMPI: libopenmpi-dev)" ON)
 option(ISORING_SANITIZE "Build with AddressSanitizer and UndefinedBehaviorSanitizer" OFF)
 option(ISORING_TSAN "Build with ThreadSanitizer" OFF)
 option(ISORING_FUZZ "Build the libFuzzer targets (clang), with ASan and UBSan throughout" OFF)
@@ -74,6 +75,18 @@ if(ISORING_WITH_SPECTRA)
     set(ISORING_HAVE_SPECTRA ON)
   else()
     message(STATUS "Spectra not found: the lanczos spectral solver is left out")
+  endif()
+endif()
+
+# MPI reaches only the command line (engine/cli/mpi_sweep.cpp): the library and the Python module stay
+# free of it.
+set(ISORING_HAVE_MPI OFF)
+if(ISORING_WITH_MPI)
+  find_package(MPI COMPONENTS CXX QUIET)  # the C API, through the C++ compiler
+  if(MPI_CXX_FOUND)
+    set(ISORING_HAVE_MPI ON)
+  else()
+    message(STATUS "MPI not found (libopenmpi-dev openmpi-bin): isoring sweep runs in one process only")
   endif()
 endif()
 
@@ -178,8 +191,12 @@ if(ISORING_HAVE_CGAL)
 endif()
 
 add_executable(isoring engine/cli/main.cpp engine/cli/process_memory.cpp engine/cli/bench_geodesic.cpp
-                       engine/cli/bench_descriptor.cpp)
+                       engine/cli/bench_descriptor.cpp engine/cli/mpi_sweep.cpp)
 target_link_libraries(isoring PRIVATE isoring_library CLI11::CLI11 isoring_internal)
+if(ISORING_HAVE_MPI)
+  target_link_libraries(isoring PRIVATE MPI::MPI_CXX)
+  target_compile_definitions(isoring PRIVATE ISORING_HAVE_MPI=1)
+endif()
 set_target_properties(isoring PROPERTIES INSTALL_RPATH "$ORIGIN/../${CMAKE_INSTALL_LIBDIR}")
 
 # The Python module: BUILD/python/isoring (PYTHONPATH=BUILD/python), installed beside the library.
@@ -240,6 +257,9 @@ if(ISORING_BUILD_TESTS)
   target_link_libraries(isoring_tests PRIVATE isoring_library doctest::doctest isoring_internal)
   # The command-line tests (signals, kills) run the isoring binary as a child process.
   add_dependencies(isoring_tests isoring)
+  if(ISORING_HAVE_MPI)  # the MPI sweep tests start it under mpirun; without MPI they say they are skipped
+    target_compile_definitions(isoring_tests PRIVATE ISORING_MPIEXEC="${MPIEXEC_EXECUTABLE}")
+  endif()
   target_compile_definitions(isoring_tests PRIVATE ISORING_SOURCE_DIR="${CMAKE_CURRENT_SOURCE_DIR}"
                                                    ISORING_BINARY="$<TARGET_FILE:isoring>")
   include(doctest)

@@ -2,6 +2,7 @@
 // Exit codes: 0 success, 1 a user error (bad file, bad graph, a failed node), 2 bad usage.
 #include "engine/cli/bench_descriptor.h"
 #include "engine/cli/bench_geodesic.h"
+#include "engine/cli/mpi_sweep.h"
 #include "engine/cli/process_memory.h"
 #include "engine/compare.h"
 #include "engine/describe.h"
@@ -25,6 +26,7 @@
 #include <fstream>
 #include <iostream>
 #include <memory>
+#include <optional>
 #include <time.h>
 #include <unistd.h>
 
@@ -168,7 +170,45 @@ struct SweepArgs {
   double progress_every = 10;
   bool fail_fast = false, no_cache = false, quiet = false, verbose = false, force = false, dry_run = false;
   bool point_folders = false;
+  double rank_timeout = 60;  // an MPI sweep: seconds of silence after which a rank is taken for dead
 };
+
+// The options every rank of a sweep takes from the command line (rank 0 adds the folder and arguments).
+SweepOptions sweep_options(const SweepArgs& args, const DiskCache* cache, Log* log) {
+  SweepOptions options;
+  options.resume = !args.resume_dir.empty();
+  options.force = args.force;
+  options.threads = args.threads;
+  options.fail_fast = args.fail_fast;
+  options.cache = !args.no_cache;
+  options.point_folders = args.point_folders;
+  options.disk = cache;
+  options.memory_budget_mib = args.memory_budget;
+  options.stop = &g_stop;
+  options.log = log;
+  return options;
+}
+
+#if ISORING_HAVE_MPI
+using isoring::cli::MpiWorld;
+#else
+struct MpiWorld {  // no MPI in this build: a sweep is always one process
+  int size() const { return 1; }
+};
+#endif
+
+// "rank 0 (host-a): 120 points in 3 batches, 45.2 s, 310 computations; ..."
+std::string rank_lines(const SweepSummary& s) {
+  std::string text;
+  for (const auto& r : s.ranks)
+    text += fmt::format("isoring:   rank {} ({}): {} points in {} batch{}, {:.1f} s busy, {} node computations\n", r.rank,
+                        r.host, r.points, r.batches, r.batches == 1 ? "" : "es", r.seconds, r.computed);
+  const int extra = s.computed - s.one_process_computations;
+  text += fmt::format("isoring:   {} node computations over {} ranks against {} in one process ({:+d}, {:+.1f}%)\n",
+                      s.computed, s.ranks.size(), s.one_process_computations, extra,
+                      s.one_process_computations ? 100.0 * extra / s.one_process_computations : 0.0);
+  return text;
+}
 
 // What --dry-run prints: each point's index, id and the overrides that `isoring run` would take.
 void print_points(const SweepPlan& plan) {
@@ -181,7 +221,7 @@ void print_points(const SweepPlan& plan) {
   }
 }
 
-int run_sweep_command(const std::string& file, SweepArgs args, const std::string& command_line) {
+int run_sweep_command(const std::string& file, SweepArgs args, const std::string& command_line, MpiWorld* world) {
   // `--resume DIR` alone takes the arguments the sweep was started with.
   if (!args.resume_dir.empty() && args.arguments.empty()) {
     const auto recorded = std::filesystem::path(args.resume_dir) / "sweep.json";
@@ -215,38 +255,35 @@ int run_sweep_command(const std::string& file, SweepArgs args, const std::string
     return 0;
   }
   auto cache = open_cache(args.cache_dir);
-  SweepOptions options;
-  options.resume = !args.resume_dir.empty();
-  options.force = args.force;
+  Log log(args.verbose);
+  SweepOptions options = sweep_options(args, cache.get(), &log);
   options.out_dir = options.resume ? std::filesystem::path(args.resume_dir)
                     : args.out_dir.empty() ? default_run_dir("sweep-" + (plan.points.empty() ? "" : plan.points[0].graph.name))
                                            : std::filesystem::path(args.out_dir);
-  options.threads = args.threads;
-  options.fail_fast = args.fail_fast;
-  options.cache = !args.no_cache;
-  options.point_folders = args.point_folders;
-  options.disk = cache.get();
-  options.memory_budget_mib = args.memory_budget;
   options.command_line = command_line;
   options.arguments = args.arguments;
   options.report = report;
-  options.stop = &g_stop;
   const bool terminal = ::isatty(STDERR_FILENO);
   options.progress = !args.quiet && terminal;
   options.progress_every = args.quiet || terminal ? 0 : args.progress_every;
-  Log log(args.verbose);
-  options.log = &log;
+  const int ranks = world ? world->size() : 1;
   if (!args.quiet)
-    std::cerr << fmt::format("isoring: sweeping {} over {} points into {}\n", file, plan.points.size(),
-                             options.out_dir.string());
+    std::cerr << fmt::format("isoring: sweeping {} over {} points into {}{}\n", file, plan.points.size(),
+                             options.out_dir.string(), ranks > 1 ? fmt::format(" on {} MPI ranks", ranks) : "");
   g_stoppable = true;
+#if ISORING_HAVE_MPI
+  SweepSummary s = ranks > 1 ? isoring::cli::run_sweep_on_ranks(*world, plan, options, args.rank_timeout)
+                             : run_sweep(plan, options);
+#else
   SweepSummary s = run_sweep(plan, options);
+#endif
   g_stoppable = false;
   const std::string retried = s.retried ? fmt::format(" ({} failed before, run again)", s.retried) : "";
   std::cout << fmt::format("{}: {} points: {} ok, {} failed{}, {} finished before, {} unfinished in {:.2f} s "
                            "({} node computations, {} shared); results in {}\n",
                            file, s.points, s.ok, s.failed, retried, s.resumed, s.unfinished, s.seconds, s.computed,
                            s.reused, (options.out_dir / "results.csv").string());
+  if (!s.ranks.empty() && !args.quiet) std::cerr << rank_lines(s);
   if (!s.first_error.empty()) std::cerr << "isoring: first failure: " << s.first_error << "\n";
   if (s.unfinished > 0)
     std::cerr << fmt::format("isoring: stopped; finish it with: isoring sweep {} --resume {}\n", file,
@@ -324,6 +361,10 @@ int main(int argc, char** argv) {
   sweep->add_option("--cross", sweep_args.cross,
                     "A,B: the two axes report.html crosses (default the first two other than pairs)");
   sweep->add_flag("--verbose,-v", sweep_args.verbose, "print each computation and why it ran (always in sweep.log)");
+  sweep->add_option("--rank-timeout", sweep_args.rank_timeout,
+                    "under mpirun: seconds a rank may stay silent before it is taken for dead and its points go to "
+                    "the others (default 60)")
+      ->check(CLI::PositiveNumber);
 
   auto* validate = app.add_subcommand("validate", "Check a graph file, and its sweep block, without running it");
   validate->add_option("graph", graph_file, "the graph file (YAML)")->required();
@@ -377,11 +418,49 @@ int main(int argc, char** argv) {
   bench_desc->add_option("--radius", bench_radius, "base radius over sqrt(area)")->check(CLI::PositiveNumber);
   bench_desc->add_option("--rings", bench_rings, "number of rings")->check(CLI::Range(1, 64));
 
+  // Under mpirun every process parses the same command line; rank 0 alone speaks.
+  const int launched = isoring::cli::mpi_launch_size();
+  const bool speaks = isoring::cli::mpi_launch_rank() == 0;
   try {
     app.parse(argc, argv);
   } catch (const CLI::ParseError& e) {
-    int code = app.exit(e);
+    int code = speaks ? app.exit(e) : e.get_exit_code();
     return code == 0 ? 0 : 2;
+  }
+#if ISORING_HAVE_MPI
+  std::optional<MpiWorld> world;
+  if (launched != 0) world.emplace();
+  const int ranks = world ? world->size() : 1;
+  // A sweep that stops before its points go out (a bad graph, --dry-run) lets the other ranks go.
+  struct Release {
+    MpiWorld* world;
+    int code = 1;
+    ~Release() {
+      if (world) world->release(code);
+    }
+  } release{world ? &*world : nullptr};
+#else
+  MpiWorld* const world = nullptr;
+  const int ranks = launched;
+#endif
+  if (ranks > 1 || ranks < 0) {
+#if ISORING_HAVE_MPI
+    const bool refused = !*sweep;
+    const char* why = "only `isoring sweep` spreads over MPI processes, and each of them would run the whole command";
+#else
+    const bool refused = true;
+    const char* why = "this isoring was built without MPI (ISORING_WITH_MPI, libopenmpi-dev), so each process would "
+                      "run the whole command";
+#endif
+    if (refused) {
+#if ISORING_HAVE_MPI
+      release.world = nullptr;  // the other ranks refuse it too, each on its own
+#endif
+      if (speaks)
+        std::cerr << fmt::format("isoring: error: started by mpirun with {} processes, and {}; run it without mpirun\n",
+                                 ranks < 0 ? std::string("several") : std::to_string(ranks), why);
+      return 2;
+    }
   }
   // `--out ""` (an unset shell variable) would silently mean runs/ in the working folder.
   for (const auto& [command, option] : {std::pair{run, "--out"}, std::pair{run, "--cache"}, std::pair{sweep, "--out"},
@@ -396,7 +475,21 @@ int main(int argc, char** argv) {
     if (*run)
       return run_graph(graph_file, overrides, out_dir, threads, quiet, cache_dir, memory_budget,
                        join_command_line(argc, argv));
-    if (*sweep) return run_sweep_command(graph_file, sweep_args, join_command_line(argc, argv));
+    if (*sweep) {
+#if ISORING_HAVE_MPI
+      if (ranks > 1 && world->rank() > 0) {
+        auto cache = open_cache(sweep_args.cache_dir);
+        Log log(sweep_args.verbose);
+        g_stoppable = true;
+        return isoring::cli::serve_sweep(*world, graph_file, sweep_options(sweep_args, cache.get(), &log),
+                                         sweep_args.rank_timeout);
+      }
+      if (sweep_args.dry_run) release.code = 0;
+      return run_sweep_command(graph_file, sweep_args, join_command_line(argc, argv), world ? &*world : nullptr);
+#else
+      return run_sweep_command(graph_file, sweep_args, join_command_line(argc, argv), world);
+#endif
+    }
     if (*bench_desc) return isoring::cli::bench_descriptor(mesh_path, target_path, truth_spec, bench_radius, bench_rings);
     if (*bench) return isoring::cli::bench_geodesic(mesh_path, sources, bench_radius);
     if (*validate) {
