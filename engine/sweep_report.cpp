@@ -131,6 +131,22 @@ std::string cross_html(const CrossTable& t) {
   return s + "</table>\n";
 }
 
+// An MPI sweep: each rank's points and time, and the node computations the split cost.
+std::string ranks_html(const SweepSummary& summary) {
+  const int extra = summary.computed - summary.one_process_computations;
+  std::string s = fmt::format("<h2>Ranks</h2>\n<p>{} node computations over {} ranks, against {} for one process "
+                              "({:+d}: what splitting the points cost in sharing).</p>\n",
+                              summary.computed, summary.ranks.size(), summary.one_process_computations, extra);
+  s += "<table>\n<tr><th>rank</th><th>host</th><th>points</th><th>batches</th><th>busy seconds</th>"
+       "<th>node computations</th><th>shared or read</th></tr>\n";
+  for (const auto& r : summary.ranks)
+    s += fmt::format("<tr><td>rank {}</td><td>{}</td><td class=\"num\">{}</td><td class=\"num\">{}</td>{}<td "
+                     "class=\"num\">{}</td><td class=\"num\">{}</td></tr>\n",
+                     r.rank, html_escape(r.host.empty() ? "never ready" : r.host), r.points, r.batches,
+                     number_cell(r.seconds), r.computed, r.reused);
+  return s + "</table>\n";
+}
+
 }  // namespace
 
 std::string report_metric(const std::vector<nlohmann::json>& rows, const std::string& chosen) {
@@ -163,6 +179,7 @@ std::string sweep_report_html(const SweepPlan& plan, const std::vector<nlohmann:
     body += "<tr><td>" + html_escape(a.name) + "</td><td>" + html_escape(values) + "</td></tr>\n";
   }
   body += "</table>\n";
+  if (!summary.ranks.empty()) body += ranks_html(summary);
   std::string metric = report_metric(rows, choices.metric);
   if (std::none_of(ok.begin(), ok.end(), [&](const auto* r) { return (*r)["metrics"].contains(metric); })) {
     if (!metric.empty()) body += "<p>No finished point has the metric " + html_escape(metric) + ".</p>\n";

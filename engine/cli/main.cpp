@@ -202,7 +202,7 @@ std::string rank_lines(const SweepSummary& s) {
   std::string text;
   for (const auto& r : s.ranks)
     text += fmt::format("isoring:   rank {} ({}): {} points in {} batch{}, {:.1f} s busy, {} node computations\n", r.rank,
-                        r.host, r.points, r.batches, r.batches == 1 ? "" : "es", r.seconds, r.computed);
+                        r.host.empty() ? "never ready" : r.host, r.points, r.batches, r.batches == 1 ? "" : "es", r.seconds, r.computed);
   const int extra = s.computed - s.one_process_computations;
   text += fmt::format("isoring:   {} node computations over {} ranks against {} in one process ({:+d}, {:+.1f}%)\n",
                       s.computed, s.ranks.size(), s.one_process_computations, extra,
@@ -221,8 +221,8 @@ void print_points(const SweepPlan& plan) {
   }
 }
 
-int run_sweep_command(const std::string& file, SweepArgs args, const std::string& command_line, MpiWorld* world) {
-  // `--resume DIR` alone takes the arguments the sweep was started with.
+// `--resume DIR` alone takes the arguments the sweep was started with.
+void take_recorded_arguments(SweepArgs& args) {
   if (!args.resume_dir.empty() && args.arguments.empty()) {
     const auto recorded = std::filesystem::path(args.resume_dir) / "sweep.json";
     std::error_code ec;
@@ -235,6 +235,10 @@ int run_sweep_command(const std::string& file, SweepArgs args, const std::string
       }
     }
   }
+}
+
+int run_sweep_command(const std::string& file, SweepArgs args, const std::string& command_line, MpiWorld* world) {
+  take_recorded_arguments(args);
   SweepPlan plan = plan_sweep(file, args.arguments);
   check_inputs(plan);
   SweepReportChoices report;
@@ -480,9 +484,11 @@ int main(int argc, char** argv) {
       if (ranks > 1 && world->rank() > 0) {
         auto cache = open_cache(sweep_args.cache_dir);
         Log log(sweep_args.verbose);
+        take_recorded_arguments(sweep_args);
+        SweepOptions options = sweep_options(sweep_args, cache.get(), &log);
+        options.arguments = sweep_args.arguments;
         g_stoppable = true;
-        return isoring::cli::serve_sweep(*world, graph_file, sweep_options(sweep_args, cache.get(), &log),
-                                         sweep_args.rank_timeout);
+        return isoring::cli::serve_sweep(*world, graph_file, std::move(options), sweep_args.rank_timeout);
       }
       if (sweep_args.dry_run) release.code = 0;
       return run_sweep_command(graph_file, sweep_args, join_command_line(argc, argv), world ? &*world : nullptr);

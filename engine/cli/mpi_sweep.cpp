@@ -402,10 +402,11 @@ SweepSummary run_sweep_on_ranks(MpiWorld& world, const SweepPlan& plan, const Sw
     bool others_left = true;
     for (int r = 1; r < size; ++r) others_left = others_left && !live(r);
     if (local_done.load() && others_left) break;
-    // A stop waits this long for the ranks' last rows, then gives up on those that do not answer.
-    if (stopping_since && now - *stopping_since > std::max(timeout, Clock::duration(std::chrono::seconds(10))) &&
-        local_done.load())
-      break;
+    // A stop waits a while for the ranks' last rows, then gives up on those that do not answer. After a
+    // signal not long: mpirun passes SIGINT and SIGTERM on to every rank, and kills them a second later.
+    const bool signalled = options.stop && options.stop->load();
+    const Clock::duration grace = signalled ? std::chrono::milliseconds(300) : std::max(timeout, Clock::duration(std::chrono::seconds(10)));
+    if (stopping_since && now - *stopping_since > grace && local_done.load()) break;
     if (quiet_now) std::this_thread::sleep_for(std::chrono::milliseconds(2));
   }
   local.join();
@@ -430,6 +431,13 @@ SweepSummary run_sweep_on_ranks(MpiWorld& world, const SweepPlan& plan, const Sw
 int serve_sweep(MpiWorld& world, const std::string& file, SweepOptions options, double rank_timeout) {
   const int rank = world.rank();
   Outbox out;
+  // Planned while rank 0 plans and checks the inputs; planned again if rank 0 sends other arguments.
+  std::optional<SweepPlan> plan;
+  try {
+    plan = plan_sweep(file, options.arguments);
+  } catch (const std::exception&) {
+    // rank 0 reports a bad sweep
+  }
   // The go from rank 0, which may take a while (it checks every input first).
   nlohmann::json setup;
   while (true) {
@@ -444,12 +452,12 @@ int serve_sweep(MpiWorld& world, const std::string& file, SweepOptions options, 
   if (!setup.value("ok", false)) return setup.value("exit_code", 1);
 
   // The same sweep as rank 0's: its arguments (a resume's come from sweep.json) and its folder.
-  std::optional<SweepPlan> plan;
   nlohmann::json ready{{"host", host_name()}};
   try {
-    options.arguments = setup["arguments"].get<std::vector<std::string>>();
+    const auto arguments = setup["arguments"].get<std::vector<std::string>>();
+    if (!plan || arguments != options.arguments) plan = plan_sweep(file, arguments);
+    options.arguments = arguments;
     options.out_dir = setup["out_dir"].get<std::string>();
-    plan = plan_sweep(file, options.arguments);
     if (plan_fingerprint(*plan) != setup.value("fingerprint", ""))
       throw std::runtime_error(fmt::format("planned other points than rank 0 from {} (another graph file or input "
                                            "files on this host?)", file));
