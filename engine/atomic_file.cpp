@@ -11,12 +11,20 @@
 namespace isoring::engine {
 
 namespace {
+// The host too: processes on two hosts sharing a folder (the ranks of an MPI sweep writing one cache
+// entry) may have the same pid.
+std::string host_name() {
+  char name[256] = {};
+  return ::gethostname(name, sizeof name - 1) == 0 ? name : "host";
+}
+
 std::filesystem::path temporary_name(const std::filesystem::path& target) {
   static std::atomic<unsigned> counter{0};
+  static const std::string host = host_name();
   // Built by appending: GCC 12 warns (-Wrestrict, falsely) on `"." + std::string&&`.
   std::string name = ".";
   name += target.filename().string();
-  name += ".part-" + std::to_string(::getpid()) + "-" + std::to_string(counter++);
+  name += ".part-" + host + "-" + std::to_string(::getpid()) + "-" + std::to_string(counter++);
   return target.parent_path() / name;
 }
 
