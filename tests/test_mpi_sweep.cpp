@@ -224,7 +224,7 @@ TEST_CASE("mpi sweep: a rank killed mid-sweep keeps every finished row, and --re
 #endif
 }
 
-TEST_CASE("mpi sweep: SIGINT to mpirun stops every rank with the finished rows kept; one process resumes it") {
+TEST_CASE("mpi sweep: SIGINT to mpirun stops every rank with the finished rows kept, and one process resumes it") {
   if (skipped_without_mpi()) return;
 #ifdef ISORING_MPIEXEC
   const fs::path dir = sweep_dir("mpi-sigint", 40, 30);
@@ -272,7 +272,7 @@ TEST_CASE("mpi sweep: a rank that stops answering is taken for dead and its poin
 #endif
 }
 
-TEST_CASE("mpi sweep: ranks sharing a --cache folder compute each geodesic and basis once, waiting for each other") {
+TEST_CASE("mpi sweep: ranks sharing a --cache folder compute each geodesic once, waiting for each other") {
   if (skipped_without_mpi()) return;
 #ifdef ISORING_MPIEXEC
   const fs::path dir = sweep_dir("mpi-shared-cache", 6);
@@ -294,7 +294,7 @@ TEST_CASE("mpi sweep: ranks sharing a --cache folder compute each geodesic and b
 #endif
 }
 
-TEST_CASE("mpi sweep: under mpirun, run and validate are refused at once, and a bad sweep releases every rank") {
+TEST_CASE("mpi sweep: under mpirun, run is refused at once, and a bad sweep or a dry run releases every rank") {
   if (skipped_without_mpi()) return;
 #ifdef ISORING_MPIEXEC
   const fs::path dir = sweep_dir("mpi-refused", 2);
