@@ -58,7 +58,7 @@ TEST_CASE("validate checks the sweep block: a bad axis name or value is reported
   CHECK(r.said == good.string() + ": ok, 12 nodes; its sweep has 6 points over 2 axes\n");
 }
 
-TEST_CASE("sweep --dry-run lists the points and runs nothing; resolve prints the graph with every override applied") {
+TEST_CASE("sweep --dry-run lists the points and runs nothing, resolve prints the graph with every override applied") {
   const fs::path dir = isoring::testing::fresh_dir("checks-dry-run");
   const fs::path graph = dir / "sweep.yaml";
   std::ofstream(graph) << isoring::testing::kSmallPairGraph << "\nsweep:\n  radius: [0.05, 0.06]\n  affinity.sd1: [0.1, 0.2]\n";

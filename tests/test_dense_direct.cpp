@@ -254,7 +254,7 @@ testing::SnippetRun run_symmetric(const std::string& sym_file, const std::string
 
 }  // namespace
 
-TEST_CASE("zoomout node: on a left-right symmetric pair, direct gives the identity, mirrored the mirror image; the "
+TEST_CASE("zoomout node: on a left-right symmetric pair, direct gives the identity, mirrored the mirror image, the "
           "dense map covers every vertex once and is the same at 1 and 2 threads") {
   if (!laplace::available()) {
     MESSAGE("skipped: this build has no Spectra, which the Laplace-Beltrami basis needs");
@@ -323,7 +323,7 @@ TEST_CASE("export_dense_map: header source,target, one row per source vertex in 
   std::filesystem::remove_all(dir);
 }
 
-TEST_CASE("outward_orientation: a Moebius strip cannot be oriented; its disagreeing edges stay for the load node to report") {
+TEST_CASE("outward_orientation: a Moebius strip cannot be oriented, its disagreeing edges stay for the load node to report") {
   // A band of 24 x 3 quads, its ends glued with a half twist.
   const int around = 24, across = 4;
   std::vector<Vec3> positions;

@@ -12,6 +12,7 @@
 #include <doctest/doctest.h>
 
 #include <algorithm>
+#include <cctype>
 #include <cstdlib>
 #include <filesystem>
 #include <fstream>
@@ -258,6 +259,30 @@ TEST_CASE("docs and scripts name the benchmark protocol where it is, ../shared/B
     for (size_t at = text.find("BENCHMARK.md"); at != std::string::npos; at = text.find("BENCHMARK.md", at + 1)) {
       CAPTURE(file.string());
       CHECK(text.compare(at < 10 ? 0 : at - 10, 10, "../shared/") == 0);
+    }
+  }
+}
+
+TEST_CASE("no test case name holds a semicolon, which ctest's test discovery cuts the name at") {
+  // A name cut there matches no test case, so ctest would run nothing for it and report a pass.
+  for (const auto& f : fs::directory_iterator(testing::source_dir() / "tests")) {
+    if (f.path().extension() != ".cpp") continue;
+    std::ifstream in(f.path());
+    const std::string text((std::istreambuf_iterator<char>(in)), std::istreambuf_iterator<char>());
+    for (size_t at = text.find("TEST_CASE("); at != std::string::npos; at = text.find("TEST_CASE(", at + 1)) {
+      if (at > 0 && text[at - 1] != '\n') continue;  // a test case starts a line (this test's own strings do not)
+      // The name: the adjacent string literals after the parenthesis.
+      std::string name;
+      size_t k = at + 10;
+      while (true) {
+        while (k < text.size() && std::isspace(static_cast<unsigned char>(text[k]))) ++k;
+        if (k >= text.size() || text[k] != '"') break;
+        const size_t end = text.find('"', k + 1);
+        name += text.substr(k + 1, end - k - 1);
+        k = end + 1;
+      }
+      CHECK_MESSAGE(name.find(';') == std::string::npos,
+                    f.path().filename().string() << ": the test case \"" << name << "\" has a semicolon in its name");
     }
   }
 }

@@ -43,7 +43,7 @@ TEST_CASE("a good graph loads with vars substituted and defaults filled in") {
   CHECK(g.nodes[2].params.string("spacing") == "exponential");  // the default
 }
 
-TEST_CASE("overrides set vars and node params; unknown ones are refused with a hint") {
+TEST_CASE("overrides set vars and node params, unknown ones are refused with a hint") {
   Graph g = load_graph_text(kGood, "g.yaml", {"radius=0.06", "desc.rings=5", "nodes.desc.spacing=linear"});
   CHECK(g.nodes[1].params.real("radius") == doctest::Approx(0.06));
   CHECK(g.nodes[2].params.integer("rings") == 5);

@@ -55,7 +55,7 @@ TEST_CASE("a good OFF keeps its vertices, order and faces") {
   CHECK(raw.faces[0] == Face{0, 2, 1});
 }
 
-TEST_CASE("OBJ and PLY load; polygons are fan-triangulated") {
+TEST_CASE("OBJ and PLY load, polygons are fan-triangulated") {
   auto obj = mesh_io::read_mesh(write("quad.obj", "v 0 0 0\nv 1 0 0\nv 1 1 0\nv 0 1 0\nf 1 2 3 4\n").string());
   CHECK(obj.positions.size() == 4);
   CHECK(obj.faces.size() == 2);

@@ -284,13 +284,17 @@ TEST_CASE("mpi sweep: ranks sharing a --cache folder compute each geodesic once,
   for (const char* log : {"sweep.log", "sweep.rank-1.log", "sweep.rank-2.log"})
     computed += lines_with(dir / "out" / log, "geodesic computed in");
   CHECK(computed == 4);
-  int entries = 0;
+  int geodesic_entries = 0;
   for (const auto& f : fs::directory_iterator(dir / "cache")) {
     const std::string name = f.path().filename().string();
     CHECK_MESSAGE(name.size() == 36, name << " is left in the cache folder");  // no lock or temporary file
-    entries += name.size() == 36;
+    // The first line of an entry names its node type: "isoring-cache 2 geodesic 1 KEY".
+    std::ifstream entry(f.path());
+    std::string head;
+    std::getline(entry, head);
+    geodesic_entries += head.rfind("isoring-cache 2 geodesic ", 0) == 0;
   }
-  CHECK(entries == 4);
+  CHECK(geodesic_entries == 4);
 #endif
 }
 

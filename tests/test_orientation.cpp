@@ -62,7 +62,7 @@ TEST_CASE("orientation::vertex_normals: a sphere's are radial and all on one sid
   CHECK((lowest > 0.99 || highest < -0.99));
 }
 
-TEST_CASE("orientation::votes: +1 for the identity, also onto a moved copy; -1 for a mirror symmetry") {
+TEST_CASE("orientation::votes: +1 for the identity, also onto a moved copy, -1 for a mirror symmetry") {
   const Surface s = primitives::icosphere(1.0, 2);
   const std::vector<int> all = all_vertices(s);
   // Sources: every third vertex, so that neighbours are a few edges apart.

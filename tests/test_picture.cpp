@@ -55,7 +55,7 @@ Image read_png(const fs::path& p) {
 
 }  // namespace
 
-TEST_CASE("PNG: encoding then decoding gives the same pixels; garbage is refused") {
+TEST_CASE("PNG: encoding then decoding gives the same pixels, garbage is refused") {
   Image im;
   im.width = 7;
   im.height = 5;
@@ -106,7 +106,7 @@ TEST_CASE("render: the same scene gives the same pixels, whatever was rendered b
   CHECK(again.rgba == first.rgba);
 }
 
-TEST_CASE("render: a height of 0 follows the scene's aspect ratio; an impossible size is refused") {
+TEST_CASE("render: a height of 0 follows the scene's aspect ratio, an impossible size is refused") {
   render::Scene scene;
   scene.segments.push_back({Vec3(0, 0, 0), Vec3(4, 1, 0), {0, 0, 0}});
   render::RenderOptions options;
@@ -167,7 +167,7 @@ TEST_CASE("camera: a rotation that keeps up up and looks across the thinnest hor
 }
 
 #if ISORING_HAVE_PICTURES
-TEST_CASE("picture nodes: PNGs that are not blank, in the run folder; none without one") {
+TEST_CASE("picture nodes: PNGs that are not blank, in the run folder, none without one") {
   const fs::path dir = isoring::testing::fresh_dir("pictures");
   auto run = run_snippet(kPipeline, {}, 0, dir);
   REQUIRE_MESSAGE(run.result.ok, run.result.error);

@@ -232,7 +232,7 @@ TEST_CASE("a sweep computes each distinct node once and matches a run without th
   CHECK(lines == 6);
 }
 
-TEST_CASE("a failing point is recorded and the others go on; --fail-fast stops") {
+TEST_CASE("a failing point is recorded and the others go on, --fail-fast stops") {
   // A radius beyond the geodesics' reach fails in the descriptor node at run time.
   SweepPlan plan = plan_sweep_text(kSweepGraph, "sweep.yaml", {"radius=[0.05, 0.2]", "affinity.sd1=[0.1, 0.2]"});
   fs::path dir = isoring::testing::fresh_dir("sweep-failing");

@@ -50,7 +50,7 @@ sweep:
 
 }  // namespace
 
-TEST_CASE("a resume after the graph file or an input file changed is refused; --force starts again") {
+TEST_CASE("a resume after the graph file or an input file changed is refused, --force starts again") {
   const fs::path dir = isoring::testing::fresh_dir("trust-pins");
   const int n = creature_vertices(dir);
   const fs::path graph = dir / "sweep.yaml", sym = dir / "identity.sym", out = dir / "out";
@@ -152,7 +152,7 @@ sweep:
   CHECK(order == std::vector<int>{0, 1, 2, 3, 4, 5, 6, 7, 8});
 }
 
-TEST_CASE("without a terminal, a sweep writes progress lines at a steady interval; sweep.log names each line's point") {
+TEST_CASE("without a terminal, a sweep writes progress lines at a steady interval, sweep.log names each line's point") {
   const fs::path dir = isoring::testing::fresh_dir("trust-progress");
   const fs::path graph = dir / "sweep.yaml", out = dir / "out";
   std::ofstream(graph) << isoring::testing::kSmallPairGraph + R"(

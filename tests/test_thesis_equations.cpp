@@ -37,7 +37,7 @@ TEST_CASE("eq. 5.4: the first-order affinity is exp(-|r_i - r_a|^2 / (2 sd1^2)) 
   CHECK(affinity::first_order(f.ss.row(1), f.ts.row(1), 1e9) == doctest::Approx(1.0));  // no tolerance
 }
 
-TEST_CASE("eq. 5.7 and 5.11: second order off the diagonal, first order on it; conflicts are zero") {
+TEST_CASE("eq. 5.7 and 5.11: second order off the diagonal, first order on it, conflicts are zero") {
   const TwoByTwo f;
   affinity::Options o;
   o.order = affinity::Order::both;

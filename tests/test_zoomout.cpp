@@ -142,7 +142,7 @@ TEST_CASE("laplace::smallest_eigenpairs: the spectrum ignores rigid motion, scal
   }
 }
 
-TEST_CASE("laplace::smallest_eigenpairs: vertices in no face get zero rows; bad requests are refused") {
+TEST_CASE("laplace::smallest_eigenpairs: vertices in no face get zero rows, bad requests are refused") {
   if (skipped_without_spectra()) return;
   Surface s = primitives::icosphere(1.0, 2);
   std::vector<Vec3> positions = s.positions;
@@ -263,7 +263,7 @@ TEST_CASE("zoomout::refine: of two starting maps, the run from the better one wi
   CHECK(hit_rate(pair.b, t.queries, r.targets, 0.05) >= 0.95);
 }
 
-TEST_CASE("zoomout::refine: the runs go in parallel, yet the result is the same at any thread count; a stop ends them") {
+TEST_CASE("zoomout::refine: the runs go in parallel, yet the result is the same at any thread count, a stop ends them") {
   if (skipped_without_spectra()) return;
   const BentPair pair;
   const TwoStarts t(pair, 11);
