@@ -4,9 +4,12 @@
 
 #include <cstdint>
 #include <functional>
+#include <initializer_list>
 #include <map>
 #include <optional>
+#include <stdexcept>
 #include <string>
+#include <utility>
 #include <variant>
 #include <vector>
 
@@ -55,6 +58,17 @@ class Params {
   std::int64_t integer(const std::string& name) const;
   bool boolean(const std::string& name) const;
   const std::string& string(const std::string& name) const;  // also for choices
+  // A choice param as the enum the code switches on, one case per choice:
+  //   p.choice<Spacing>("spacing", {{"exponential", Spacing::exponential}, {"linear", Spacing::linear}})
+  // A value with no case (a choice added to the spec and not to the code) throws std::logic_error
+  // naming it, where a comparison with one string would have fallen silently to its else branch.
+  template <class E>
+  E choice(const std::string& name, std::initializer_list<std::pair<const char*, E>> cases) const {
+    const std::string& value = string(name);
+    for (const auto& [text, e] : cases)
+      if (value == text) return e;
+    throw std::logic_error("param " + name + " = \"" + value + "\" is a choice the node's code has no case for");
+  }
   const std::map<std::string, ParamValue>& all() const { return values_; }
 
  private:

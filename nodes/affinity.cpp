@@ -51,16 +51,17 @@ NodeType affinity_node_type() {
     const Surface& ts = tgt->descriptor->geodesics->mesh->surface;
     affinity::Options o;
     const std::string order = p.string("order");
-    o.order = order == "first" ? affinity::Order::first
-                               : order == "second" ? affinity::Order::second : affinity::Order::both;
+    o.order = p.choice<affinity::Order>(
+        "order", {{"first", affinity::Order::first}, {"second", affinity::Order::second}, {"double", affinity::Order::both}});
     o.sd1 = p.real("sd1");
-    o.tolerance = p.string("tolerance") == "distortion" ? affinity::Tolerance::distortion : affinity::Tolerance::absolute;
+    o.tolerance = p.choice<affinity::Tolerance>(
+        "tolerance", {{"absolute", affinity::Tolerance::absolute}, {"distortion", affinity::Tolerance::distortion}});
     // Lengths are scaled by the target's size; the two shapes are near-isometric.
     o.sd2 = o.tolerance == affinity::Tolerance::absolute ? to_absolute(p, "sd2", ts) : p.real("sd2");
     o.sd2_floor = to_absolute(p, "sd2_floor", ts);
     o.candidates_per_feature = static_cast<int>(p.integer("candidates"));
     o.cutoff = p.real("cutoff");
-    o.literal_conflicts = p.string("conflicts") == "literal";
+    o.literal_conflicts = p.choice<bool>("conflicts", {{"zero", false}, {"literal", true}});
 
     // Refuse before allocating: all pairs of hundreds of features is billions of entries.
     const double n_candidates = o.candidates_per_feature > 0

@@ -35,10 +35,11 @@ NodeType descriptor_node_type() {
                                   "give the geodesic node a radius at least as large",
                                   geo->balls.radius, radius));
     descriptor::Options options;
-    const auto spacing = ctx.params().string("spacing") == "linear" ? descriptor::Spacing::linear
-                                                                    : descriptor::Spacing::exponential;
+    const auto spacing = ctx.params().choice<descriptor::Spacing>(
+        "spacing", {{"exponential", descriptor::Spacing::exponential}, {"linear", descriptor::Spacing::linear}});
     options.radii = descriptor::ring_radii(radius, static_cast<int>(ctx.params().integer("rings")), spacing);
-    options.area = ctx.params().string("area") == "partial" ? descriptor::Area::partial : descriptor::Area::whole;
+    options.area = ctx.params().choice<descriptor::Area>(
+        "area", {{"whole", descriptor::Area::whole}, {"partial", descriptor::Area::partial}});
     auto d = std::make_shared<Descriptor>();
     d->geodesics = geo;
     d->radii = options.radii;

@@ -59,8 +59,12 @@ NodeType discretize_node_type() {
     for (size_t k = 0; k < a.candidates.size(); ++k)
       entries.push_back({a.candidates[k].source, a.candidates[k].target, s->vector[static_cast<int>(k)]});
 
+    enum class Method { hungarian, greedy, consensus };
+    const auto method =
+        p.choice<Method>("method", {{"hungarian", Method::hungarian}, {"greedy", Method::greedy}, {"consensus", Method::consensus}});
+    const bool ipfp = p.choice<bool>("refine", {{"none", false}, {"ipfp", true}});
     std::vector<int> row_to_col;
-    if (p.string("method") == "consensus") {
+    if (method == Method::consensus) {
       if (a.source_distances.size() == 0)
         throw NodeError("method consensus needs geodesic distances among the features: use affinity order second or double");
       consensus::Options o;
@@ -68,7 +72,7 @@ NodeType discretize_node_type() {
       o.seeds = static_cast<int>(p.integer("seeds"));
       o.floor = p.real("floor") * std::sqrt(a.target->descriptor->geodesics->mesh->surface.area);
       Eigen::VectorXd start = s->vector;
-      if (p.string("refine") == "ipfp") {
+      if (ipfp) {
         // Seeds from the refined discrete solution, strongest first.
         spectral::IpfpOptions io;
         io.max_iterations = static_cast<int>(p.integer("ipfp_iterations"));
@@ -92,16 +96,16 @@ NodeType discretize_node_type() {
         }
       ctx.out<Correspondences>("correspondences", std::move(c));
       return;
-    } else if (p.string("refine") == "ipfp") {
+    } else if (ipfp) {
       spectral::IpfpOptions o;
       o.max_iterations = static_cast<int>(p.integer("ipfp_iterations"));
-      o.greedy_projection = p.string("method") == "greedy";
+      o.greedy_projection = method == Method::greedy;
       auto r = spectral::ipfp(a.matrix, entries, rows, cols, s->vector, o);
       row_to_col = std::move(r.row_to_col);
       ctx.metric("ipfp_iterations", r.iterations);
       ctx.metric("ipfp_score", r.score);
     } else {
-      auto r = p.string("method") == "greedy" ? assignment::greedy(rows, cols, entries)
+      auto r = method == Method::greedy ? assignment::greedy(rows, cols, entries)
                                              : assignment::solve_max_sparse(rows, cols, entries);
       row_to_col = std::move(r.row_to_col);
     }

@@ -12,6 +12,7 @@
 
 #include <cmath>
 #include <numbers>
+#include <stdexcept>
 
 namespace isoring::nodes {
 
@@ -22,7 +23,8 @@ namespace {
 geodesic::Method parse_method(const std::string& m) {
   if (m == "fmm") return geodesic::Method::fmm;
   if (m == "dijkstra") return geodesic::Method::dijkstra;
-  return geodesic::Method::exact;
+  if (m == "exact") return geodesic::Method::exact;
+  throw std::logic_error("param method = \"" + m + "\" is a choice the node's code has no case for");
 }
 
 // Fields from single vertices are remembered up to this much per mesh: the features' fields (60 a side)
@@ -149,7 +151,7 @@ NodeType geodesic_node_type() {
     result->oracle = make_oracle(s, method);
     const double radius = to_absolute(ctx.params(), "radius", s);
     const int n = s.n_vertices();
-    if (ctx.params().string("mode") == "all_pairs") {
+    if (ctx.params().choice<bool>("mode", {{"local", false}, {"all_pairs", true}})) {
       const double mib = static_cast<double>(n) * n * sizeof(float) / (1024.0 * 1024.0);
       const double budget = ctx.params().real("memory_budget_mib");
       if (mib > budget)
@@ -162,7 +164,7 @@ NodeType geodesic_node_type() {
       ctx.metric("map_mib", mib);
     } else if (radius > 0) {
       std::vector<int> centres;
-      if (ctx.params().string("centres") == "sample")
+      if (ctx.params().choice<bool>("centres", {{"all", false}, {"sample", true}}))
         centres = sampling::poisson_sample(s, to_absolute(ctx.params(), "spacing", s));
       // A flat disc's share of the vertices, per vicinity: refuse before allocating, not after.
       const double share = std::min(1.0, std::numbers::pi * radius * radius / s.area);

@@ -62,7 +62,7 @@ NodeType refine_node_type() {
       throw NodeError(fmt::format("{} matches to refine from, fewer than min_anchors = {}", anchors.size(),
                                   o.min_anchors));
     std::vector<int> queries;
-    if (p.string("queries") == "anchors") {
+    if (p.choice<bool>("queries", {{"samples", false}, {"anchors", true}})) {
       for (size_t k = 0; k < anchors.size(); ++k)
         if (c->group.empty() || c->group[k] == 0) queries.push_back(anchors[k].source);
     } else {

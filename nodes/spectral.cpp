@@ -54,7 +54,7 @@ NodeType spectral_node_type() {
       spectral::EigenOptions o;
       o.max_iterations = static_cast<int>(ctx.params().integer("max_iterations"));
       o.tolerance = ctx.params().real("tolerance");
-      const bool lanczos = ctx.params().string("solver") == "lanczos";
+      const bool lanczos = ctx.params().choice<bool>("solver", {{"power", false}, {"lanczos", true}});
       auto r = lanczos ? spectral::lanczos(a->matrix, o) : spectral::power_iteration(a->matrix, o);
       if (!r.converged) ctx.warn(fmt::format("not converged after {} iterations (residual {:.3g})", r.iterations, r.residual));
       s->vector = std::move(r.vector);

@@ -179,3 +179,15 @@ TEST_CASE("the key path an error prints works as an override, and command-line v
   std::string e = error_of(kGood, {"radius=abc"});
   CHECK(e.find("(from \"${radius}\") (var radius was set on the command line)") != std::string::npos);
 }
+
+TEST_CASE("Params::choice maps each choice to its case, and a choice with no case throws rather than falls through") {
+  isoring::engine::Params p;
+  enum class Spacing { exponential, linear };
+  p.set("spacing", std::string("linear"));
+  CHECK(p.choice<Spacing>("spacing", {{"exponential", Spacing::exponential}, {"linear", Spacing::linear}}) ==
+        Spacing::linear);
+  // As if the spec had gained a choice that the node's code was not taught.
+  p.set("spacing", std::string("cubic"));
+  CHECK_THROWS_WITH_AS(p.choice<Spacing>("spacing", {{"exponential", Spacing::exponential}, {"linear", Spacing::linear}}),
+                       "param spacing = \"cubic\" is a choice the node's code has no case for", std::logic_error);
+}

@@ -113,8 +113,11 @@ TEST_CASE("every node type the cache keeps reads back what it computed, to the b
   CHECK(s1->iterations == s2->iterations);
   CHECK(s1->residual == s2->residual);
 
-  for (auto [node, port] : {std::pair{"match", "correspondences"}, {"refine", "correspondences"},
-                            {"zoomout", "correspondences"}, {"zoomout", "dense_map"}}) {
+  for (const auto& node_port : {std::pair{"match", "correspondences"}, {"refine", "correspondences"},
+                                 {"zoomout", "correspondences"}, {"zoomout", "dense_map"}}) {
+    // Named, not a structured binding: clang 14 cannot capture one (CAPTURE is a lambda).
+    const char* node = node_port.first;
+    const char* port = node_port.second;
     CAPTURE(node);
     CAPTURE(port);
     const auto c1 = first.output<Correspondences>(g, node, port), c2 = second.output<Correspondences>(g, node, port);
