@@ -1,8 +1,10 @@
 // Runs graphs from YAML snippets so node tests stay short (like MediaPipe's CalculatorRunner).
 #pragma once
 
+#include "engine/contract.h"
 #include "engine/executor.h"
 #include "engine/graph_loader.h"
+#include "engine/node_run.h"
 
 #include <filesystem>
 #include <stdexcept>
@@ -42,6 +44,79 @@ inline SnippetRun run_snippet(const std::string& yaml, const std::vector<std::st
   run.result = engine::execute(run.graph, options);
   return run;
 }
+
+// One node type run alone, on inputs handed in as values (as MediaPipe's CalculatorRunner): params
+// given as text, as a graph file would, and checked by the type's specs and contract; then
+// engine::run_node, and the outputs read by port. No upstream chain to build:
+//   SingleNode nms("nms");
+//   nms.param("max_features", "5").input<Descriptor>("descriptor", d).run();
+//   auto features = nms.output<Features>("features");
+class SingleNode {
+ public:
+  explicit SingleNode(const std::string& type, const engine::Registry& registry = engine::Registry::global())
+      : type_(registry.find(type)) {
+    if (!type_) throw std::invalid_argument("no node type " + type);
+    node_.id = type;
+    node_.type = type_;
+    for (const auto& spec : type_->params) node_.params.set(spec.name, spec.default_value);
+    inputs_.resize(type_->inputs.size());
+  }
+
+  // Throws std::invalid_argument with the spec's message for an unknown param or a bad value.
+  SingleNode& param(const std::string& name, const std::string& text) {
+    const engine::ParamSpec* spec = type_->param(name);
+    if (!spec) throw std::invalid_argument(type_->name + " has no param " + name);
+    auto parsed = engine::parse_param(*spec, text);
+    if (const auto* error = std::get_if<std::string>(&parsed)) throw std::invalid_argument(name + ": " + *error);
+    node_.params.set(name, std::get<engine::ParamValue>(parsed));
+    return *this;
+  }
+
+  template <class T>
+  SingleNode& input(const std::string& port, std::shared_ptr<const T> value) {
+    const engine::PortSpec* spec = type_->input(port);
+    if (!spec) throw std::invalid_argument(type_->name + " has no input " + port);
+    if (spec->type != std::type_index(typeid(T)))
+      throw std::invalid_argument("input " + port + " of " + type_->name + " takes " + spec->type_name);
+    inputs_[static_cast<size_t>(spec - type_->inputs.data())] = engine::Value{std::move(value), typeid(T)};
+    return *this;
+  }
+
+  // Runs the node (again, if run before). Throws std::invalid_argument for an input not given or a
+  // contract the params break; a failing node is outcome().ok false, its message outcome().error.
+  const engine::NodeOutcome& run(const std::filesystem::path& run_dir = {}) {
+    for (size_t i = 0; i < inputs_.size(); ++i)
+      if (!inputs_[i].data) throw std::invalid_argument("input " + type_->inputs[i].name + " is not given");
+    if (type_->check) {
+      engine::Graph alone;
+      alone.nodes.push_back(node_);
+      if (const auto problem = type_->check(engine::ContractView(alone, 0)))
+        throw std::invalid_argument(problem->param + ": " + problem->message);
+    }
+    engine::Log quiet(false);
+    outcome_ = engine::run_node(node_, inputs_, quiet, run_dir, nullptr);
+    return outcome_;
+  }
+
+  const engine::NodeOutcome& outcome() const { return outcome_; }
+  const nlohmann::json& metrics() const { return outcome_.metrics; }
+  // The output on `port`; nullptr before a successful run.
+  template <class T>
+  std::shared_ptr<const T> output(const std::string& port) const {
+    const engine::PortSpec* spec = type_->output(port);
+    if (!spec) throw std::invalid_argument(type_->name + " has no output " + port);
+    const size_t k = static_cast<size_t>(spec - type_->outputs.data());
+    if (!outcome_.ok || k >= outcome_.outputs.size() || outcome_.outputs[k].type != std::type_index(typeid(T)))
+      return nullptr;
+    return std::static_pointer_cast<const T>(outcome_.outputs[k].data);
+  }
+
+ private:
+  const engine::NodeType* type_;
+  engine::GraphNode node_;
+  std::vector<engine::Value> inputs_;
+  engine::NodeOutcome outcome_;
+};
 
 // The built-in node types and a test's own, in a registry of the test's, so that fake types never
 // reach the global one the other tests (and `isoring nodes`) see.

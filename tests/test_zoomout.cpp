@@ -357,10 +357,7 @@ TEST_CASE("alternatives node: two maps labelled as hypotheses, zoomout placing t
   // The first hypothesis's source vertices are the ones placed.
   CHECK(after->values["n_matches"].get<int>() == static_cast<int>(one->matches.size()));
   CHECK(after->values["best_error"].get<double>() < 0.02);
-  // Maps that already hold hypotheses are refused.
-  auto nested = testing::run_snippet(graph + "  again:    {type: alternatives, in: {first: shuffled.correspondences, second: match.correspondences}}\n");
-  CHECK_FALSE(nested.result.ok);
-  CHECK(nested.result.error.find("already holds hypotheses") != std::string::npos);
+  // Maps that already hold hypotheses are refused: tests/test_single_node.cpp, on hand-made maps.
 }
 
 TEST_CASE("laplacian and zoomout nodes refuse bad params, naming the problem") {

@@ -1,0 +1,97 @@
+// Node types run alone through testing::SingleNode, on inputs handed in as values: no upstream chain
+// of nodes to build for what a test wants of one node.
+#include "tests/node_runner.h"
+
+#include "nodes/types.h"
+
+#include <doctest/doctest.h>
+
+using namespace isoring;
+using isoring::testing::SingleNode;
+
+namespace {
+
+std::shared_ptr<const Mesh> procedural(const std::string& name) {
+  SingleNode load("load");
+  REQUIRE(load.param("path", "builtin:" + name).run().ok);
+  return load.output<Mesh>("mesh");
+}
+
+// The identity map on the first `n` vertices, each moved by `shift` vertices.
+std::shared_ptr<const Correspondences> map_of(const std::shared_ptr<const Mesh>& mesh, int n, int shift) {
+  auto c = std::make_shared<Correspondences>();
+  c->source = c->target = mesh;
+  for (int v = 0; v < n; ++v) c->matches.push_back({v, v + shift, 1.0});
+  return c;
+}
+
+}  // namespace
+
+TEST_CASE("single node: alternatives labels two maps as hypotheses, and refuses nested ones and other meshes") {
+  const auto mesh = procedural("creature");
+  SingleNode both("alternatives");
+  both.input<Correspondences>("first", map_of(mesh, 10, 0)).input<Correspondences>("second", map_of(mesh, 4, 1));
+  REQUIRE(both.run().ok);
+  const auto labelled = both.output<Correspondences>("correspondences");
+  REQUIRE(labelled->matches.size() == 14);
+  CHECK(labelled->group == std::vector<int>{0, 0, 0, 0, 0, 0, 0, 0, 0, 0, 1, 1, 1, 1});
+  CHECK(labelled->matches[10].target_vertex == 1);
+
+  SingleNode nested("alternatives");
+  nested.input<Correspondences>("first", labelled).input<Correspondences>("second", map_of(mesh, 4, 0));
+  CHECK_FALSE(nested.run().ok);
+  CHECK(nested.outcome().error.find("already holds hypotheses") != std::string::npos);
+  CHECK_FALSE(nested.output<Correspondences>("correspondences"));
+
+  SingleNode apart("alternatives");
+  apart.input<Correspondences>("first", map_of(mesh, 4, 0))
+      .input<Correspondences>("second", map_of(procedural("creature-bent"), 4, 0));
+  CHECK_FALSE(apart.run().ok);
+  CHECK(apart.outcome().error.find("between the same source and target meshes") != std::string::npos);
+}
+
+TEST_CASE("single node: the error node scores a hand-made map against the identity") {
+  const auto mesh = procedural("creature");
+  SingleNode geodesic("geodesic");
+  REQUIRE(geodesic.param("radius", "0").input<Mesh>("mesh", mesh).run().ok);
+  const auto geodesics = geodesic.output<Geodesics>("geodesics");
+
+  SingleNode exact("error");
+  exact.param("truth", "identity").input<Correspondences>("correspondences", map_of(mesh, 50, 0));
+  REQUIRE(exact.input<Geodesics>("geodesics", geodesics).run().ok);
+  CHECK(exact.metrics()["best_error"].get<double>() == 0.0);
+  CHECK(exact.metrics()["n_matches"].get<int>() == 50);
+
+  // Each of 50 vertices matched to a neighbour: the error is the length of that edge, which a geodesic
+  // along the surface cannot beat and a first-order FMM front overshoots by little.
+  auto neighbours = std::make_shared<Correspondences>();
+  neighbours->source = neighbours->target = mesh;
+  double edges = 0;
+  const Surface& s = mesh->surface;
+  for (int v = 0; v < s.n_vertices() && neighbours->matches.size() < 50; v += s.n_vertices() / 50) {
+    const int w = s.vertex_neighbors.items[s.vertex_neighbors.begin(v)];
+    neighbours->matches.push_back({v, w, 1.0});
+    edges += (s.positions[v] - s.positions[w]).norm();
+  }
+  const double mean_edge = edges / neighbours->matches.size() / std::sqrt(s.area);
+  SingleNode shifted("error");
+  shifted.param("truth", "identity").input<Correspondences>("correspondences", neighbours);
+  REQUIRE(shifted.input<Geodesics>("geodesics", geodesics).run().ok);
+  CHECK(shifted.metrics()["best_error"].get<double>() >= 0.999 * mean_edge);
+  CHECK(shifted.metrics()["best_error"].get<double>() <= 1.2 * mean_edge);
+}
+
+TEST_CASE("single node: bad params, missing or mistyped inputs and broken contracts are refused before running") {
+  CHECK_THROWS_WITH_AS(SingleNode("no_such_type"), "no node type no_such_type", std::invalid_argument);
+  SingleNode decimate("decimate");
+  CHECK_THROWS_WITH_AS(decimate.param("vertexes", "10"), "decimate has no param vertexes", std::invalid_argument);
+  CHECK_THROWS_WITH_AS(decimate.param("ratio", "2"), doctest::Contains("ratio: "), std::invalid_argument);
+  CHECK_THROWS_WITH_AS(decimate.run(), "input mesh is not given", std::invalid_argument);
+  CHECK_THROWS_WITH_AS(decimate.input<Geodesics>("mesh", nullptr), "input mesh of decimate takes Mesh",
+                       std::invalid_argument);
+  decimate.input<Mesh>("mesh", procedural("creature")).param("vertices", "2");
+  // The type's contract, as `isoring validate` would say it.
+  CHECK_THROWS_WITH_AS(decimate.run(), doctest::Contains("vertices: param vertices = 2 is below 4"), std::invalid_argument);
+  REQUIRE(decimate.param("vertices", "500").run().ok);
+  CHECK(decimate.output<Mesh>("mesh")->surface.n_vertices() <= 500);
+}
