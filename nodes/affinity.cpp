@@ -64,10 +64,7 @@ NodeType affinity_node_type() {
     o.literal_conflicts = p.choice<bool>("conflicts", {{"zero", false}, {"literal", true}});
 
     // Refuse before allocating: all pairs of hundreds of features is billions of entries.
-    const double n_candidates = o.candidates_per_feature > 0
-                                    ? 2.0 * o.candidates_per_feature * std::max(src->vertices.size(), tgt->vertices.size())
-                                    : static_cast<double>(src->vertices.size()) * tgt->vertices.size();
-    const double worst_mib = n_candidates * n_candidates * 6.0 / (1024.0 * 1024.0);
+    const auto [n_candidates, worst_mib] = affinity::estimate(src->vertices.size(), tgt->vertices.size(), o);
     if (o.order != affinity::Order::first && worst_mib > p.real("memory_budget_mib"))
       throw NodeError(fmt::format("{} x {} features give up to {:.0f} candidates, a matrix of up to {:.0f} MiB, over "
                                   "memory_budget_mib = {:.0f}; cap the features (nms max_features) or use candidates: k",

@@ -14,6 +14,15 @@ double first_order(const Eigen::RowVectorXd& a, const Eigen::RowVectorXd& b, dou
   return std::exp(-(a - b).squaredNorm() / (2 * sd1 * sd1));
 }
 
+Estimate estimate(size_t n_source, size_t n_target, const Options& options) {
+  Estimate e;
+  e.candidates = options.candidates_per_feature > 0
+                     ? 2.0 * options.candidates_per_feature * static_cast<double>(std::max(n_source, n_target))
+                     : static_cast<double>(n_source) * static_cast<double>(n_target);
+  e.worst_mib = e.candidates * e.candidates * 6.0 / (1024.0 * 1024.0);
+  return e;
+}
+
 size_t matrix_bytes(const Eigen::SparseMatrix<double>& m) {
   return static_cast<size_t>(m.nonZeros()) * (sizeof(double) + sizeof(int)) + (m.outerSize() + 1) * sizeof(int);
 }

@@ -51,4 +51,13 @@ double first_order(const Eigen::RowVectorXd& a, const Eigen::RowVectorXd& b, dou
 // Bytes the matrix takes (values, inner indices, outer starts), for the memory table.
 size_t matrix_bytes(const Eigen::SparseMatrix<double>& m);
 
+// Before building: the most candidates `options` can give between `n_source` and `n_target` features,
+// and a bound on the MiB their matrix can take (6 bytes per pair of candidates), so a caller can refuse
+// before allocating.
+struct Estimate {
+  double candidates = 0;
+  double worst_mib = 0;
+};
+Estimate estimate(size_t n_source, size_t n_target, const Options& options);
+
 }  // namespace isoring::affinity
