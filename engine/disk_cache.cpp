@@ -166,7 +166,7 @@ NodeOutcome run_node_cached(const GraphNode& node, const std::string& key, std::
   // Processes sharing the folder (the ranks of an MPI sweep) compute an entry once: the others wait
   // for the one computing it and read what it saved.
   std::optional<KeyLock> held;
-  if (disk && node.type->persistence) {
+  if (disk && disk->keeps(node)) {  // what the cache will not keep is not worth waiting for
     try {
       held = KeyLock::acquire(disk->dir() / (key + ".lock"), stop, [&](const std::string& holder) {
         log.line(fmt::format("[{}] waiting for {}, which is computing it into the cache", node.id, holder));
