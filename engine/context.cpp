@@ -46,7 +46,7 @@ void NodeContext::check_memory(double mib, const std::string& what) const {
 }
 
 void NodeContext::check_stop() const {
-  if (stop_ && stop_->load(std::memory_order_relaxed)) throw NodeError("stopped by a signal");
+  if (stop_ && stop_->load(std::memory_order_relaxed)) throw StopRequested();
 }
 
 }  // namespace isoring::engine

@@ -23,6 +23,14 @@ class NodeError : public std::runtime_error {
   using std::runtime_error::runtime_error;
 };
 
+// Thrown by NodeContext::check_stop once a stop was requested. It is no problem of the node's, so it
+// derives from std::exception alone: a node that rewords its algorithm's std::runtime_errors as
+// NodeErrors lets a stop through unchanged, with no clause of its own for it.
+class StopRequested : public std::exception {
+ public:
+  const char* what() const noexcept override { return "stopped by a signal"; }
+};
+
 class NodeContext {
  public:
   NodeContext(const GraphNode& node, std::vector<Value> inputs, Log& log, std::filesystem::path run_dir,
@@ -58,7 +66,7 @@ class NodeContext {
   void info(const std::string& message) { log_.line("[" + id() + "] " + message); }
   void warn(const std::string& message) { log_.line("[" + id() + "] warning: " + message); }
 
-  // Long loops poll this to stop early on Ctrl-C; throws when the run is being stopped.
+  // Long loops poll this to stop early on Ctrl-C; throws StopRequested when the run is being stopped.
   void check_stop() const;
 
   // Called before a big allocation of about `mib`: throws NodeError naming `what` and the sizes when it

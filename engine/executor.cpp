@@ -18,6 +18,8 @@ namespace isoring::engine {
 namespace {
 using Clock = std::chrono::steady_clock;
 double seconds_since(Clock::time_point t0) { return std::chrono::duration<double>(Clock::now() - t0).count(); }
+// Thrown out of a failed node's task to cancel the flow graph; the node has recorded why already.
+struct NodeFailed {};
 }  // namespace
 
 const std::vector<std::string>& benchmark_metrics() {
@@ -80,7 +82,7 @@ RunResult execute(const Graph& graph, const RunOptions& options) {
         result.error = "node '" + node.id + "' (" + node.type->name + "): " + outcome.error;
       }
       if (folder) folder->update(result.nodes);
-      throw NodeError(outcome.error);  // cancels the flow graph; caught at wait_for_all
+      throw NodeFailed();  // cancels the flow graph; caught at wait_for_all
     }
     result.outputs[i] = std::move(outcome.outputs);
     r.status = "ok";
@@ -100,7 +102,7 @@ RunResult execute(const Graph& graph, const RunOptions& options) {
   auto body = [&] {
     try {
       run_dag(producers, run_one, chain_priorities(producers));
-    } catch (const NodeError&) {
+    } catch (const NodeFailed&) {
       // The failing node recorded itself; the graph is cancelled and the rest does not run.
     } catch (const std::exception& e) {
       // Not a node's failure (the scheduler's own, or memory): the run still must not look ok.

@@ -82,9 +82,7 @@ NodeType laplacian_node_type() {
           laplace::smallest_eigenpairs(mesh->surface, k, ctx.params().real("tolerance"), [&ctx] { ctx.check_stop(); });
       basis->eigenvalues = std::move(b.eigenvalues);
       basis->vectors = std::move(b.vectors);
-    } catch (const NodeError&) {
-      throw;  // a stop request
-    } catch (const std::runtime_error& e) {
+    } catch (const std::runtime_error& e) {  // not a stop request (StopRequested passes)
       throw NodeError(fmt::format("{}: {}", mesh->name, e.what()));
     }
     ctx.info(fmt::format("{}: {} eigenpairs, eigenvalues {:.3g} to {:.4g} (unit area)", mesh->name, k,
