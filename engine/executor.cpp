@@ -75,7 +75,7 @@ RunResult execute(const Graph& graph, const RunOptions& options) {
     r.seconds = outcome.seconds;
     r.files = outcome.files;
     if (!outcome.ok) {
-      r.status = "failed";
+      r.status = NodeState::failed;
       r.error = outcome.error;
       if (result.failed_node.empty()) {
         result.failed_node = node.id;
@@ -85,7 +85,7 @@ RunResult execute(const Graph& graph, const RunOptions& options) {
       throw NodeFailed();  // cancels the flow graph; caught at wait_for_all
     }
     result.outputs[i] = std::move(outcome.outputs);
-    r.status = "ok";
+    r.status = NodeState::ok;
     r.reused = outcome.reused;
     r.metrics = std::move(outcome.metrics);
     if (outcome.reused.empty())
@@ -123,7 +123,7 @@ RunResult execute(const Graph& graph, const RunOptions& options) {
 
   result.seconds = seconds_since(t0);
   for (auto& r : result.nodes)
-    if (r.status == "pending") r.status = "cancelled";
+    if (r.status == NodeState::pending) r.status = NodeState::cancelled;
   result.ok = result.failed_node.empty();
   result.metrics = merge_metrics(result.nodes);
   if (folder) folder->finish(result);

@@ -6,6 +6,7 @@
 #include "engine/context.h"
 #include "engine/graph.h"
 #include "engine/log.h"
+#include "engine/node_state.h"
 
 #include <nlohmann/json.hpp>
 
@@ -29,7 +30,7 @@ struct RunOptions {
 struct NodeRecord {
   std::string id;
   std::string type;
-  std::string status = "pending";  // pending, ok, failed, cancelled
+  NodeState status = NodeState::pending;
   std::string reused;              // "" when computed here, else where it came from ("disk", "memory")
   double seconds = 0.0;
   std::string error;

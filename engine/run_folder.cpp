@@ -16,7 +16,7 @@ namespace {
 nlohmann::json nodes_json(const std::vector<NodeRecord>& nodes) {
   nlohmann::json out = nlohmann::json::array();
   for (const auto& r : nodes) {
-    nlohmann::json j{{"id", r.id}, {"type", r.type}, {"status", r.status}, {"seconds", r.seconds}};
+    nlohmann::json j{{"id", r.id}, {"type", r.type}, {"status", to_string(r.status)}, {"seconds", r.seconds}};
     if (!r.reused.empty()) j["reused"] = r.reused;
     if (!r.error.empty()) j["error"] = r.error;
     if (!r.files.empty()) j["files"] = r.files;

@@ -69,7 +69,7 @@ std::string nodes_table(const RunResult& result) {
     std::string files;
     for (const auto& f : r.files) files += (files.empty() ? "" : ", ") + f;
     s += fmt::format("<tr><td>{}</td><td>{}</td><td>{}{}</td><td class=\"num\">{:.3f}</td><td>{}</td><td>{}</td></tr>\n",
-                     html_escape(r.id), html_escape(r.type), html_escape(r.status),
+                     html_escape(r.id), html_escape(r.type), html_escape(to_string(r.status)),
                      r.reused.empty() ? "" : " (" + html_escape(r.reused) + " cache)", r.seconds, html_escape(files),
                      html_escape(r.error));
   }

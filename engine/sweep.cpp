@@ -27,8 +27,6 @@ namespace {
 
 using Clock = std::chrono::steady_clock;
 
-enum class State { pending, ok, failed, skipped, cancelled };
-
 // One distinct computation: the node instances of every point that share a key.
 struct UnionNode {
   const GraphNode* node = nullptr;  // the first point's instance
@@ -38,7 +36,7 @@ struct UnionNode {
   std::atomic<int> consumers{0};    // input edges that still have to read this node's outputs
   std::vector<int> points;          // the points that include it
   std::string reason;               // why it is computed rather than shared
-  State state = State::pending;
+  NodeState state = NodeState::pending;
   std::string error;                // "node 'id' (type): message", also for skipped nodes (their cause)
   double seconds = 0;
   std::string reused;               // "disk" when read from the disk cache
@@ -138,8 +136,8 @@ BatchStats run_points(const SweepPlan& plan, const std::vector<int>& points, con
     const std::vector<int>& own = point_nodes.at(p);
     for (size_t i = 0; i < own.size(); ++i) {
       const UnionNode& u = *nodes[own[i]];
-      if (u.state == State::cancelled) return;  // unfinished: no row, so --resume runs it again
-      if (u.state != State::ok && status == "ok") status = "failed", error = u.error;
+      if (u.state == NodeState::cancelled) return;  // unfinished: no row, so --resume runs it again
+      if (u.state != NodeState::ok && status == "ok") status = "failed", error = u.error;
       NodeRecord r;
       r.id = point.graph.nodes[i].id;
       r.type = u.node->type->name;
@@ -161,11 +159,11 @@ BatchStats run_points(const SweepPlan& plan, const std::vector<int>& points, con
     UnionNode& u = *nodes[index];
     const UnionNode* cause = nullptr;
     for (int prod : u.producers)
-      if (nodes[prod]->state != State::ok && (!cause || nodes[prod]->state == State::cancelled)) cause = nodes[prod].get();
-    if (halt.load() || (cause && cause->state == State::cancelled)) {
-      u.state = State::cancelled;
+      if (nodes[prod]->state != NodeState::ok && (!cause || nodes[prod]->state == NodeState::cancelled)) cause = nodes[prod].get();
+    if (halt.load() || (cause && cause->state == NodeState::cancelled)) {
+      u.state = NodeState::cancelled;
     } else if (cause) {
-      u.state = State::skipped;
+      u.state = NodeState::skipped;
       u.error = cause->error;
     } else {
       std::vector<Value> inputs;
@@ -199,7 +197,7 @@ BatchStats run_points(const SweepPlan& plan, const std::vector<int>& points, con
       u.seconds = outcome.seconds;
       u.reused = outcome.reused;
       if (outcome.ok) {
-        u.state = State::ok;
+        u.state = NodeState::ok;
         u.metrics = std::move(outcome.metrics);
         u.outputs = std::move(outcome.outputs);
         if (u.reused.empty())
@@ -209,9 +207,9 @@ BatchStats run_points(const SweepPlan& plan, const std::vector<int>& points, con
         else
           tagged.info("[{}] {} read from the {} cache in {:.3f} s", u.node->id, u.node->type->name, u.reused, u.seconds);
       } else if (outcome.stopped) {
-        u.state = State::cancelled;
+        u.state = NodeState::cancelled;
       } else {
-        u.state = State::failed;
+        u.state = NodeState::failed;
         u.error = "node '" + u.node->id + "' (" + u.node->type->name + "): " + outcome.error;
       }
     }
@@ -240,14 +238,14 @@ BatchStats run_points(const SweepPlan& plan, const std::vector<int>& points, con
   }
 
   for (const auto& u : nodes)
-    if (u->state == State::ok && u->reused.empty()) ++stats.computed;
-    else if (u->state == State::ok) ++stats.reused;
+    if (u->state == NodeState::ok && u->reused.empty()) ++stats.computed;
+    else if (u->state == NodeState::ok) ++stats.reused;
   // Per node id: how often it was computed and how often shared, for the log.
   std::map<std::string, std::pair<int, int>> per_id;
   for (const auto& [p, own] : point_nodes)
     for (size_t i = 0; i < own.size(); ++i) ++per_id[plan.points[p].graph.nodes[i].id].second;
   for (const auto& u : nodes)
-    if (u->state == State::ok && u->reused.empty()) ++per_id[u->node->id].first;
+    if (u->state == NodeState::ok && u->reused.empty()) ++per_id[u->node->id].first;
   for (const auto& [id, counts] : per_id)
     log.info("sweep: {} computed {} time{} for {} point{}", id, counts.first, counts.first == 1 ? "" : "s",
              counts.second, counts.second == 1 ? "" : "s");

@@ -35,7 +35,7 @@ py::list nodes_list(const std::vector<isoring::engine::NodeRecord>& nodes) {
     py::dict d;
     d["id"] = r.id;
     d["type"] = r.type;
-    d["status"] = r.status;
+    d["status"] = isoring::engine::to_string(r.status);
     d["seconds"] = r.seconds;
     d["reused"] = r.reused;
     d["error"] = r.error;

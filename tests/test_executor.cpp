@@ -158,8 +158,8 @@ TEST_CASE("an exception cancels the run and is reported with the node's id and t
   CHECK_FALSE(run.result.ok);
   CHECK(run.result.failed_node == "bad");
   CHECK(run.result.error == "node 'bad' (test_fail): the input is unusable");
-  CHECK(run.result.nodes[run.graph.index_of("after")].status == "cancelled");
-  CHECK(run.result.nodes[run.graph.index_of("x")].status == "ok");
+  CHECK(run.result.nodes[run.graph.index_of("after")].status == NodeState::cancelled);
+  CHECK(run.result.nodes[run.graph.index_of("x")].status == NodeState::ok);
 }
 
 TEST_CASE("a node that forgets an output fails instead of passing on nothing") {
