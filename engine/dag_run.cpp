@@ -3,6 +3,7 @@
 #include "engine/topo_order.h"
 
 #include <oneapi/tbb/flow_graph.h>
+#include <oneapi/tbb/task_arena.h>
 
 #include <algorithm>
 #include <memory>
@@ -59,6 +60,15 @@ void run_dag(const std::vector<std::vector<int>>& producers, const std::function
   for (size_t i = 0; i < preds.size(); ++i)
     if (preds[i].empty()) nodes[i]->try_put(tbb::flow::continue_msg());
   g.wait_for_all();
+}
+
+void with_threads(int threads, const std::function<void()>& body) {
+  if (threads > 0) {
+    tbb::task_arena arena(threads);
+    arena.execute(body);
+  } else {
+    body();
+  }
 }
 
 }  // namespace isoring::engine

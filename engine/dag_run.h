@@ -26,4 +26,8 @@ std::vector<unsigned> chain_priorities(const std::vector<std::vector<int>>& prod
 void run_dag(const std::vector<std::vector<int>>& producers, const std::function<void(size_t)>& task,
              const std::vector<unsigned>& priorities = {});
 
+// Calls `body` in a oneTBB arena of `threads` workers, so that everything it runs in parallel stays
+// within them (a run's or a sweep's --threads); 0: in the default arena, on every core.
+void with_threads(int threads, const std::function<void()>& body);
+
 }  // namespace isoring::engine

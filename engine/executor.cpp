@@ -6,7 +6,6 @@
 #include "engine/node_run.h"
 #include "engine/run_folder.h"
 
-#include <oneapi/tbb/task_arena.h>
 
 #include <chrono>
 #include <map>
@@ -114,12 +113,7 @@ RunResult execute(const Graph& graph, const RunOptions& options) {
     }
   };
 
-  if (options.threads > 0) {
-    tbb::task_arena arena(options.threads);
-    arena.execute(body);
-  } else {
-    body();
-  }
+  with_threads(options.threads, body);
 
   result.seconds = seconds_since(t0);
   for (auto& r : result.nodes)

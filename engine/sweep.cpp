@@ -10,7 +10,6 @@
 #include "engine/sweep_folder.h"
 
 #include <fmt/format.h>
-#include <oneapi/tbb/task_arena.h>
 
 #include <chrono>
 #include <fstream>
@@ -230,12 +229,7 @@ BatchStats run_points(const SweepPlan& plan, const std::vector<int>& points, con
   auto body = [&] {
     run_dag(producers, [&run_union](size_t i) { run_union(static_cast<int>(i)); }, priorities);
   };
-  if (options.threads > 0) {
-    tbb::task_arena arena(options.threads);
-    arena.execute(body);
-  } else {
-    body();
-  }
+  with_threads(options.threads, body);
 
   for (const auto& u : nodes)
     if (u->state == NodeState::ok && u->reused.empty()) ++stats.computed;
