@@ -6,7 +6,6 @@
 #include "engine/node_run.h"
 #include "engine/run_folder.h"
 
-
 #include <chrono>
 #include <map>
 #include <memory>
