@@ -98,6 +98,19 @@ class Loader {
 
   std::string substitute(const Located& value, const std::string& path) const;
   void parse_overrides(const std::vector<std::string>& overrides);
+  // The steps of load, in order.
+  YAML::Node parse_document(const std::string& text) const;
+  void read_vars(const YAML::Node& doc);
+  GraphNode read_node(const YAML::Node& key, const YAML::Node& body);
+  void bind_inputs(Graph& graph) const;
+  void sort_nodes(Graph& graph) const;
+  void check_contracts(const Graph& graph) const;
+
+  struct PendingInput {
+    std::string port;
+    std::string ref;
+    SourceLocation where;
+  };
 
   std::string file_;
   const Registry& registry_;
@@ -106,6 +119,11 @@ class Loader {
   // node id -> param -> overriding text
   std::map<std::string, std::map<std::string, std::string>> param_overrides_;
   std::vector<std::pair<std::string, std::string>> node_overrides_;  // (node id, param) to check once nodes are known
+  // Gathered while reading the nodes, used once all are known.
+  std::vector<std::vector<PendingInput>> pending_;                // per node, its inputs as written
+  std::vector<std::string> ids_;                                  // in file order
+  std::map<std::string, std::string> output_files_;               // file name -> the param that writes it
+  std::map<std::string, std::map<std::string, SourceLocation>> param_where_;  // node -> param -> where set
 };
 
 std::string Loader::substitute(const Located& value, const std::string& path) const {
@@ -175,6 +193,38 @@ void Loader::parse_overrides(const std::vector<std::string>& overrides) {
 }
 
 Graph Loader::load(const std::string& text, const std::vector<std::string>& overrides) {
+  const YAML::Node doc = parse_document(text);
+  Graph graph;
+  graph.file = file_;
+  graph.overrides = overrides;
+  if (doc["graph"]) graph.name = scalar(doc["graph"], "graph", "a name");
+  if (doc["description"]) graph.description = scalar(doc["description"], "description", "a sentence");
+  if (graph.name.empty()) {
+    std::string base = file_.substr(file_.find_last_of('/') + 1);
+    graph.name = base.substr(0, base.find('.'));
+  }
+
+  read_vars(doc);
+  parse_overrides(overrides);
+
+  const YAML::Node nodes = doc["nodes"];
+  if (!nodes) fail(doc, "nodes", "missing key \"nodes\"; a graph needs at least one node");
+  expect_map(nodes, "nodes");
+  if (nodes.size() == 0) fail(nodes, "nodes", "a graph needs at least one node");
+  for (auto it = nodes.begin(); it != nodes.end(); ++it) graph.nodes.push_back(read_node(it->first, it->second));
+  for (const auto& [node, param] : node_overrides_)
+    if (std::find(ids_.begin(), ids_.end(), node) == ids_.end())
+      fail(SourceLocation{kCommandLine, 0, 0}, node + "." + param,
+           fmt::format("unknown node \"{}\"{}; the graph's nodes are [{}]", node, did_you_mean(node, ids_),
+                       fmt::join(ids_, ", ")));
+  bind_inputs(graph);
+  sort_nodes(graph);
+  check_contracts(graph);
+  for (const auto& [name, v] : vars_) graph.vars[name] = v.text;
+  return graph;
+}
+
+YAML::Node Loader::parse_document(const std::string& text) const {
   check_duplicate_keys(text, file_);
   YAML::Node root;
   try {
@@ -188,17 +238,10 @@ Graph Loader::load(const std::string& text, const std::vector<std::string>& over
   if (!doc.IsMap()) fail(doc, "", "expected a mapping at the top level (graph, description, vars, nodes, sweep), got " + node_kind(doc));
   // `sweep` is read by plan_sweep (sweep_plan.h); a plain run ignores it.
   check_keys(doc, "", {"graph", "description", "vars", "nodes", "sweep"});
+  return doc;
+}
 
-  Graph graph;
-  graph.file = file_;
-  graph.overrides = overrides;
-  if (doc["graph"]) graph.name = scalar(doc["graph"], "graph", "a name");
-  if (doc["description"]) graph.description = scalar(doc["description"], "description", "a sentence");
-  if (graph.name.empty()) {
-    std::string base = file_.substr(file_.find_last_of('/') + 1);
-    graph.name = base.substr(0, base.find('.'));
-  }
-
+void Loader::read_vars(const YAML::Node& doc) {
   if (const YAML::Node vars = doc["vars"]; vars) {
     if (!vars.IsNull()) {
       expect_map(vars, "vars");
@@ -210,139 +253,120 @@ Graph Loader::load(const std::string& text, const std::vector<std::string>& over
       }
     }
   }
-  parse_overrides(overrides);
+}
 
-  const YAML::Node nodes = doc["nodes"];
-  if (!nodes) fail(doc, "nodes", "missing key \"nodes\"; a graph needs at least one node");
-  expect_map(nodes, "nodes");
-  if (nodes.size() == 0) fail(nodes, "nodes", "a graph needs at least one node");
+// One node as written: its type, params (substituted, parsed, checked) and files; its inputs are
+// kept as written until every node is known.
+GraphNode Loader::read_node(const YAML::Node& key, const YAML::Node& body) {
+  std::string id = scalar(key, "nodes", "a node id");
+  const std::string path = "nodes." + id;
+  if (!is_identifier(id) || id.find('-') != std::string::npos)
+    fail(key, path, "a node id is letters, digits and '_', not starting with a digit");
+  expect_map(body, path);
+  check_keys(body, path, {"type", "in", "params", "doc"});
+  if (!body["type"]) fail(body, path, "missing key \"type\"");
+  std::string type_name = scalar(body["type"], path + ".type", "a node type name");
+  const NodeType* type = registry_.find(type_name);
+  if (!type)
+    fail(body["type"], path + ".type",
+         fmt::format("unknown node type \"{}\"{}; `isoring nodes` lists them", type_name,
+                     did_you_mean(type_name, registry_.names())));
 
-  struct PendingInput {
-    std::string port;
-    std::string ref;
-    SourceLocation where;
-  };
-  std::vector<std::vector<PendingInput>> pending;
-  std::vector<std::string> ids;
-  std::map<std::string, std::string> output_files;  // file name -> the param that writes it
-  std::map<std::string, std::map<std::string, SourceLocation>> param_where;  // node -> param -> where it was set
-  for (auto it = nodes.begin(); it != nodes.end(); ++it) {
-    std::string id = scalar(it->first, "nodes", "a node id");
-    const std::string path = "nodes." + id;
-    if (!is_identifier(id) || id.find('-') != std::string::npos)
-      fail(it->first, path, "a node id is letters, digits and '_', not starting with a digit");
-    const YAML::Node body = it->second;
-    expect_map(body, path);
-    check_keys(body, path, {"type", "in", "params", "doc"});
-    if (!body["type"]) fail(body, path, "missing key \"type\"");
-    std::string type_name = scalar(body["type"], path + ".type", "a node type name");
-    const NodeType* type = registry_.find(type_name);
-    if (!type)
-      fail(body["type"], path + ".type",
-           fmt::format("unknown node type \"{}\"{}; `isoring nodes` lists them", type_name,
-                       did_you_mean(type_name, registry_.names())));
+  GraphNode node;
+  node.id = id;
+  node.type = type;
+  node.where = at(key);
+  std::vector<std::string> param_names;
+  for (const auto& p : type->params) param_names.push_back(p.name);
 
-    GraphNode node;
-    node.id = id;
-    node.type = type;
-    node.where = at(it->first);
-    std::vector<std::string> param_names;
-    for (const auto& p : type->params) param_names.push_back(p.name);
-
-    std::map<std::string, Located> given;
-    if (const YAML::Node params = body["params"]; params && !params.IsNull()) {
-      expect_map(params, path + ".params");
-      for (auto p = params.begin(); p != params.end(); ++p) {
-        std::string name = scalar(p->first, path + ".params", "a param name");
-        if (!type->param(name))
-          fail(p->first, path + ".params." + name,
-               fmt::format("unknown param \"{}\" of node type {}{}; `isoring describe {}` lists them", name, type_name,
-                           did_you_mean(name, param_names), type_name));
-        given[name] = Located{scalar(p->second, path + ".params." + name, "a scalar value"), at(p->second), ""};
-      }
+  std::map<std::string, Located> given;
+  if (const YAML::Node params = body["params"]; params && !params.IsNull()) {
+    expect_map(params, path + ".params");
+    for (auto p = params.begin(); p != params.end(); ++p) {
+      std::string name = scalar(p->first, path + ".params", "a param name");
+      if (!type->param(name))
+        fail(p->first, path + ".params." + name,
+             fmt::format("unknown param \"{}\" of node type {}{}; `isoring describe {}` lists them", name, type_name,
+                         did_you_mean(name, param_names), type_name));
+      given[name] = Located{scalar(p->second, path + ".params." + name, "a scalar value"), at(p->second), ""};
     }
-    if (auto o = param_overrides_.find(id); o != param_overrides_.end()) {
-      for (const auto& [name, value] : o->second) {
-        if (!type->param(name))
-          fail(SourceLocation{kCommandLine, 0, 0}, id + "." + name,
-               fmt::format("unknown param \"{}\" of node type {}{}", name, type_name, did_you_mean(name, param_names)));
-        given[name] = Located{value, SourceLocation{kCommandLine, 0, 0}, "command line"};
-      }
+  }
+  if (auto o = param_overrides_.find(id); o != param_overrides_.end()) {
+    for (const auto& [name, value] : o->second) {
+      if (!type->param(name))
+        fail(SourceLocation{kCommandLine, 0, 0}, id + "." + name,
+             fmt::format("unknown param \"{}\" of node type {}{}", name, type_name, did_you_mean(name, param_names)));
+      given[name] = Located{value, SourceLocation{kCommandLine, 0, 0}, "command line"};
     }
-    for (const auto& [name, located] : given) param_where[id][name] = located.where;
-    for (const auto& spec : type->params) {
-      auto g = given.find(spec.name);
-      if (g == given.end()) {
-        node.params.set(spec.name, spec.default_value);
-        continue;
-      }
-      const std::string key_path = path + ".params." + spec.name;
-      used_override_.clear();
-      std::string text = substitute(g->second, key_path);
-      auto parsed = parse_param(spec, text);
-      if (auto* err = std::get_if<std::string>(&parsed)) {
-        std::string hint;
-        if (spec.kind == ParamKind::choice) hint = did_you_mean(text, spec.choices);
-        std::string via = text != g->second.text ? fmt::format(" (from \"{}\")", g->second.text) : "";
-        if (!used_override_.empty()) via += fmt::format(" (var {} was set on the command line)", used_override_);
-        fail(g->second.where, key_path, *err + via + hint);
-      }
-      node.params.set(spec.name, std::get<ParamValue>(parsed));
-      node.given[spec.name] = {g->second.text, g->second.where};
+  }
+  for (const auto& [name, located] : given) param_where_[id][name] = located.where;
+  for (const auto& spec : type->params) {
+    auto g = given.find(spec.name);
+    if (g == given.end()) {
+      node.params.set(spec.name, spec.default_value);
+      continue;
     }
-
-    // Files the node writes: none may overwrite the run's own files or another node's.
-    for (const auto& spec : type->params) {
-      if (!spec.output_file) continue;
-      const std::string& name = node.params.string(spec.name);
-      if (name.empty() || (!spec.written_if.empty() && !node.params.boolean(spec.written_if))) continue;
-      const auto g = given.find(spec.name);
-      const SourceLocation where = g == given.end() ? node.where : g->second.where;
-      const std::string key_path = path + ".params." + spec.name;
-      if (const std::string why = output_file_problem(name); !why.empty())
-        fail(where, key_path, fmt::format("output file \"{}\": {}", name, why));
-      const auto [claimed, fresh] = output_files.emplace(name, key_path);
-      if (!fresh)
-        fail(where, key_path,
-             fmt::format("output file \"{}\" is written by {} already; give each one its own name", name,
-                         claimed->second));
+    const std::string key_path = path + ".params." + spec.name;
+    used_override_.clear();
+    std::string text = substitute(g->second, key_path);
+    auto parsed = parse_param(spec, text);
+    if (auto* err = std::get_if<std::string>(&parsed)) {
+      std::string hint;
+      if (spec.kind == ParamKind::choice) hint = did_you_mean(text, spec.choices);
+      std::string via = text != g->second.text ? fmt::format(" (from \"{}\")", g->second.text) : "";
+      if (!used_override_.empty()) via += fmt::format(" (var {} was set on the command line)", used_override_);
+      fail(g->second.where, key_path, *err + via + hint);
     }
-
-    std::vector<PendingInput> inputs;
-    if (const YAML::Node in = body["in"]; in && !in.IsNull()) {
-      expect_map(in, path + ".in");
-      std::vector<std::string> port_names;
-      for (const auto& p : type->inputs) port_names.push_back(p.name);
-      for (auto p = in.begin(); p != in.end(); ++p) {
-        std::string port = scalar(p->first, path + ".in", "an input port name");
-        if (!type->input(port))
-          fail(p->first, path + ".in." + port,
-               fmt::format("node type {} has no input port \"{}\"{}", type_name, port, did_you_mean(port, port_names)));
-        std::string ref = scalar(p->second, path + ".in." + port, "a reference NODE.PORT");
-        inputs.push_back({port, ref, at(p->second)});
-      }
-    }
-    pending.push_back(std::move(inputs));
-    ids.push_back(id);
-    graph.nodes.push_back(std::move(node));
+    node.params.set(spec.name, std::get<ParamValue>(parsed));
+    node.given[spec.name] = {g->second.text, g->second.where};
   }
 
+  // Files the node writes: none may overwrite the run's own files or another node's.
+  for (const auto& spec : type->params) {
+    if (!spec.output_file) continue;
+    const std::string& name = node.params.string(spec.name);
+    if (name.empty() || (!spec.written_if.empty() && !node.params.boolean(spec.written_if))) continue;
+    const auto g = given.find(spec.name);
+    const SourceLocation where = g == given.end() ? node.where : g->second.where;
+    const std::string key_path = path + ".params." + spec.name;
+    if (const std::string why = output_file_problem(name); !why.empty())
+      fail(where, key_path, fmt::format("output file \"{}\": {}", name, why));
+    const auto [claimed, fresh] = output_files_.emplace(name, key_path);
+    if (!fresh)
+      fail(where, key_path,
+           fmt::format("output file \"{}\" is written by {} already; give each one its own name", name,
+                       claimed->second));
+  }
+
+  std::vector<PendingInput> inputs;
+  if (const YAML::Node in = body["in"]; in && !in.IsNull()) {
+    expect_map(in, path + ".in");
+    std::vector<std::string> port_names;
+    for (const auto& p : type->inputs) port_names.push_back(p.name);
+    for (auto p = in.begin(); p != in.end(); ++p) {
+      std::string port = scalar(p->first, path + ".in", "an input port name");
+      if (!type->input(port))
+        fail(p->first, path + ".in." + port,
+             fmt::format("node type {} has no input port \"{}\"{}", type_name, port, did_you_mean(port, port_names)));
+      std::string ref = scalar(p->second, path + ".in." + port, "a reference NODE.PORT");
+      inputs.push_back({port, ref, at(p->second)});
+    }
+  }
+  pending_.push_back(std::move(inputs));
+  ids_.push_back(id);
+  return node;
+}
+
+void Loader::bind_inputs(Graph& graph) const {
   std::map<std::string, int> index_of_id;
-  for (size_t i = 0; i < ids.size(); ++i) index_of_id.emplace(ids[i], static_cast<int>(i));
-  for (const auto& [node, param] : node_overrides_) {
-    if (!index_of_id.count(node))
-      fail(SourceLocation{kCommandLine, 0, 0}, node + "." + param,
-           fmt::format("unknown node \"{}\"{}; the graph's nodes are [{}]", node, did_you_mean(node, ids),
-                       fmt::join(ids, ", ")));
-  }
-
+  for (size_t i = 0; i < ids_.size(); ++i) index_of_id.emplace(ids_[i], static_cast<int>(i));
   // Bind inputs, checking references and types.
   for (size_t i = 0; i < graph.nodes.size(); ++i) {
     GraphNode& node = graph.nodes[i];
     const std::string path = "nodes." + node.id;
     for (const auto& spec : node.type->inputs) {
-      auto p = std::find_if(pending[i].begin(), pending[i].end(), [&](const PendingInput& x) { return x.port == spec.name; });
-      if (p == pending[i].end())
+      auto p = std::find_if(pending_[i].begin(), pending_[i].end(), [&](const PendingInput& x) { return x.port == spec.name; });
+      if (p == pending_[i].end())
         fail(node.where, path + ".in",
              fmt::format("missing input \"{}\" ({}) of node type {}", spec.name, spec.type_name, node.type->name));
       const std::string key_path = path + ".in." + spec.name;
@@ -353,7 +377,7 @@ Graph Loader::load(const std::string& text, const std::vector<std::string>& over
       std::string producer_port = p->ref.substr(dot + 1);
       const auto found = index_of_id.find(producer_id);
       if (found == index_of_id.end())
-        fail(p->where, key_path, fmt::format("unknown node \"{}\"{}", producer_id, did_you_mean(producer_id, ids)));
+        fail(p->where, key_path, fmt::format("unknown node \"{}\"{}", producer_id, did_you_mean(producer_id, ids_)));
       const int producer = found->second;
       const NodeType* ptype = graph.nodes[producer].type;
       const PortSpec* out = ptype->output(producer_port);
@@ -373,6 +397,9 @@ Graph Loader::load(const std::string& text, const std::vector<std::string>& over
     }
   }
 
+}
+
+void Loader::sort_nodes(Graph& graph) const {
   // Dependence order, stable in file order; a cycle is an error at the node it closes on.
   const size_t n = graph.nodes.size();
   std::vector<std::vector<int>> producers(n);
@@ -395,20 +422,21 @@ Graph Loader::load(const std::string& text, const std::vector<std::string>& over
     for (auto& in : node.inputs) in.producer = new_index[in.producer];
   graph.nodes = std::move(sorted);
 
+}
+
+void Loader::check_contracts(const Graph& graph) const {
   // Contracts among params and across nodes, now that every binding is known.
   for (size_t i = 0; i < graph.nodes.size(); ++i) {
     const GraphNode& node = graph.nodes[i];
     if (!node.type->check) continue;
     const auto problem = node.type->check(ContractView(graph, static_cast<int>(i)));
     if (!problem) continue;
-    const auto& written = param_where[node.id];
-    const auto w = written.find(problem->param);
-    fail(w == written.end() ? node.where : w->second, "nodes." + node.id + ".params." + problem->param,
-         problem->message);
+    // At the param's own line when the file or the command line set it, else at the node.
+    SourceLocation where = node.where;
+    if (const auto written = param_where_.find(node.id); written != param_where_.end())
+      if (const auto w = written->second.find(problem->param); w != written->second.end()) where = w->second;
+    fail(where, "nodes." + node.id + ".params." + problem->param, problem->message);
   }
-
-  for (const auto& [name, v] : vars_) graph.vars[name] = v.text;
-  return graph;
 }
 
 }  // namespace
