@@ -175,6 +175,11 @@ target_include_directories(isoring_engine PRIVATE ${CMAKE_CURRENT_BINARY_DIR}/ge
 file(GLOB ISORING_NODE_SOURCES CONFIGURE_DEPENDS nodes/*.cpp)
 add_library(isoring_nodes OBJECT ${ISORING_NODE_SOURCES})
 target_link_libraries(isoring_nodes PUBLIC isoring_interface PRIVATE isoring_internal)
+# Reports: the HTML reports and tables over run and sweep folders, above the engine, which they
+# install into it (reports/install.cpp).
+file(GLOB ISORING_REPORT_SOURCES CONFIGURE_DEPENDS reports/*.cpp)
+add_library(isoring_reports OBJECT ${ISORING_REPORT_SOURCES})
+target_link_libraries(isoring_reports PUBLIC isoring_interface PRIVATE isoring_internal)
 
 # The library: every object above and the front door (include/isoring/isoring.h), as libisoring.so.
 add_library(isoring_library SHARED api/isoring.cpp)
@@ -182,7 +187,8 @@ add_library(isoring::isoring ALIAS isoring_library)
 set_target_properties(isoring_library PROPERTIES OUTPUT_NAME isoring EXPORT_NAME isoring
                                                  VERSION ${PROJECT_VERSION} SOVERSION ${PROJECT_VERSION_MAJOR})
 target_link_libraries(isoring_library PUBLIC isoring_interface
-                                      PRIVATE isoring_algorithms isoring_engine isoring_nodes isoring_internal)
+                                      PRIVATE isoring_algorithms isoring_engine isoring_nodes isoring_reports
+                                              isoring_internal)
 if(ISORING_HAVE_PICTURES)
   target_link_libraries(isoring_library PRIVATE PNG::PNG ${OSMESA_LIBRARY})
 endif()
@@ -236,7 +242,7 @@ install(TARGETS isoring_library isoring_interface EXPORT isoringTargets
         RUNTIME DESTINATION ${CMAKE_INSTALL_BINDIR})
 install(TARGETS isoring RUNTIME DESTINATION ${CMAKE_INSTALL_BINDIR})
 install(FILES include/isoring/isoring.h DESTINATION ${CMAKE_INSTALL_INCLUDEDIR}/isoring)
-foreach(layer algorithms engine nodes)
+foreach(layer algorithms engine nodes reports)
   install(DIRECTORY ${layer}/ DESTINATION ${CMAKE_INSTALL_INCLUDEDIR}/isoring/${layer}
           FILES_MATCHING PATTERN "*.h" PATTERN "cli" EXCLUDE)
 endforeach()

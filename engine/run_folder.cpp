@@ -5,7 +5,7 @@
 #include "engine/atomic_file.h"
 #include "engine/executor.h"
 #include "engine/provenance.h"
-#include "engine/run_report.h"
+#include "engine/folder_reports.h"
 
 #include <ctime>
 #include <stdexcept>
@@ -64,8 +64,7 @@ void RunFolder::finish(const RunResult& result) {
   metrics["timings"] = timings;
   metrics["total_seconds"] = result.seconds;
   write_file_atomically(dir_ / "metrics.json", dump_json(metrics, 2) + "\n");
-  write_file_atomically(dir_ / "report.html",
-                        run_report_html(RunReport{graph_name_, description_, command_line_, dir_, &result}));
+  if (const auto& write_report = folder_reports().run) write_report(RunReport{graph_name_, description_, command_line_, dir_, &result});
 }
 
 const std::vector<std::string>& run_folder_files() {

@@ -2,11 +2,10 @@
 
 #include "engine/atomic_file.h"
 #include "engine/executor.h"
+#include "engine/folder_reports.h"
 #include "engine/json_dump.h"
 #include "engine/provenance.h"
 #include "engine/sweep_pins.h"
-#include "engine/sweep_report.h"
-#include "engine/sweep_tables.h"
 
 #include <fmt/format.h>
 
@@ -213,9 +212,8 @@ void SweepFolder::finish() {
   std::sort(rows_.begin(), rows_.end(), [](const auto& a, const auto& b) { return a["point"] < b["point"]; });
   const auto& dir = options_.out_dir;
   write_file_atomically(dir / "results.csv", csv_of(rows_, plan_.axes));
-  write_file_atomically(dir / "report.html", sweep_report_html(plan_, rows_, summary_, options_.command_line, options_.report));
-  if (const std::string metric = report_metric(rows_, options_.report.metric); !metric.empty())
-    write_file_atomically(dir / "settings.csv", settings_csv(settings_table(plan_, rows_, metric)));
+  if (const auto& write_report = folder_reports().sweep)
+    write_report(dir, SweepReport{&plan_, &rows_, &summary_, options_.command_line, options_.report});
 }
 
 }  // namespace isoring::engine

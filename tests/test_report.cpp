@@ -1,8 +1,8 @@
 // Reports: the HTML pieces (escaping, base64, plot ticks), report.html of a run of graphs/paper.yaml
 // through the binary and of a sweep, and both opened in headless Chromium, which must render them
 // without an error (a page with a broken image and a throwing script shows that the check can fail).
-#include "engine/html.h"
-#include "engine/svg_plot.h"
+#include "reports/html.h"
+#include "reports/svg_plot.h"
 #include "engine/sweep.h"
 #include "tests/node_runner.h"
 #include "tests/process.h"
@@ -16,6 +16,7 @@
 
 using namespace isoring;
 using namespace isoring::engine;
+using namespace isoring::reports;
 using isoring::testing::read_text;
 namespace fs = std::filesystem;
 

@@ -4,7 +4,7 @@
 #include "engine/cli/bench_geodesic.h"
 #include "engine/cli/mpi_sweep.h"
 #include "engine/cli/process_memory.h"
-#include "engine/compare.h"
+#include "reports/compare.h"
 #include "engine/describe.h"
 #include "engine/disk_cache.h"
 #include "engine/executor.h"
@@ -519,7 +519,7 @@ int main(int argc, char** argv) {
     }
     if (*cache) return cache_command(cache_folder, cache_clear, cache_max_mib);
     if (*compare) {
-      std::cout << compare_folders(compare_a, compare_b, compare_metric);
+      std::cout << isoring::reports::compare_folders(compare_a, compare_b, compare_metric);
       return 0;
     }
     if (*resolve) {

@@ -6,10 +6,10 @@
 #include <filesystem>
 #include <string>
 
-namespace isoring::engine {
+namespace isoring::reports {
 
 // The table as text. `metric` chooses the sweep comparison's metric (empty: best_error when the rows
 // have it). Throws std::runtime_error naming a folder that is neither kind, or two of different kinds.
 std::string compare_folders(const std::filesystem::path& a, const std::filesystem::path& b, const std::string& metric);
 
-}  // namespace isoring::engine
+}  // namespace isoring::reports

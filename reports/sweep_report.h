@@ -11,13 +11,14 @@
 #include <string>
 #include <vector>
 
-namespace isoring::engine {
+namespace isoring::reports {
 
 // The metric `choices` name, or the default one the rows have ("" when none has a number).
 std::string report_metric(const std::vector<nlohmann::json>& rows, const std::string& chosen);
 
 // `rows` are results.jsonl's rows.
-std::string sweep_report_html(const SweepPlan& plan, const std::vector<nlohmann::json>& rows, const SweepSummary& summary,
-                              const std::string& command_line, const SweepReportChoices& choices = {});
+std::string sweep_report_html(const engine::SweepPlan& plan, const std::vector<nlohmann::json>& rows,
+                              const engine::SweepSummary& summary, const std::string& command_line,
+                              const engine::SweepReportChoices& choices = {});
 
-}  // namespace isoring::engine
+}  // namespace isoring::reports

@@ -8,7 +8,7 @@
 #include <string>
 #include <string_view>
 
-namespace isoring::engine {
+namespace isoring::reports {
 
 std::string html_escape(std::string_view text);
 std::string base64(std::string_view bytes);
@@ -19,4 +19,4 @@ std::string display_value(const nlohmann::json& value);
 // A whole page: `body` goes inside <body>, `script` (JavaScript) runs after it has loaded.
 std::string html_page(const std::string& title, const std::string& body, const std::string& script = "");
 
-}  // namespace isoring::engine
+}  // namespace isoring::reports

@@ -7,7 +7,7 @@
 #include <utility>
 #include <vector>
 
-namespace isoring::engine::svg {
+namespace isoring::reports::svg {
 
 struct Series {
   std::string name;
@@ -31,4 +31,4 @@ std::string render_svg(const Plot& plot);
 // Round tick values covering [lo, hi], about `count` of them (Heckbert's nice numbers).
 std::vector<double> nice_ticks(double lo, double hi, int count);
 
-}  // namespace isoring::engine::svg
+}  // namespace isoring::reports::svg

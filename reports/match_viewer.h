@@ -5,11 +5,11 @@
 
 #include <string>
 
-namespace isoring::engine {
+namespace isoring::reports {
 
 // A canvas and the scene it shows; `scene_json` is the file's content.
 std::string match_viewer_html(const std::string& id, const std::string& scene_json);
 // The script that brings every such canvas to life (once per page).
 const char* match_viewer_script();
 
-}  // namespace isoring::engine
+}  // namespace isoring::reports

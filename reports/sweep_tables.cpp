@@ -1,4 +1,4 @@
-#include "engine/sweep_tables.h"
+#include "reports/sweep_tables.h"
 
 #include <fmt/format.h>
 #include <fmt/ranges.h>
@@ -8,7 +8,10 @@
 #include <numeric>
 #include <stdexcept>
 
-namespace isoring::engine {
+namespace isoring::reports {
+
+using engine::SweepAxis;
+using engine::SweepPlan;
 
 double mean_of(const std::vector<double>& v) {
   return v.empty() ? 0.0 : std::accumulate(v.begin(), v.end(), 0.0) / static_cast<double>(v.size());
@@ -125,4 +128,4 @@ CrossTable cross_table(const SweepPlan& plan, const std::vector<nlohmann::json>&
   return t;
 }
 
-}  // namespace isoring::engine
+}  // namespace isoring::reports

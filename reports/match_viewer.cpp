@@ -1,8 +1,8 @@
-#include "engine/match_viewer.h"
+#include "reports/match_viewer.h"
 
-#include "engine/html.h"
+#include "reports/html.h"
 
-namespace isoring::engine {
+namespace isoring::reports {
 
 std::string match_viewer_html(const std::string& id, const std::string& scene_json) {
   // "</" cannot end the script element early when written as "<\/".
@@ -67,4 +67,4 @@ document.querySelectorAll('canvas.view').forEach(function (canvas) {
 )JS";
 }
 
-}  // namespace isoring::engine
+}  // namespace isoring::reports

@@ -1,9 +1,9 @@
-#include "engine/sweep_report.h"
+#include "reports/sweep_report.h"
 
 #include "engine/executor.h"
-#include "engine/html.h"
-#include "engine/svg_plot.h"
-#include "engine/sweep_tables.h"
+#include "reports/html.h"
+#include "reports/svg_plot.h"
+#include "reports/sweep_tables.h"
 
 #include <fmt/format.h>
 
@@ -12,7 +12,13 @@
 #include <cstdlib>
 #include <map>
 
-namespace isoring::engine {
+namespace isoring::reports {
+
+using engine::benchmark_metrics;
+using engine::SweepAxis;
+using engine::SweepPlan;
+using engine::SweepReportChoices;
+using engine::SweepSummary;
 
 namespace {
 
@@ -215,4 +221,4 @@ std::string sweep_report_html(const SweepPlan& plan, const std::vector<nlohmann:
   return html_page("sweep of " + plan.file + " - isoring", body);
 }
 
-}  // namespace isoring::engine
+}  // namespace isoring::reports

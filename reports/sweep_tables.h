@@ -12,7 +12,7 @@
 #include <string>
 #include <vector>
 
-namespace isoring::engine {
+namespace isoring::reports {
 
 struct SettingStats {
   std::vector<std::string> values;  // one per axis of SettingsTable::axes
@@ -29,7 +29,7 @@ struct SettingsTable {
 };
 
 // `rows` are results.jsonl's rows.
-SettingsTable settings_table(const SweepPlan& plan, const std::vector<nlohmann::json>& rows, const std::string& metric);
+SettingsTable settings_table(const engine::SweepPlan& plan, const std::vector<nlohmann::json>& rows, const std::string& metric);
 std::string settings_csv(const SettingsTable& table);
 
 struct CrossTable {
@@ -39,11 +39,11 @@ struct CrossTable {
 };
 
 // Throws std::runtime_error when an axis is not one of the plan's.
-CrossTable cross_table(const SweepPlan& plan, const std::vector<nlohmann::json>& rows, const std::string& metric,
+CrossTable cross_table(const engine::SweepPlan& plan, const std::vector<nlohmann::json>& rows, const std::string& metric,
                        const std::string& row_axis, const std::string& column_axis);
 
 // The mean of numbers, and the median (the middle one, or the mean of the two middle ones).
 double mean_of(const std::vector<double>& v);
 double median_of(std::vector<double> v);
 
-}  // namespace isoring::engine
+}  // namespace isoring::reports

@@ -1,6 +1,6 @@
-#include "engine/svg_plot.h"
+#include "reports/svg_plot.h"
 
-#include "engine/html.h"
+#include "reports/html.h"
 
 #include <fmt/format.h>
 
@@ -8,7 +8,7 @@
 #include <cmath>
 #include <limits>
 
-namespace isoring::engine::svg {
+namespace isoring::reports::svg {
 
 namespace {
 
@@ -129,4 +129,4 @@ std::string render_svg(const Plot& plot) {
   return s;
 }
 
-}  // namespace isoring::engine::svg
+}  // namespace isoring::reports::svg

@@ -1,8 +1,8 @@
-#include "engine/run_report.h"
+#include "reports/run_report.h"
 
-#include "engine/html.h"
-#include "engine/match_viewer.h"
-#include "engine/svg_plot.h"
+#include "reports/html.h"
+#include "reports/match_viewer.h"
+#include "reports/svg_plot.h"
 
 #include <fmt/format.h>
 
@@ -10,7 +10,12 @@
 #include <set>
 #include <sstream>
 
-namespace isoring::engine {
+namespace isoring::reports {
+
+using engine::benchmark_metrics;
+using engine::RunReport;
+using engine::RunResult;
+using engine::to_string;
 
 namespace {
 
@@ -114,4 +119,4 @@ std::string run_report_html(const RunReport& report) {
   return html_page(report.graph_name + " - isoring run", body, script);
 }
 
-}  // namespace isoring::engine
+}  // namespace isoring::reports

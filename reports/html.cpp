@@ -1,10 +1,10 @@
-#include "engine/html.h"
+#include "reports/html.h"
 
 #include "engine/json_dump.h"
 
 #include <fmt/format.h>
 
-namespace isoring::engine {
+namespace isoring::reports {
 
 std::string html_escape(std::string_view text) {
   std::string out;
@@ -45,7 +45,7 @@ std::string base64(std::string_view bytes) {
 std::string display_value(const nlohmann::json& value) {
   if (value.is_string()) return value.get<std::string>();
   if (value.is_number_float()) return fmt::format("{:.4g}", value.get<double>());
-  return dump_json(value);
+  return engine::dump_json(value);
 }
 
 namespace {
@@ -96,4 +96,4 @@ std::string html_page(const std::string& title, const std::string& body, const s
   return s;
 }
 
-}  // namespace isoring::engine
+}  // namespace isoring::reports

@@ -1,8 +1,8 @@
-#include "engine/compare.h"
+#include "reports/compare.h"
 
 #include "engine/executor.h"
 #include "engine/json_dump.h"
-#include "engine/sweep_tables.h"
+#include "reports/sweep_tables.h"
 
 #include <fmt/format.h>
 #include <nlohmann/json.hpp>
@@ -14,7 +14,7 @@
 #include <stdexcept>
 #include <vector>
 
-namespace isoring::engine {
+namespace isoring::reports {
 
 namespace {
 
@@ -58,7 +58,7 @@ std::string text_of(const nlohmann::json& v) {
   if (v.is_null()) return "-";
   if (v.is_number_float()) return fmt::format("{:.6g}", v.get<double>());
   if (v.is_string()) return v.get<std::string>();
-  return dump_json(v);
+  return engine::dump_json(v);
 }
 
 std::string difference(const nlohmann::json& a, const nlohmann::json& b) {
@@ -74,7 +74,7 @@ std::string difference(const nlohmann::json& a, const nlohmann::json& b) {
 std::vector<std::string> metric_names(const nlohmann::json& a, const nlohmann::json& b) {
   std::vector<std::string> names;
   std::set<std::string> seen;
-  for (const auto& m : benchmark_metrics())
+  for (const auto& m : engine::benchmark_metrics())
     if ((a.contains(m) || b.contains(m)) && seen.insert(m).second) names.push_back(m);
   std::set<std::string> rest;
   for (const auto* j : {&a, &b})
@@ -171,4 +171,4 @@ std::string compare_folders(const fs::path& a, const fs::path& b, const std::str
   return ka == Kind::run ? compare_runs(a, b) : compare_sweeps(a, b, metric);
 }
 
-}  // namespace isoring::engine
+}  // namespace isoring::reports
