@@ -1,7 +1,7 @@
 // decimate: quadric edge collapse to a target vertex count, keeping the map to the file's vertices.
-#include "nodes/decimate.h"
-
 #include "nodes/builtin.h"
+
+#include "algorithms/geometry/decimate.h"
 #include "algorithms/io/mesh_io.h"
 #include "engine/context.h"
 #include "engine/contract.h"
@@ -15,6 +15,16 @@ namespace isoring::nodes {
 
 using namespace engine;
 
+namespace {
+
+struct DecimatedMesh {
+  std::shared_ptr<const Mesh> mesh;  // the input itself when nothing was to be removed
+  int refused_faces = 0;
+};
+
+// Decimates `mesh` keeping name and path. original_index is composed with the input's own, so it
+// always indexes the file; original_surface is the input's, or the input surface itself (shared, not
+// copied) when the input was not decimated. Throws what decimate::decimate throws.
 DecimatedMesh decimate_mesh(const std::shared_ptr<const Mesh>& mesh, const decimate::Options& options) {
   decimate::Result r = decimate::decimate(mesh->surface, options);
   // Nothing removed (small enough, or no legal collapse): the input is the better answer, unreoriented.
@@ -35,6 +45,8 @@ DecimatedMesh decimate_mesh(const std::shared_ptr<const Mesh>& mesh, const decim
   out->inconsistent_edges = topo.inconsistent_edges;
   return {std::move(out), r.refused_faces};
 }
+
+}  // namespace
 
 NodeType decimate_node_type() {
   NodeType t;
