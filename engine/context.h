@@ -12,6 +12,7 @@
 #include <memory>
 #include <stdexcept>
 #include <string>
+#include <type_traits>
 #include <vector>
 
 namespace isoring::engine {
@@ -40,19 +41,30 @@ class NodeContext {
   const NodeType& type() const { return *node_.type; }
   const Params& params() const { return node_.params; }
 
+  // The value on input `port`; a port type checks it statically, the name is looked up in the node type.
   template <class T>
-  std::shared_ptr<const T> in(const std::string& port) const {
-    const Value& v = inputs_.at(input_index(port));
-    if (v.type != typeid(T)) throw std::logic_error("input '" + port + "' of node '" + id() + "' read as a wrong type");
+  std::shared_ptr<const T> in(const Input<T>& port) const {
+    const Value& v = inputs_.at(input_index(port.name));
+    if (v.type != typeid(T))
+      throw std::logic_error(std::string("input '") + port.name + "' of node '" + id() + "' read as a wrong type");
     return std::static_pointer_cast<const T>(v.data);
   }
 
   template <class T>
-  void out(const std::string& port, std::shared_ptr<const T> value) {
-    const int k = output_index(port);
+  void out(const Output<T>& port, std::shared_ptr<const std::type_identity_t<T>> value) {
+    const int k = output_index(port.name);
     if (node_.type->outputs[k].type != typeid(T))
-      throw std::logic_error("output '" + port + "' of node '" + id() + "' written as a wrong type");
+      throw std::logic_error(std::string("output '") + port.name + "' of node '" + id() + "' written as a wrong type");
     outputs_[k] = Value{std::move(value), typeid(T)};
+  }
+
+  template <class T>
+  std::shared_ptr<const T> in(const std::string& port) const {
+    return in(Input<T>{port.c_str(), ""});
+  }
+  template <class T>
+  void out(const std::string& port, std::shared_ptr<const T> value) {
+    out(Output<T>{port.c_str(), ""}, std::move(value));
   }
 
   // A number or object that goes to metrics.json (and to a sweep's results table).

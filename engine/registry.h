@@ -41,10 +41,28 @@ struct PortSpec {
   std::string doc;
 };
 
+// A port declared once, with its name, type and doc (MediaPipe api2 style): listed in the node type
+// as it is (`t.inputs = {kMesh}`) and used to read or write it (`ctx.in(kMesh)`, `ctx.out(kMap, value)`,
+// engine/context.h), so a port's name and type cannot drift apart between the two.
+//   constexpr Input<Mesh> kMesh{"mesh", "the surface"};
+template <class T>
+struct Input {
+  const char* name;
+  const char* doc;
+  operator PortSpec() const { return PortSpec{name, typeid(T), PortTypeName<T>::value, doc}; }
+};
+
 template <class T>
 PortSpec port(std::string name, std::string doc) {
   return PortSpec{std::move(name), typeid(T), PortTypeName<T>::value, std::move(doc)};
 }
+
+template <class T>
+struct Output {
+  const char* name;
+  const char* doc;
+  operator PortSpec() const { return PortSpec{name, typeid(T), PortTypeName<T>::value, doc}; }
+};
 
 // Lets the on-disk cache keep a node's outputs between runs. `save` writes the outputs; `load` reads
 // them back given the node's inputs and params (to re-link what the outputs share with the inputs,

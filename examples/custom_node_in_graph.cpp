@@ -4,30 +4,33 @@
 // Usage: example_custom_node_in_graph      (exit 0 when the descriptors agree)
 #include <isoring/isoring.h>
 
-#include "engine/context.h"  // NodeContext, port<T>, params: what a node type's definition needs
+#include "engine/context.h"  // NodeContext, Input<T>, Output<T>, params: what a node type's definition needs
 
 #include <cmath>
 #include <iostream>
 
 namespace {
 
+constexpr isoring::engine::Input<isoring::Mesh> kMeshIn{"mesh", "the mesh to move"};
+constexpr isoring::engine::Output<isoring::Mesh> kMeshOut{"mesh", "the moved mesh, same vertices and faces"};
+
 isoring::engine::NodeType translate_node_type() {
   using namespace isoring;
   engine::NodeType t;
   t.name = "translate";
   t.doc = "Moves a mesh by (dx, dy, dz)";
-  t.inputs = {engine::port<Mesh>("mesh", "the mesh to move")};
-  t.outputs = {engine::port<Mesh>("mesh", "the moved mesh, same vertices and faces")};
+  t.inputs = {kMeshIn};
+  t.outputs = {kMeshOut};
   t.params = {engine::real_param("dx", 0.0, "x offset"), engine::real_param("dy", 0.0, "y offset"),
               engine::real_param("dz", 0.0, "z offset")};
   t.run = [](engine::NodeContext& ctx) {
-    auto mesh = ctx.in<Mesh>("mesh");
+    auto mesh = ctx.in(kMeshIn);
     const Vec3 offset(ctx.params().real("dx"), ctx.params().real("dy"), ctx.params().real("dz"));
     auto out = std::make_shared<Mesh>(*mesh);  // keeps name, path and the map to the file
     std::vector<Vec3> positions = mesh->surface.positions;
     for (Vec3& p : positions) p += offset;
     out->surface = Surface::build(std::move(positions), mesh->surface.faces);
-    ctx.out<Mesh>("mesh", std::move(out));
+    ctx.out(kMeshOut, std::move(out));
   };
   return t;
 }

@@ -10,13 +10,21 @@ namespace isoring::nodes {
 
 using namespace engine;
 
+namespace {
+
+constexpr Input<Features> kSource{"source", "source features"};
+constexpr Input<Features> kTarget{"target", "target features"};
+constexpr Output<Affinity> kAffinity{"affinity", "candidates and the sparse symmetric matrix"};
+
+}  // namespace
+
 NodeType affinity_node_type() {
   NodeType t;
   t.name = "affinity";
   t.doc = "Candidate assignments and the affinity matrix: first order (eq. 5.4) on the diagonal, second order "
           "(eq. 5.7) off it; feature-to-feature distances come from each side's geodesics";
-  t.inputs = {port<Features>("source", "source features"), port<Features>("target", "target features")};
-  t.outputs = {port<Affinity>("affinity", "candidates and the sparse symmetric matrix")};
+  t.inputs = {kSource, kTarget};
+  t.outputs = {kAffinity};
   t.params = {
       choice_param("order", "double", {"first", "second", "double"},
                    "first: descriptor agreement only; second: geodesic consistency only; double: both (thesis)"),
@@ -39,8 +47,8 @@ NodeType affinity_node_type() {
                {"affinity_nonzeros", "non-zero entries of the affinity matrix"},
                {"affinity_mib", "the matrix's size in MiB"}};
   t.run = [](NodeContext& ctx) {
-    auto src = ctx.in<Features>("source");
-    auto tgt = ctx.in<Features>("target");
+    auto src = ctx.in(kSource);
+    auto tgt = ctx.in(kTarget);
     if (src->vertices.empty() || tgt->vertices.empty())
       throw NodeError(fmt::format("no features to match ({} source, {} target); lower the descriptor radius",
                                   src->vertices.size(), tgt->vertices.size()));
@@ -95,7 +103,7 @@ NodeType affinity_node_type() {
     ctx.metric("n_candidates", static_cast<int>(a->candidates.size()));
     ctx.metric("affinity_nonzeros", static_cast<long long>(a->matrix.nonZeros()));
     ctx.metric("affinity_mib", mib);
-    ctx.out<Affinity>("affinity", std::move(a));
+    ctx.out(kAffinity, std::move(a));
   };
   t.persistence = persisted::one_output<Affinity>(persisted::write_affinity, [](std::istream& in, const auto& inputs) {
     return persisted::read_affinity(in, persisted::input<Features>(inputs, 0), persisted::input<Features>(inputs, 1));

@@ -46,6 +46,9 @@ DecimatedMesh decimate_mesh(const std::shared_ptr<const Mesh>& mesh, const decim
   return {std::move(out), r.refused_faces};
 }
 
+constexpr Input<Mesh> kMeshIn{"mesh", "the mesh to simplify"};
+constexpr Output<Mesh> kMeshOut{"mesh", "the decimated mesh, consistently oriented; the input itself if small enough"};
+
 }  // namespace
 
 NodeType decimate_node_type() {
@@ -53,8 +56,8 @@ NodeType decimate_node_type() {
   t.name = "decimate";
   t.doc = "Quadric edge collapse (OpenMesh Decimater) to a vertex count; kept vertices stay where they were and map "
           "back to the file's vertices (original_index), so ground truth still applies";
-  t.inputs = {port<Mesh>("mesh", "the mesh to simplify")};
-  t.outputs = {port<Mesh>("mesh", "the decimated mesh, consistently oriented; the input itself if small enough")};
+  t.inputs = {kMeshIn};
+  t.outputs = {kMeshOut};
   t.params = {
       int_param("vertices", 6000, "vertices to keep (6000 is the thesis's scale); a smaller mesh passes unchanged; "
                 "0: use ratio", 0.0),
@@ -72,7 +75,7 @@ NodeType decimate_node_type() {
     return std::nullopt;
   };
   t.run = [](NodeContext& ctx) {
-    auto mesh = ctx.in<Mesh>("mesh");
+    auto mesh = ctx.in(kMeshIn);
     const std::int64_t vertices = ctx.params().integer("vertices");
     decimate::Options options;
     options.target_vertices = static_cast<int>(std::min<std::int64_t>(vertices, mesh->surface.n_vertices()));
@@ -103,7 +106,7 @@ NodeType decimate_node_type() {
     ctx.metric("vertices", after);
     ctx.metric("faces", d.mesh->surface.n_faces());
     ctx.metric("refused_faces", d.refused_faces);
-    ctx.out<Mesh>("mesh", std::move(d.mesh));
+    ctx.out(kMeshOut, std::move(d.mesh));
   };
   t.persistence = persisted::one_output<Mesh>(persisted::write_decimated, [](std::istream& in, const auto& inputs) {
     return persisted::read_decimated(in, persisted::input<Mesh>(inputs, 0));

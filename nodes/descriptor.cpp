@@ -10,12 +10,19 @@ namespace isoring::nodes {
 
 using namespace engine;
 
+namespace {
+
+constexpr Input<Geodesics> kGeodesics{"geodesics", "geodesics in local mode (or all_pairs) reaching at least the radius"};
+constexpr Output<Descriptor> kDescriptor{"descriptor", "#V by R normalized ring areas"};
+
+}  // namespace
+
 NodeType descriptor_node_type() {
   NodeType t;
   t.name = "descriptor";
   t.doc = "Vicinity area descriptor (thesis 4.2-4.3): area within each of R isorings over pi*rho^2";
-  t.inputs = {port<Geodesics>("geodesics", "geodesics in local mode (or all_pairs) reaching at least the radius")};
-  t.outputs = {port<Descriptor>("descriptor", "#V by R normalized ring areas")};
+  t.inputs = {kGeodesics};
+  t.outputs = {kDescriptor};
   t.params = {
       real_param("radius", 0.075, "base radius rho_B, in `units`", 0.0, std::nullopt, true),
       units_param(),
@@ -27,7 +34,7 @@ NodeType descriptor_node_type() {
   };
   t.metrics = {{"base_score_mean", "mean of the base ring's normalized area over the vicinities"}};
   t.run = [](NodeContext& ctx) {
-    auto geo = ctx.in<Geodesics>("geodesics");
+    auto geo = ctx.in(kGeodesics);
     const Surface& s = geo->mesh->surface;
     const double radius = to_absolute(ctx.params(), "radius", s);
     if (geo->balls.empty() || geo->balls.radius < radius * (1 - 1e-9))
@@ -47,7 +54,7 @@ NodeType descriptor_node_type() {
     d->area = ctx.params().string("area");
     d->scores = descriptor::vicinity_areas(s, geo->balls, options);
     ctx.metric("base_score_mean", d->scores.col(d->scores.cols() - 1).mean());
-    ctx.out<Descriptor>("descriptor", std::move(d));
+    ctx.out(kDescriptor, std::move(d));
   };
   t.persistence = persisted::one_output<Descriptor>(persisted::write_descriptor, [](std::istream& in, const auto& inputs) {
     return persisted::read_descriptor(in, persisted::input<Geodesics>(inputs, 0));

@@ -15,14 +15,21 @@ namespace isoring::nodes {
 
 using namespace engine;
 
+namespace {
+
+constexpr Input<Scores> kScores{"scores", "the eigenvector over the candidates"};
+constexpr Output<Correspondences> kCorrespondences{"correspondences", "matched source and target vertices"};
+
+}  // namespace
+
 NodeType discretize_node_type() {
   NodeType t;
   t.name = "discretize";
   t.version = 2;  // 2: with refine ipfp, method greedy projects greedily (it was ignored)
   t.doc = "One-to-one correspondences from the eigenvector: Hungarian (max sum of entries) or greedy "
           "(Leordeanu-Hebert); optional IPFP refinement of x^T M x";
-  t.inputs = {port<Scores>("scores", "the eigenvector over the candidates")};
-  t.outputs = {port<Correspondences>("correspondences", "matched source and target vertices")};
+  t.inputs = {kScores};
+  t.outputs = {kCorrespondences};
   t.params = {
       choice_param("method", "hungarian", {"hungarian", "greedy", "consensus"},
                    "hungarian or greedy: every feature matched one-to-one (thesis); consensus: the largest group of "
@@ -50,7 +57,7 @@ NodeType discretize_node_type() {
     return std::nullopt;
   };
   t.run = [](NodeContext& ctx) {
-    auto s = ctx.in<Scores>("scores");
+    auto s = ctx.in(kScores);
     const Affinity& a = *s->affinity;
     const auto& p = ctx.params();
     const int rows = static_cast<int>(a.source->vertices.size()), cols = static_cast<int>(a.target->vertices.size());
@@ -94,7 +101,7 @@ NodeType discretize_node_type() {
                                 s->vector[static_cast<int>(k)]});
           if (groups > 1) c->group.push_back(g);
         }
-      ctx.out<Correspondences>("correspondences", std::move(c));
+      ctx.out(kCorrespondences, std::move(c));
       return;
     } else if (ipfp) {
       spectral::IpfpOptions o;
@@ -123,7 +130,7 @@ NodeType discretize_node_type() {
       if (score < p.real("min_score") * top) continue;
       c->matches.push_back({a.source->vertices[i], a.target->vertices[j], score});
     }
-    ctx.out<Correspondences>("correspondences", std::move(c));
+    ctx.out(kCorrespondences, std::move(c));
   };
   t.persistence = persisted::one_output<Correspondences>(
       persisted::write_correspondences, [](std::istream& in, const auto& inputs) {

@@ -8,16 +8,23 @@ namespace isoring::nodes {
 
 using namespace engine;
 
+namespace {
+
+constexpr Input<Correspondences> kMapIn{"map", "one match per source vertex, in vertex order (zoomout's dense_map)"};
+constexpr Output<Correspondences> kMapOut{"map", "the same map, passed on"};
+
+}  // namespace
+
 NodeType export_dense_map_node_type() {
   NodeType t;
   t.name = "export_dense_map";
   t.doc = "Writes a dense map as CSV into the run folder: header source,target, one row per source vertex in vertex "
           "order, 0-based vertex ids of the files the meshes came from (.vts files are 1-based)";
-  t.inputs = {port<Correspondences>("map", "one match per source vertex, in vertex order (zoomout's dense_map)")};
-  t.outputs = {port<Correspondences>("map", "the same map, passed on")};
+  t.inputs = {kMapIn};
+  t.outputs = {kMapOut};
   t.params = {output_file_param("csv", "dense_map.csv", "file name in the run folder")};
   t.run = [](NodeContext& ctx) {
-    auto c = ctx.in<Correspondences>("map");
+    auto c = ctx.in(kMapIn);
     const int n = c->source->surface.n_vertices();
     if (static_cast<int>(c->matches.size()) != n)
       throw NodeError(fmt::format("a dense map has one match per source vertex: {} has {} vertices, the map {} matches",
@@ -32,7 +39,7 @@ NodeType export_dense_map_node_type() {
       out += fmt::format("{},{}\n", c->source->file_index(v), c->target->file_index(m.target_vertex));
     }
     ctx.write_file(ctx.params().string("csv"), out);
-    ctx.out<Correspondences>("map", std::move(c));
+    ctx.out(kMapOut, std::move(c));
   };
   return t;
 }

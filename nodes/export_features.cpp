@@ -74,23 +74,26 @@ std::string coloured_ply(const Descriptor& d) {
   return out;
 }
 
+constexpr Input<Features> kFeaturesIn{"features", "the features to write"};
+constexpr Output<Features> kFeaturesOut{"features", "the same features, passed on"};
+
 }  // namespace
 
 NodeType export_features_node_type() {
   NodeType t;
   t.name = "export_features";
   t.doc = "Writes the features as CSV and the mesh as PLY coloured by the base-ring score, into the run folder";
-  t.inputs = {port<Features>("features", "the features to write")};
-  t.outputs = {port<Features>("features", "the same features, passed on")};
+  t.inputs = {kFeaturesIn};
+  t.outputs = {kFeaturesOut};
   t.params = {
       output_file_param("csv", "features.csv", "CSV file name in the run folder (empty: none)"),
       output_file_param("ply", "", "coloured PLY file name in the run folder (empty: none)"),
   };
   t.run = [](NodeContext& ctx) {
-    auto f = ctx.in<Features>("features");
+    auto f = ctx.in(kFeaturesIn);
     if (!ctx.params().string("csv").empty()) ctx.write_file(ctx.params().string("csv"), features_csv(*f));
     if (!ctx.params().string("ply").empty()) ctx.write_file(ctx.params().string("ply"), coloured_ply(*f->descriptor));
-    ctx.out<Features>("features", std::move(f));
+    ctx.out(kFeaturesOut, std::move(f));
   };
   return t;
 }

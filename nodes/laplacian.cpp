@@ -39,6 +39,9 @@ std::vector<Value> load_basis(std::istream& in, const std::vector<Value>& inputs
   return {Value{std::move(basis), typeid(LaplaceBasis)}};
 }
 
+constexpr Input<Mesh> kMesh{"mesh", "the mesh"};
+constexpr Output<LaplaceBasis> kBasis{"basis", "eigenvalues (unit-area shape) and mass-orthonormal eigenvectors"};
+
 }  // namespace
 
 NodeType laplacian_node_type() {
@@ -46,8 +49,8 @@ NodeType laplacian_node_type() {
   t.name = "laplacian";
   t.doc = "The first eigenfunctions of the cotangent Laplace-Beltrami operator with lumped mass (shift-invert Lanczos, "
           "Spectra)";
-  t.inputs = {port<Mesh>("mesh", "the mesh")};
-  t.outputs = {port<LaplaceBasis>("basis", "eigenvalues (unit-area shape) and mass-orthonormal eigenvectors")};
+  t.inputs = {kMesh};
+  t.outputs = {kBasis};
   t.params = {
       int_param("eigenpairs", 60, "how many eigenfunctions, from the constant one up", 2, 1000),
       real_param("tolerance", 1e-8, "the eigen solver's convergence, relative to each eigenvalue of the shift-inverted operator",
@@ -56,7 +59,7 @@ NodeType laplacian_node_type() {
   };
   t.metrics = {{"eigenvalue_last", "the largest eigenvalue computed (unit-area shape)"}};
   t.run = [](NodeContext& ctx) {
-    auto mesh = ctx.in<Mesh>("mesh");
+    auto mesh = ctx.in(kMesh);
     const int k = static_cast<int>(ctx.params().integer("eigenpairs"));
     if (!laplace::available()) throw NodeError("this build has no Spectra, which the Laplace-Beltrami basis needs");
     const int n = mesh->surface.n_vertices();
@@ -88,7 +91,7 @@ NodeType laplacian_node_type() {
     ctx.info(fmt::format("{}: {} eigenpairs, eigenvalues {:.3g} to {:.4g} (unit area)", mesh->name, k,
                          basis->eigenvalues[0], basis->eigenvalues[k - 1]));
     ctx.metric("eigenvalue_last", basis->eigenvalues[k - 1]);
-    ctx.out<LaplaceBasis>("basis", std::move(basis));
+    ctx.out(kBasis, std::move(basis));
   };
   t.persistence = Persistence{save_basis, load_basis};
   return t;

@@ -83,6 +83,8 @@ double load_estimate_mib(const std::string& path) {
   return bytes * (binary ? 16 : 10) / (1024.0 * 1024.0);
 }
 
+constexpr Output<Mesh> kMesh{"mesh", "the mesh, validated"};
+
 }  // namespace
 
 NodeType load_node_type() {
@@ -90,7 +92,7 @@ NodeType load_node_type() {
   t.name = "load";
   t.doc = "Reads a triangle mesh (OFF, PLY ascii/binary, OBJ) keeping the file's vertices and order, or makes a "
           "procedural one from builtin:NAME (creature, creature-bent, creature-fine, creature-fine-bent)";
-  t.outputs = {port<Mesh>("mesh", "the mesh, validated")};
+  t.outputs = {kMesh};
   t.params = {string_param("path", "", "mesh file, relative to the working directory, or builtin:NAME")};
   // Before any node runs: a missing mesh is named at once, not after the other half of the graph ran.
   t.params[0].check_input = [](const std::string& path) -> std::string {
@@ -117,7 +119,7 @@ NodeType load_node_type() {
     ctx.metric("vertices", s.n_vertices());
     ctx.metric("faces", s.n_faces());
     ctx.metric("area", s.area);
-    ctx.out<Mesh>("mesh", std::move(mesh));
+    ctx.out(kMesh, std::move(mesh));
   };
   return t;
 }

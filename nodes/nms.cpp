@@ -9,12 +9,19 @@ namespace isoring::nodes {
 
 using namespace engine;
 
+namespace {
+
+constexpr Input<Descriptor> kDescriptor{"descriptor", "the vicinity area descriptor"};
+constexpr Output<Features> kFeatures{"features", "feature vertices and their ring scores, by decreasing score"};
+
+}  // namespace
+
 NodeType nms_node_type() {
   NodeType t;
   t.name = "nms";
   t.doc = "Non-maximum suppression of the base-ring score over geodesic vicinities, with the exclusion step";
-  t.inputs = {port<Descriptor>("descriptor", "the vicinity area descriptor")};
-  t.outputs = {port<Features>("features", "feature vertices and their ring scores, by decreasing score")};
+  t.inputs = {kDescriptor};
+  t.outputs = {kFeatures};
   t.params = {
       real_param("radius_factor", 1.0, "suppression radius as a multiple of the descriptor's base radius", 0.0,
                  std::nullopt, true),
@@ -23,7 +30,7 @@ NodeType nms_node_type() {
   };
   t.metrics = {{"n_features", "features kept"}};
   t.run = [](NodeContext& ctx) {
-    auto d = ctx.in<Descriptor>("descriptor");
+    auto d = ctx.in(kDescriptor);
     const auto& balls = d->geodesics->balls;
     nms::Options options;
     options.radius = d->radii.back() * ctx.params().real("radius_factor");
@@ -43,7 +50,7 @@ NodeType nms_node_type() {
     }
     ctx.info(fmt::format("{}: {} features", d->geodesics->mesh->name, f->vertices.size()));
     ctx.metric("n_features", static_cast<int>(f->vertices.size()));
-    ctx.out<Features>("features", std::move(f));
+    ctx.out(kFeatures, std::move(f));
   };
   t.persistence = persisted::one_output<Features>(persisted::write_features, [](std::istream& in, const auto& inputs) {
     return persisted::read_features(in, persisted::input<Descriptor>(inputs, 0));

@@ -45,6 +45,9 @@ std::pair<double, double> robust_range(std::vector<double> values) {
   return {lo, hi > lo ? hi : lo + 1e-12};
 }
 
+constexpr Input<Descriptor> kSource{"source", "the source descriptor"};
+constexpr Input<Descriptor> kTarget{"target", "the target descriptor"};
+
 }  // namespace
 
 NodeType picture_descriptor_node_type() {
@@ -52,15 +55,15 @@ NodeType picture_descriptor_node_type() {
   t.name = "picture_descriptor";
   t.doc = "PNG of one ring's vicinity area score as a heat map (viridis) on both meshes, on one scale "
           "(skipped without a run folder, as in sweeps, or with draw off)";
-  t.inputs = {port<Descriptor>("source", "the source descriptor"), port<Descriptor>("target", "the target descriptor")};
+  t.inputs = {kSource, kTarget};
   t.outputs = {};
   t.params = picture_params("descriptor.png");
   t.params.push_back(int_param("ring", 0, "the ring to show, 1 = innermost (0: the base ring, the last)", 0));
   t.metrics = {{"descriptor_range", "[low, high] of the base-ring scores the colours span"}};
   t.check = picture_check;
   t.run = [](NodeContext& ctx) {
-    auto ds = ctx.in<Descriptor>("source");
-    auto dt = ctx.in<Descriptor>("target");
+    auto ds = ctx.in(kSource);
+    auto dt = ctx.in(kTarget);
     const int rings = static_cast<int>(ds->scores.cols());
     const int ring = static_cast<int>(ctx.params().integer("ring"));
     if (ring > rings || dt->scores.cols() != rings)

@@ -41,6 +41,10 @@ nlohmann::json view_json(const PicturePair& pair, const render::Scene& scene, si
   return {{"shapes", shapes}, {"spheres", spheres}, {"segments", segments}};
 }
 
+constexpr Input<Correspondences> kCorrespondences{"correspondences", "the matches (the preferred map is drawn)"};
+constexpr Input<Features> kSource{"source", "the source features (unmatched ones are drawn small and grey)"};
+constexpr Input<Features> kTarget{"target", "the target features"};
+
 }  // namespace
 
 NodeType picture_matches_node_type() {
@@ -48,9 +52,7 @@ NodeType picture_matches_node_type() {
   t.name = "picture_matches";
   t.doc = "PNG of the matches: both meshes side by side, features as spheres, matched pairs in one colour joined "
           "by lines (skipped without a run folder, as in sweeps, or with draw off)";
-  t.inputs = {port<Correspondences>("correspondences", "the matches (the preferred map is drawn)"),
-              port<Features>("source", "the source features (unmatched ones are drawn small and grey)"),
-              port<Features>("target", "the target features")};
+  t.inputs = {kCorrespondences, kSource, kTarget};
   t.outputs = {};
   t.params = picture_params("matches.png");
   t.params.push_back(real_param("sphere", 0.012, "sphere radius over sqrt(source area)", 0.0, 1.0, true));
@@ -59,9 +61,9 @@ NodeType picture_matches_node_type() {
                                        "scene file for the report's interactive view (empty: none)", "draw"));
   t.check = picture_check;
   t.run = [](NodeContext& ctx) {
-    auto c = ctx.in<Correspondences>("correspondences");
-    auto fs = ctx.in<Features>("source");
-    auto ft = ctx.in<Features>("target");
+    auto c = ctx.in(kCorrespondences);
+    auto fs = ctx.in(kSource);
+    auto ft = ctx.in(kTarget);
     if (fs->descriptor->geodesics->mesh != c->source || ft->descriptor->geodesics->mesh != c->target)
       throw NodeError("the features are not on the correspondences' meshes (source features first)");
     if (!picture_wanted(ctx)) return;  // nothing to write to, or not wanted: do not spend the time

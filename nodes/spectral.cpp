@@ -19,14 +19,17 @@ bool is_diagonal(const Eigen::SparseMatrix<double>& m) {
   return true;
 }
 
+constexpr Input<Affinity> kAffinity{"affinity", "the affinity matrix"};
+constexpr Output<Scores> kScores{"scores", "one non-negative entry per candidate"};
+
 }  // namespace
 
 NodeType spectral_node_type() {
   NodeType t;
   t.name = "spectral";
   t.doc = "Principal eigenvector of the affinity matrix, by power iteration (thesis) or Lanczos (Spectra)";
-  t.inputs = {port<Affinity>("affinity", "the affinity matrix")};
-  t.outputs = {port<Scores>("scores", "one non-negative entry per candidate")};
+  t.inputs = {kAffinity};
+  t.outputs = {kScores};
   t.params = {
       choice_param("solver", "power", {"power", "lanczos"}, "power iteration, or Spectra's Lanczos solver"),
       int_param("max_iterations", 1000, "iteration cap", 1),
@@ -40,7 +43,7 @@ NodeType spectral_node_type() {
     return std::nullopt;
   };
   t.run = [](NodeContext& ctx) {
-    auto a = ctx.in<Affinity>("affinity");
+    auto a = ctx.in(kAffinity);
     auto s = std::make_shared<Scores>();
     s->affinity = a;
     if (is_diagonal(a->matrix)) {
@@ -64,7 +67,7 @@ NodeType spectral_node_type() {
     }
     ctx.metric("eigen_iterations", s->iterations);
     ctx.metric("eigen_residual", s->residual);
-    ctx.out<Scores>("scores", std::move(s));
+    ctx.out(kScores, std::move(s));
   };
   t.persistence = persisted::one_output<Scores>(persisted::write_scores, [](std::istream& in, const auto& inputs) {
     return persisted::read_scores(in, persisted::input<Affinity>(inputs, 0));

@@ -36,15 +36,19 @@ void record(const std::string& id) {
   g_order.push_back(id);
 }
 
+// The fakes' ports: numbers in and out.
+constexpr Input<Number> kA{"a", ""}, kB{"b", ""}, kIn{"in", ""};
+constexpr Output<Number> kOut{"out", ""};
+
 NodeType test_constant() {
   NodeType t;
   t.name = "test_constant";
   t.doc = "test: a number";
-  t.outputs = {port<Number>("out", "")};
+  t.outputs = {kOut};
   t.params = {real_param("value", 0, "")};
   t.run = [](NodeContext& ctx) {
     record(ctx.id());
-    ctx.out<Number>("out", std::make_shared<Number>(Number{ctx.params().real("value")}));
+    ctx.out(kOut, std::make_shared<Number>(Number{ctx.params().real("value")}));
   };
   return t;
 }
@@ -53,13 +57,13 @@ NodeType test_add() {
   NodeType t;
   t.name = "test_add";
   t.doc = "test: a + b";
-  t.inputs = {port<Number>("a", ""), port<Number>("b", "")};
-  t.outputs = {port<Number>("out", "")};
+  t.inputs = {kA, kB};
+  t.outputs = {kOut};
   t.run = [](NodeContext& ctx) {
     record(ctx.id());
-    double v = ctx.in<Number>("a")->value + ctx.in<Number>("b")->value;
+    double v = ctx.in(kA)->value + ctx.in(kB)->value;
     ctx.metric("sum", v);
-    ctx.out<Number>("out", std::make_shared<Number>(Number{v}));
+    ctx.out(kOut, std::make_shared<Number>(Number{v}));
   };
   return t;
 }
@@ -69,8 +73,8 @@ NodeType test_rendezvous() {
   NodeType t;
   t.name = "test_rendezvous";
   t.doc = "test: waits for its partner";
-  t.inputs = {port<Number>("in", "")};
-  t.outputs = {port<Number>("out", "")};
+  t.inputs = {kIn};
+  t.outputs = {kOut};
   t.params = {int_param("expect", 2, "")};
   t.run = [](NodeContext& ctx) {
     ++g_rendezvous;
@@ -78,7 +82,7 @@ NodeType test_rendezvous() {
     while (g_rendezvous.load() < ctx.params().integer("expect") && std::chrono::steady_clock::now() < deadline)
       std::this_thread::yield();
     bool met = g_rendezvous.load() >= ctx.params().integer("expect");
-    ctx.out<Number>("out", std::make_shared<Number>(Number{met ? 1.0 : 0.0}));
+    ctx.out(kOut, std::make_shared<Number>(Number{met ? 1.0 : 0.0}));
   };
   return t;
 }
@@ -87,8 +91,8 @@ NodeType test_fail() {
   NodeType t;
   t.name = "test_fail";
   t.doc = "test: throws";
-  t.inputs = {port<Number>("in", "")};
-  t.outputs = {port<Number>("out", "")};
+  t.inputs = {kIn};
+  t.outputs = {kOut};
   t.run = [](NodeContext&) { throw NodeError("the input is unusable"); };
   return t;
 }
@@ -97,7 +101,7 @@ NodeType test_forget() {
   NodeType t;
   t.name = "test_forget";
   t.doc = "test: produces nothing";
-  t.outputs = {port<Number>("out", "")};
+  t.outputs = {kOut};
   t.run = [](NodeContext&) {};
   return t;
 }

@@ -17,12 +17,14 @@ const std::string kGraph = testing::kSmallPairGraph + R"(
 )";
 
 // A node type of one's own: counts a mesh's vertices.
+constexpr engine::Input<Mesh> kMesh{"mesh", "the mesh"};
+
 engine::NodeType vertex_count_type() {
   engine::NodeType t;
   t.name = "vertex_count";
   t.doc = "reports a mesh's vertex count as a metric";
-  t.inputs = {engine::port<Mesh>("mesh", "the mesh")};
-  t.run = [](engine::NodeContext& ctx) { ctx.metric("vertex_count", ctx.in<Mesh>("mesh")->surface.n_vertices()); };
+  t.inputs = {kMesh};
+  t.run = [](engine::NodeContext& ctx) { ctx.metric("vertex_count", ctx.in(kMesh)->surface.n_vertices()); };
   return t;
 }
 

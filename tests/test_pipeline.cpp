@@ -14,18 +14,22 @@ using namespace isoring;
 
 namespace {
 
+constexpr engine::Input<Mesh> kMeshIn{"mesh", ""};
+constexpr engine::Output<Mesh> kMeshOut{"mesh", ""};
+constexpr engine::Output<Correspondences> kCorrespondences{"correspondences", ""};
+
 // A flat 21 x 11 grid of unit spacing 0.1, for maps whose geodesic error is known exactly.
 engine::NodeType test_grid() {
   engine::NodeType t;
   t.name = "test_grid";
   t.doc = "test: a flat grid";
-  t.outputs = {engine::port<Mesh>("mesh", "")};
+  t.outputs = {kMeshOut};
   t.run = [](engine::NodeContext& ctx) {
     auto m = std::make_shared<Mesh>();
     m->name = "grid";
     m->surface = primitives::grid(21, 11, 2.0, 1.0);
     m->components = 1;
-    ctx.out<Mesh>("mesh", std::move(m));
+    ctx.out(kMeshOut, std::move(m));
   };
   return t;
 }
@@ -35,17 +39,17 @@ engine::NodeType test_shift_map() {
   engine::NodeType t;
   t.name = "test_shift_map";
   t.doc = "test: a shifted map on a grid";
-  t.inputs = {engine::port<Mesh>("mesh", "")};
-  t.outputs = {engine::port<Correspondences>("correspondences", "")};
+  t.inputs = {kMeshIn};
+  t.outputs = {kCorrespondences};
   t.params = {engine::int_param("shift", 0, "")};
   t.run = [](engine::NodeContext& ctx) {
-    auto mesh = ctx.in<Mesh>("mesh");
+    auto mesh = ctx.in(kMeshIn);
     const int shift = static_cast<int>(ctx.params().integer("shift"));
     auto c = std::make_shared<Correspondences>();
     c->source = c->target = mesh;
     for (int j = 0; j < 11; ++j)
       for (int i = 0; i + shift < 21; ++i) c->matches.push_back({j * 21 + i, j * 21 + i + shift, 1.0});
-    ctx.out<Correspondences>("correspondences", std::move(c));
+    ctx.out(kCorrespondences, std::move(c));
   };
   return t;
 }
