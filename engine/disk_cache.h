@@ -45,10 +45,4 @@ class DiskCache {
   bool keep_all_;
 };
 
-// Runs `node`, or reads it from `disk` (may be null) when its type persists and the key is there;
-// saves what it computed. outcome.reused says "disk" when it was read.
-NodeOutcome run_node_cached(const GraphNode& node, const std::string& key, std::vector<Value> inputs, Log& log,
-                            const std::filesystem::path& run_dir, const std::atomic<bool>* stop, const DiskCache* disk,
-                            double memory_budget_mib = 0);
-
 }  // namespace isoring::engine

@@ -1,5 +1,10 @@
 #include "engine/node_run.h"
 
+#include "engine/disk_cache.h"
+#include "engine/key_lock.h"
+
+#include <fmt/format.h>
+
 #include <oneapi/tbb/task_arena.h>
 
 #include <chrono>
@@ -28,6 +33,36 @@ NodeOutcome run_node(const GraphNode& node, std::vector<Value> inputs, Log& log,
   }
   outcome.files = ctx.files();
   outcome.seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
+  return outcome;
+}
+
+NodeOutcome run_node_cached(const GraphNode& node, const std::string& key, std::vector<Value> inputs, Log& log,
+                            const std::filesystem::path& run_dir, const std::atomic<bool>* stop,
+                            const DiskCache* disk, double memory_budget_mib) {
+  if (disk)
+    if (auto cached = disk->load(node, key, inputs, log)) return std::move(*cached);
+  // Processes sharing the folder (the ranks of an MPI sweep) compute an entry once: the others wait
+  // for the one computing it and read what it saved.
+  std::optional<KeyLock> held;
+  if (disk && disk->keeps(node)) {  // what the cache will not keep is not worth waiting for
+    try {
+      held = KeyLock::acquire(disk->dir() / (key + ".lock"), stop, [&](const std::string& holder) {
+        log.line(fmt::format("[{}] waiting for {}, which is computing it into the cache", node.id, holder));
+      });
+    } catch (const std::exception& e) {
+      log.line(fmt::format("[{}] warning: computing it without the cache's lock: {}", node.id, e.what()));
+    }
+    if (!held && stop && stop->load()) {
+      NodeOutcome stopped;
+      stopped.stopped = true;
+      stopped.error = "stopped";
+      return stopped;
+    }
+    if (held)
+      if (auto cached = disk->load(node, key, inputs, log)) return std::move(*cached);
+  }
+  NodeOutcome outcome = run_node(node, std::move(inputs), log, run_dir, stop, memory_budget_mib);
+  if (disk) disk->save(node, key, outcome, log);
   return outcome;
 }
 
