@@ -2,10 +2,10 @@
 // near-isometric by ZoomOut in the Laplace-Beltrami bases (beyond the thesis).
 #include "nodes/builtin.h"
 #include "algorithms/matching/zoomout.h"
+#include "algorithms/matching/zoomout_starts.h"
 #include "algorithms/spectral/functional_map.h"
 #include "algorithms/spectral/intrinsic_symmetry.h"
 #include "algorithms/geometry/kd_tree.h"
-#include "algorithms/matching/map_regions.h"
 #include "algorithms/matching/orientation.h"
 #include "algorithms/geometry/sampling.h"
 #include "engine/context.h"
@@ -22,130 +22,11 @@ using namespace engine;
 
 namespace {
 
-// Which part of which input map (group label) a start is, or a start of the node's own.
-enum class Part { whole, agreeing, region, descriptors, flipped, twice_flipped };
-
-struct Start {
-  std::vector<zoomout::Pair> pairs;
-  int origin = 0;
-  Part kind = Part::whole;
-  int runs = 0; // 0: the starts param
-};
-
-const char* kind_note(Part kind) {
-  switch (kind) {
-    case Part::agreeing: return " (its agreeing part)";
-    case Part::region: return " (a region of it)";
-    case Part::descriptors: return " (the descriptors' functional map)";
-    case Part::flipped: return " (composed with the source's symmetry)";
-    case Part::twice_flipped: return " (a mirrored run composed with the source's symmetry)";
-    default: return "";
-  }
-}
-
-enum class Direction { direct, mirrored, either };
-
-// The second round's first basis size: from 4 functions its twins returned to the mirrored map on most
-// pairs where it mattered; from 6 they stay direct (10 and more lock in the symmetry's errors). Chosen
-// on 48 tosca5k pairs (docs/results.md).
-constexpr int kSecondRoundFirstBasis = 6;
-
-Direction direction_of(const std::string& s) {
-  if (s == "direct") return Direction::direct;
-  if (s == "mirrored") return Direction::mirrored;
-  if (s == "either") return Direction::either;
-  throw NodeError("direction must be direct, mirrored or either, got \"" + s + "\"");
-}
+using zoomout_starts::Direction;
+using zoomout_starts::Orientation;
+using zoomout_starts::Part;
 
 functional_map::Shape shape_of(const LaplaceBasis& b) { return {&b.mesh->surface, b.eigenvalues, b.vectors}; }
-
-// A functional map's point map of the samples, as pairs for a start.
-std::vector<zoomout::Pair> pairs_of_map(const Eigen::MatrixXd& c, const LaplaceBasis& s, const LaplaceBasis& t,
-                                        const std::vector<int>& samples, const std::vector<int>& candidates) {
-  const std::vector<int> images = functional_map::pointwise(c, s.vectors, t.vectors, samples, candidates);
-  std::vector<zoomout::Pair> pairs;
-  for (size_t i = 0; i < samples.size(); ++i) pairs.push_back({samples[i], images[i]});
-  return pairs;
-}
-
-// The starts the orientation param asks for: each map as given and/or its matches whose local
-// orientation agrees with the map's majority.
-std::vector<Start> oriented_starts(NodeContext& ctx, const Correspondences& c,
-                                   const std::vector<std::vector<zoomout::Pair>>& hypotheses,
-                                   const std::string& orientation, size_t enough) {
-  auto as_given = [&] {
-    std::vector<Start> given;
-    for (size_t h = 0; h < hypotheses.size(); ++h)
-      given.push_back({hypotheses[h], static_cast<int>(h), Part::whole});
-    return given;
-  };
-  if (orientation == "any")
-    return as_given();
-  if (c.source->inconsistent_edges > 0 || c.target->inconsistent_edges > 0) {
-    // Vertex normals of a mesh whose faces disagree flip from patch to patch: the votes would be noise.
-    ctx.warn(fmt::format("orientation: {} and {} have {} and {} edges whose faces disagree on orientation; "
-                         "starting from the maps as given",
-                         c.source->name, c.target->name, c.source->inconsistent_edges, c.target->inconsistent_edges));
-    return as_given();
-  }
-  std::vector<Start> starts;
-  std::vector<std::string> notes;
-  double first_agreeing = 1.0;
-  for (size_t h = 0; h < hypotheses.size(); ++h) {
-    const auto& pairs = hypotheses[h];
-    std::vector<int> sv, tv;
-    for (const auto& q : pairs) {
-      sv.push_back(q.source);
-      tv.push_back(q.target);
-    }
-    std::vector<zoomout::Pair> agree;
-    for (int i : orientation::agreeing(orientation::votes(c.source->surface, c.target->surface, sv, tv)))
-      agree.push_back(pairs[i]);
-    if (h == 0)
-      first_agreeing = static_cast<double>(agree.size()) / static_cast<double>(pairs.size());
-    const bool usable = agree.size() >= enough;
-    const bool differs = agree.size() < pairs.size();
-    notes.push_back(
-        fmt::format("{} of {}{}", agree.size(), pairs.size(), !differs || usable ? "" : " (too few: not used)"));
-    // The map as given: always with `both`, and with `agreeing` when its agreeing part is unusable.
-    if (orientation == "both" || !usable)
-      starts.push_back({pairs, static_cast<int>(h), Part::whole});
-    // Its agreeing part, unless it is the whole map (already there) or too small.
-    if (usable && (differs || orientation == "agreeing"))
-      starts.push_back({std::move(agree), static_cast<int>(h), Part::agreeing});
-  }
-  ctx.info(fmt::format("orientation: {} matches agree with their map's majority", fmt::join(notes, ", ")));
-  ctx.metric("orientation_agreeing", first_agreeing);
-  return starts;
-}
-
-// Starts from regions of the first map (map_regions.h): a map that is direct on one part of the shape
-// and flipped on another holds consistent regions.
-int add_region_starts(std::vector<Start>& starts, const std::vector<zoomout::Pair>& first, const LaplaceBasis& source,
-                      int count, double fraction, size_t enough) {
-  if (count == 0)
-    return 0;
-  std::vector<int> vertices;
-  for (const auto& q : first)
-    vertices.push_back(q.source);
-  map_regions::Options ro;
-  ro.count = count;
-  ro.fraction = fraction;
-  const auto regions =
-      map_regions::regions(map_regions::embedding(source.vectors, source.eigenvalues, vertices, ro.dimensions), ro);
-  int added = 0;
-  for (const auto& region : regions) {
-    if (region.size() < enough || region.size() == first.size())
-      continue;
-    // One run each, from k_start: a consistent region needs no other first basis size, and there are many.
-    Start s{{}, 0, Part::region, 1};
-    for (int i : region)
-      s.pairs.push_back(first[i]);
-    starts.push_back(std::move(s));
-    ++added;
-  }
-  return added;
-}
 
 }  // namespace
 
@@ -250,20 +131,18 @@ NodeType zoomout_node_type() {
           fmt::format("k_end = {} exceeds the bases' {} eigenpairs (laplacian eigenpairs)", o.k_end, k_have));
     // Hypotheses (group labels, as an alternatives node gives) are maps to start from; the first
     // one's source vertices are placed.
-    std::vector<std::vector<zoomout::Pair>> hypotheses;
+    std::vector<zoomout::Pair> pairs;
     std::vector<int> queries;
     std::vector<const Match*> first;
     for (size_t i = 0; i < c->matches.size(); ++i) {
       const Match& m = c->matches[i];
-      const size_t h = c->group.empty() ? 0 : static_cast<size_t>(c->group[i]);
-      if (h >= hypotheses.size())
-        hypotheses.resize(h + 1);
-      hypotheses[h].push_back({m.source_vertex, m.target_vertex});
-      if (h == 0) {
+      pairs.push_back({m.source_vertex, m.target_vertex});
+      if (c->preferred(i)) {
         queries.push_back(m.source_vertex);
         first.push_back(&m);
       }
     }
+    const auto hypotheses = zoomout_starts::group_by_label(pairs, c->group);
     if (hypotheses.empty())
       throw NodeError("no matches to start from");
     for (size_t h = 0; h < hypotheses.size(); ++h)
@@ -273,14 +152,32 @@ NodeType zoomout_node_type() {
                                     hypotheses.size() > 1 ? fmt::format(" in hypothesis {}", h) : "", o.k_start));
     const Surface& ss = c->source->surface;
     const Surface& ts = c->target->surface;
-    // Enough pairs for every start's first fit (k_start + 2 (starts - 1) functions), with room.
-    const size_t enough = static_cast<size_t>(o.k_start + 2 * (o.starts - 1) + 4);
-    std::vector<Start> starts = oriented_starts(ctx, *c, hypotheses, p.string("orientation"), enough);
-    const int regions = add_region_starts(starts, hypotheses.front(), *bs, static_cast<int>(p.integer("regions")),
-                                          p.real("region_fraction"), static_cast<size_t>(o.k_start + 4));
-    if (p.integer("regions") > 0)
+    // Left from right: only the faces' turning sense tells them apart, so it must be consistent.
+    const bool trusted = c->source->inconsistent_edges == 0 && c->target->inconsistent_edges == 0;
+    zoomout_starts::Options so;
+    so.orientation = p.choice<Orientation>(
+        "orientation", {{"any", Orientation::any}, {"agreeing", Orientation::agreeing}, {"both", Orientation::both}});
+    so.faces_consistent = trusted;
+    so.regions = static_cast<int>(p.integer("regions"));
+    so.region_fraction = p.real("region_fraction");
+    auto plan = zoomout_starts::plan(hypotheses, ss, ts, bs->vectors, bs->eigenvalues, o, so);
+    std::vector<zoomout_starts::Start>& starts = plan.starts;
+    if (so.orientation != Orientation::any && !trusted)
+      // Vertex normals of a mesh whose faces disagree flip from patch to patch: the votes would be noise.
+      ctx.warn(fmt::format("orientation: {} and {} have {} and {} edges whose faces disagree on orientation; "
+                           "starting from the maps as given",
+                           c->source->name, c->target->name, c->source->inconsistent_edges, c->target->inconsistent_edges));
+    if (plan.voted) {
+      std::vector<std::string> notes;
+      for (const auto& a : plan.agreement)
+        notes.push_back(fmt::format("{} of {}{}", a.agreeing, a.total, a.used ? "" : " (too few: not used)"));
+      ctx.info(fmt::format("orientation: {} matches agree with their map's majority", fmt::join(notes, ", ")));
+      const auto& a = plan.agreement.front();
+      ctx.metric("orientation_agreeing", static_cast<double>(a.agreeing) / static_cast<double>(a.total));
+    }
+    if (so.regions > 0)
       ctx.info(fmt::format("regions: {} of the {} asked for are starts (the others repeat one or are too small)",
-                           regions, p.integer("regions")));
+                           plan.regions, so.regions));
     const std::vector<int> samples = sampling::poisson_sample(ss, to_absolute(p, "spacing", ss));
     std::vector<int> candidates;
     if (p.real("target_spacing") > 0) {
@@ -295,9 +192,8 @@ NodeType zoomout_node_type() {
           fmt::format("{} source samples at this spacing cannot fit k_end = {} functions; lower the spacing",
                       samples.size(), o.k_end));
 
-    // Left from right: only the faces' turning sense tells them apart, so it must be consistent.
-    Direction direction = direction_of(p.string("direction"));
-    const bool trusted = c->source->inconsistent_edges == 0 && c->target->inconsistent_edges == 0;
+    Direction direction = p.choice<Direction>(
+        "direction", {{"direct", Direction::direct}, {"mirrored", Direction::mirrored}, {"either", Direction::either}});
     if (!trusted && direction != Direction::either) {
       ctx.warn(fmt::format("direction {}: {} and {} keep {} and {} edges whose faces disagree on orientation (not "
                            "orientable as loaded); choosing among the maps as if direction were either",
@@ -330,7 +226,7 @@ NodeType zoomout_node_type() {
       const auto fm = functional_map::solve(source_prepared, target_prepared, d);
       ctx.info(fmt::format("descriptors' functional map: descriptor residual {:.3f}, orientation residual {:.3f}",
                            fm.descriptor_residual, fm.orientation_residual));
-      starts.push_back({pairs_of_map(fm.map, *bs, *bt, samples, candidates), -1, Part::descriptors});
+      starts.push_back(zoomout_starts::descriptor_start(fm.map, bs->vectors, bt->vectors, samples, candidates));
     }
     // The source's symmetry, over every vertex: each input map as given gets a twin with its sources
     // replaced by their mirror images, (sym(s), t), which reverses the twin's orientation.
@@ -339,23 +235,14 @@ NodeType zoomout_node_type() {
     std::vector<int> sym, target_sym;
     if (p.boolean("flipped_starts") && trusted) {
       // Needed at the input maps' sources (their twins) and at the samples and candidates (the second round).
-      std::vector<int> at;
-      for (const Start& st : starts)
-        if (st.kind == Part::whole)
-          for (const auto& q : st.pairs) at.push_back(q.source);
-      const auto found = intrinsic_symmetry::find(ss, source_prepared, bs->vectors, samples, at, fo);
+      const auto found = intrinsic_symmetry::find(ss, source_prepared, bs->vectors, samples,
+                                                  zoomout_starts::whole_sources(starts), fo);
       const auto found_t = intrinsic_symmetry::find(ts, target_prepared, bt->vectors, candidates, {}, fo);
       ctx.info(fmt::format("left-right symmetries: orientation vote {:+.2f} on the source, {:+.2f} on the target",
                            found.vote, found_t.vote));
       sym = found.partner;
       target_sym = found_t.partner;
-      const size_t before = starts.size();
-      for (size_t i = 0; i < before; ++i) {
-        if (starts[i].kind != Part::whole) continue;
-        Start twin{{}, starts[i].origin, Part::flipped};
-        for (const auto& q : starts[i].pairs) twin.pairs.push_back({sym[static_cast<size_t>(q.source)], q.target});
-        starts.push_back(std::move(twin));
-      }
+      zoomout_starts::add_mirror_twins(starts, sym);
     }
     // A run counts for the direction when its orientation vote is clearly on that side: a map that is
     // direct on one part and mirrored on another votes near 0.
@@ -364,46 +251,21 @@ NodeType zoomout_node_type() {
     if (direction != Direction::either)
       o.admissible = [&, want, margin](const std::vector<int>& t) { return want * orientation::mean_vote(ss, ts, samples, t) > margin; };
 
-    hypotheses.clear();
-    std::vector<int> runs;
-    for (const Start& s : starts) {
-      hypotheses.push_back(s.pairs);
-      runs.push_back(s.runs > 0 ? s.runs : o.starts);
-    }
+    const auto runs = zoomout_starts::runs_of(starts, o);
     // Every source vertex is a query: the dense map; the first hypothesis's sources are the sparse one.
     std::vector<int> every(static_cast<size_t>(ss.n_vertices()));
     for (int v = 0; v < ss.n_vertices(); ++v) every[v] = v;
     // The runs place no queries: the winner's map is read at every vertex once, at the end.
     auto r = zoomout::refine(
-        bs->vectors, bt->vectors, hypotheses, samples, candidates, {}, o, [&] { ctx.check_stop(); }, runs);
-    Part winner_kind = starts[static_cast<size_t>(r.winning_hypothesis)].kind;
+        bs->vectors, bt->vectors, runs.hypotheses, samples, candidates, {}, o, [&] { ctx.check_stop(); }, runs.counts);
+    Part winner_part = starts[static_cast<size_t>(r.winning_hypothesis)].part;
     int winner_origin = starts[static_cast<size_t>(r.winning_hypothesis)].origin;
     // Second round: the best-fitting runs that ended on the other side are refined maps of the mirror
     // image; composed with the symmetry, they start direct runs far closer than any input map.
     if (!sym.empty() && direction != Direction::either) {
-      std::vector<size_t> wrong_side;
-      for (size_t i = 0; i < r.start_residuals.size(); ++i)
-        if (want * orientation::mean_vote(ss, ts, samples, r.start_sample_targets[i]) < -margin) wrong_side.push_back(i);
-      std::sort(wrong_side.begin(), wrong_side.end(),
-                [&](size_t a, size_t b) { return r.start_residuals[a] < r.start_residuals[b]; });
-      std::vector<std::vector<zoomout::Pair>> twins;
-      for (size_t i = 0; i < std::min<size_t>(wrong_side.size(), 2); ++i) {
-        std::vector<zoomout::Pair> twin;
-        const auto& t = r.start_sample_targets[wrong_side[i]];
-        std::vector<zoomout::Pair> target_twin;
-        for (size_t k = 0; k < samples.size(); ++k) {
-          twin.push_back({sym[static_cast<size_t>(samples[k])], t[k]});
-          target_twin.push_back({samples[k], target_sym[static_cast<size_t>(t[k])]});
-        }
-        twins.push_back(std::move(twin));
-        twins.push_back(std::move(target_twin));
-      }
+      const auto twins = zoomout_starts::second_round(r, samples, ss, ts, direction, margin, sym, target_sym);
       if (!twins.empty()) {
-        // From a larger first basis: the first few eigenfunctions are even under the symmetry, so a
-        // fit in them is the same for a map and its mirror image, and ZoomOut from there forgets which
-        // side it started on.
-        zoomout::Options o2 = o;
-        o2.k_start = std::min(o.k_end, std::max(o.k_start, kSecondRoundFirstBasis));
+        const zoomout::Options o2 = zoomout_starts::second_round_options(o);
         auto r2 = zoomout::refine(bs->vectors, bt->vectors, twins, samples, candidates, {}, o2,
                                   [&] { ctx.check_stop(); });
         const int first_round = static_cast<int>(r.start_residuals.size());
@@ -413,7 +275,7 @@ NodeType zoomout_node_type() {
           r2.iterations += r.iterations;
           r2.start_residuals.insert(r2.start_residuals.begin(), r.start_residuals.begin(), r.start_residuals.end());
           r = std::move(r2);
-          winner_kind = Part::twice_flipped;
+          winner_part = Part::twice_flipped;
           winner_origin = first_round;
         } else {
           r.iterations += r2.iterations;
@@ -448,15 +310,15 @@ NodeType zoomout_node_type() {
         "{} runs, {} iterations up to {} functions over {} samples and {} target vertices; the run from "
         "hypothesis {}{} and {} functions won (residual {:.3f}, orientation vote {:+.2f}); {} of {} matches moved",
         r.start_residuals.size(), r.iterations, o.k_end, samples.size(), candidates.size(), winner_origin,
-        kind_note(winner_kind), r.winning_start, r.residual, orientation_vote, moved, queries.size()));
+        zoomout_starts::part_note(winner_part), r.winning_start, r.residual, orientation_vote, moved, queries.size()));
     ctx.metric("zoomout_residual", r.residual);
     ctx.metric("zoomout_moved", moved);
     ctx.metric("zoomout_start", r.winning_start);
     ctx.metric("zoomout_hypothesis", winner_origin);
-    ctx.metric("zoomout_oriented", static_cast<int>(winner_kind == Part::agreeing));
-    ctx.metric("zoomout_region", static_cast<int>(winner_kind == Part::region));
-    ctx.metric("zoomout_descriptors", static_cast<int>(winner_kind == Part::descriptors));
-    ctx.metric("zoomout_flipped", static_cast<int>(winner_kind == Part::flipped || winner_kind == Part::twice_flipped));
+    ctx.metric("zoomout_oriented", static_cast<int>(winner_part == Part::agreeing));
+    ctx.metric("zoomout_region", static_cast<int>(winner_part == Part::region));
+    ctx.metric("zoomout_descriptors", static_cast<int>(winner_part == Part::descriptors));
+    ctx.metric("zoomout_flipped", static_cast<int>(winner_part == Part::flipped || winner_part == Part::twice_flipped));
     ctx.metric("zoomout_runs", static_cast<int>(r.start_residuals.size()));
     ctx.metric("zoomout_orthogonality", r.orthogonality);
     // What a user without ground truth can read off the map: how well it fits (lower is better), and

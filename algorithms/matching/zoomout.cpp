@@ -70,6 +70,8 @@ std::vector<int> schedule(int first, const Options& o) {
   return ks;
 }
 
+int first_basis_size(const Options& o, int start) { return o.k_start + 2 * start; }
+
 std::vector<int> nearest_rows(const Eigen::MatrixXd& points, const Eigen::MatrixXd& sites) {
   if (points.cols() != sites.cols()) throw std::invalid_argument("zoomout: points and sites differ in dimension");
   if (sites.rows() == 0 && points.rows() > 0) throw std::invalid_argument("zoomout: no sites to be nearest to");
@@ -151,7 +153,7 @@ Result refine(const Eigen::MatrixXd& phi_s, const Eigen::MatrixXd& phi_t, const 
   for (size_t h = 0; h < hypotheses.size(); ++h) {
     const int count = starts.empty() ? options.starts : starts[h];
     for (int start = 0; start < count; ++start) {
-      const int first = options.k_start + 2 * start;
+      const int first = first_basis_size(options, start);
       if (first > k || first > static_cast<int>(hypotheses[h].size())) break;
       Run run;
       run.hypothesis = h;

@@ -57,6 +57,9 @@ struct Result {
 // The basis sizes one run uses: first, first + step, ..., k_end.
 std::vector<int> schedule(int first, const Options& options);
 
+// The first basis size of a hypothesis's run number `start` (0, 1, ...): k_start, k_start + 2, ...
+int first_basis_size(const Options& options, int start);
+
 // phi_s, phi_t: the bases (one row per vertex, at least k_end columns). Each set of pairs is a map to
 // start from (at least one).
 // The iterations map `samples` (source vertices) onto `candidates` (target vertices); at the end each
