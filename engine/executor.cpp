@@ -4,8 +4,10 @@
 #include "engine/disk_cache.h"
 #include "engine/node_key.h"
 #include "engine/node_run.h"
+#include "engine/registry.h"
 #include "engine/run_folder.h"
 
+#include <algorithm>
 #include <chrono>
 #include <map>
 #include <memory>
@@ -21,9 +23,15 @@ struct NodeFailed {};
 }  // namespace
 
 const std::vector<std::string>& benchmark_metrics() {
-  static const std::vector<std::string> names = {"n_matches",  "best_error", "mean_error",       "mean_error_sym",
-                                                 "hit_0.05",   "hit_0.10",   "hit_0.25",         "mean_error_units",
-                                                 "e_max",      "best_is_sym"};
+  // The node types declare them (the error node, from its evaluation's list), read once the types are in.
+  static const std::vector<std::string> names = [] {
+    std::vector<std::string> columns;
+    const Registry& registry = Registry::global();
+    for (const auto& type : registry.names())
+      for (const auto& m : registry.find(type)->benchmark_columns)
+        if (std::find(columns.begin(), columns.end(), m) == columns.end()) columns.push_back(m);
+    return columns;
+  }();
   return names;
 }
 

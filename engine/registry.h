@@ -81,6 +81,8 @@ struct NodeType {
   std::vector<ParamSpec> params;
   // Every metric the node can write; `describe` lists them, and a test checks that runs write no other.
   std::vector<MetricSpec> metrics;
+  // Those of its metrics that benchmark tables show first, in this order (benchmark_metrics()).
+  std::vector<std::string> benchmark_columns;
   std::function<void(NodeContext&)> run;
   // Checks that no single param's spec can make (one param against another, against the build, or
   // against an upstream node's params), run by the loader so `isoring validate` reports them before
