@@ -1,14 +1,13 @@
 // geodesic: Mesh -> Geodesics, a distance oracle with every vertex's vicinity (local mode) or the
 // thesis's all-pairs distance map.
 #include "nodes/builtin.h"
+#include "algorithms/geodesic/all_pairs.h"
 #include "algorithms/geodesic/field_cache.h"
 #include "algorithms/geometry/sampling.h"
 #include "engine/binary_io.h"
 #include "engine/context.h"
 #include "nodes/scale.h"
 #include "nodes/types.h"
-
-#include <oneapi/tbb/parallel_for.h>
 
 #include <cmath>
 #include <numbers>
@@ -83,38 +82,6 @@ std::vector<Value> load_geodesics(std::istream& in, const std::vector<Value>& in
   return {Value{std::move(g), typeid(Geodesics)}};
 }
 
-// The thesis's distance map: one propagation per vertex, then (D_ij + D_ji) / 2.
-std::vector<float> all_pairs_map(const geodesic::DistanceOracle& oracle, int n, NodeContext& ctx) {
-  std::vector<float> d(static_cast<size_t>(n) * n);
-  tbb::parallel_for(0, n, [&](int i) {
-    if (i % 64 == 0) ctx.check_stop();
-    const int src[1] = {i};
-    std::vector<double> row = oracle.from(src);
-    for (int j = 0; j < n; ++j) d[static_cast<size_t>(i) * n + j] = static_cast<float>(row[j]);
-  });
-  for (int i = 0; i < n; ++i)
-    for (int j = i + 1; j < n; ++j) {
-      float m = 0.5f * (d[static_cast<size_t>(i) * n + j] + d[static_cast<size_t>(j) * n + i]);
-      d[static_cast<size_t>(i) * n + j] = d[static_cast<size_t>(j) * n + i] = m;
-    }
-  return d;
-}
-
-// Vicinities read off the distance map: the vertices within the radius, and their neighbours just
-// outside it (the front), as a bounded propagation would give them.
-geodesic::Balls balls_from_map(const Surface& s, const std::vector<float>& d, double radius) {
-  const int n = s.n_vertices();
-  geodesic::Balls balls;
-  balls.radius = radius;
-  balls.n_vertices = n;
-  std::vector<char> seen(n, 0);
-  for (int v = 0; v < n; ++v) {
-    geodesic::ball_from_field(s, d.data() + static_cast<size_t>(v) * n, radius, balls.items, seen);
-    balls.offsets.push_back(static_cast<std::int64_t>(balls.items.size()));
-  }
-  return balls;
-}
-
 }  // namespace
 
 NodeType geodesic_node_type() {
@@ -159,8 +126,9 @@ NodeType geodesic_node_type() {
                                     "use mode: local, or decimate the mesh first",
                                     mesh->name, n, mib, budget));
       ctx.check_memory(mib, fmt::format("the all_pairs map of {} ({} vertices)", mesh->name, n));
-      result->all_pairs = all_pairs_map(*result->oracle, n, ctx);
-      if (radius > 0) result->balls = balls_from_map(s, result->all_pairs, radius);
+      auto r = all_pairs::compute(*result->oracle, s, {radius}, [&] { ctx.check_stop(); });
+      result->all_pairs = std::move(r.map);
+      result->balls = std::move(r.balls);
       ctx.metric("map_mib", mib);
     } else if (radius > 0) {
       std::vector<int> centres;
