@@ -22,7 +22,9 @@ NodeType discretize_node_type() {
   t.doc = "One-to-one correspondences from the eigenvector: Hungarian (max sum of entries) or greedy "
           "(Leordeanu-Hebert); optional IPFP refinement of x^T M x";
   t.inputs = {port<Scores>("scores", "the eigenvector over the candidates")};
-  t.outputs = {port<Correspondences>("correspondences", "matched source and target vertices")};
+  t.outputs = {port<Correspondences>("correspondences", "matched source and target vertices"),
+               port<Hypotheses>("hypotheses", "the same matches as hypotheses for a zoomout node: each consensus "
+                                              "group one (method consensus, groups > 1), else the one map")};
   t.params = {
       choice_param("method", "hungarian", {"hungarian", "greedy", "consensus"},
                    "hungarian or greedy: every feature matched one-to-one (thesis); consensus: the largest group of "
@@ -94,6 +96,7 @@ NodeType discretize_node_type() {
                                 s->vector[static_cast<int>(k)]});
           if (groups > 1) c->group.push_back(g);
         }
+      ctx.out<Hypotheses>("hypotheses", hypotheses_of(*c));
       ctx.out<Correspondences>("correspondences", std::move(c));
       return;
     } else if (ipfp) {
@@ -123,14 +126,13 @@ NodeType discretize_node_type() {
       if (score < p.real("min_score") * top) continue;
       c->matches.push_back({a.source->vertices[i], a.target->vertices[j], score});
     }
+    ctx.out<Hypotheses>("hypotheses", hypotheses_of(*c));
     ctx.out<Correspondences>("correspondences", std::move(c));
   };
-  t.persistence = persisted::one_output<Correspondences>(
-      persisted::write_correspondences, [](std::istream& in, const auto& inputs) {
-        const Affinity& a = *persisted::input<Scores>(inputs, 0)->affinity;
-        return persisted::read_correspondences(in, a.source->descriptor->geodesics->mesh,
-                                               a.target->descriptor->geodesics->mesh);
-      });
+  t.persistence = persisted::map_and_hypotheses([](const std::vector<Value>& inputs) {
+    const Affinity& a = *persisted::input<Scores>(inputs, 0)->affinity;
+    return std::pair{a.source->descriptor->geodesics->mesh, a.target->descriptor->geodesics->mesh};
+  });
   return t;
 }
 

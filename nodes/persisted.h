@@ -59,4 +59,21 @@ engine::Persistence one_output(Write write, Read read) {
       }};
 }
 
+// The persistence of a node whose outputs are a map and the hypotheses it makes (hypotheses_of): the
+// map is kept, the hypotheses made again from it. `meshes(inputs)` gives the map's source and target.
+template <class Meshes>
+engine::Persistence map_and_hypotheses(Meshes meshes) {
+  return engine::Persistence{
+      [](const std::vector<engine::Value>& outputs, std::ostream& out) {
+        write_correspondences(out, *std::static_pointer_cast<const Correspondences>(outputs.at(0).data));
+      },
+      [meshes](std::istream& in, const std::vector<engine::Value>& inputs, const engine::Params&) {
+        const auto [source, target] = meshes(inputs);
+        auto c = read_correspondences(in, source, target);
+        auto h = hypotheses_of(*c);
+        return std::vector<engine::Value>{engine::Value{std::move(c), typeid(Correspondences)},
+                                          engine::Value{std::move(h), typeid(Hypotheses)}};
+      }};
+}
+
 }  // namespace isoring::nodes::persisted

@@ -21,7 +21,8 @@ NodeType refine_node_type() {
           "trilateration from the kept matches (beyond the thesis)";
   t.inputs = {port<Correspondences>("correspondences", "matches to use as anchors"),
               port<Geodesics>("source", "source geodesics"), port<Geodesics>("target", "target geodesics")};
-  t.outputs = {port<Correspondences>("correspondences", "refined matches")};
+  t.outputs = {port<Correspondences>("correspondences", "refined matches"),
+               port<Hypotheses>("hypotheses", "the refined matches as the one hypothesis, for a zoomout node")};
   t.params = {
       choice_param("queries", "samples", {"anchors", "samples"},
                    "what is placed: the anchors' source vertices, or an even sample of the source"),
@@ -88,13 +89,13 @@ NodeType refine_node_type() {
     for (const auto& pl : r.placements) cost += pl.cost;
     ctx.metric("refine_cost", r.placements.empty() ? 0.0 : cost / r.placements.size());
     ctx.metric("refine_hypotheses", r.hypotheses);
+    ctx.out<Hypotheses>("hypotheses", hypotheses_of(*out));
     ctx.out<Correspondences>("correspondences", std::move(out));
   };
-  t.persistence = persisted::one_output<Correspondences>(
-      persisted::write_correspondences, [](std::istream& in, const auto& inputs) {
-        auto c = persisted::input<Correspondences>(inputs, 0);
-        return persisted::read_correspondences(in, c->source, c->target);
-      });
+  t.persistence = persisted::map_and_hypotheses([](const std::vector<Value>& inputs) {
+    auto c = persisted::input<Correspondences>(inputs, 0);
+    return std::pair{c->source, c->target};
+  });
   return t;
 }
 

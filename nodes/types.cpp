@@ -63,4 +63,16 @@ double Geodesics::diameter() const {
   return memo->diameter;
 }
 
+std::shared_ptr<const Hypotheses> hypotheses_of(const Correspondences& c) {
+  auto h = std::make_shared<Hypotheses>();
+  h->source = c.source;
+  h->target = c.target;
+  for (size_t k = 0; k < c.matches.size(); ++k) {
+    const size_t g = c.group.empty() ? 0 : static_cast<size_t>(c.group[k]);
+    if (g >= h->maps.size()) h->maps.resize(g + 1);
+    h->maps[g].push_back(c.matches[k]);
+  }
+  return h;
+}
+
 }  // namespace isoring

@@ -114,11 +114,23 @@ struct Correspondences {
   std::shared_ptr<const Mesh> source;
   std::shared_ptr<const Mesh> target;
   std::vector<Match> matches;
-  // Alternative hypotheses: group[k] says which one match k belongs to (0 = the preferred one). Empty
-  // when there is a single map. A hypothesis is one-to-one; the union need not be.
+  // Consensus groups (discretize's method consensus with groups > 1): group[k] is match k's, 0 the
+  // preferred. A refine node tries each as its anchors; the other consumers take group 0. Empty when
+  // there is a single map. A group is one-to-one; the union need not be.
   std::vector<int> group;
   bool preferred(size_t k) const { return group.empty() || group[k] == 0; }
 };
+
+// Alternative maps between the same two meshes, the first preferred: the starts a zoomout node chooses
+// among. Each map is one-to-one; together they need not be.
+struct Hypotheses {
+  std::shared_ptr<const Mesh> source;
+  std::shared_ptr<const Mesh> target;
+  std::vector<std::vector<Match>> maps;
+};
+
+// A map's consensus groups as hypotheses, group 0 first (the map itself when it has none).
+std::shared_ptr<const Hypotheses> hypotheses_of(const Correspondences& c);
 
 // The first eigenfunctions of a mesh's Laplace-Beltrami operator (algorithms/spectral/laplace.h).
 struct LaplaceBasis {
@@ -141,5 +153,6 @@ ISORING_PORT_TYPE(isoring::Features, "Features");
 ISORING_PORT_TYPE(isoring::Affinity, "Affinity");
 ISORING_PORT_TYPE(isoring::Scores, "Scores");
 ISORING_PORT_TYPE(isoring::Correspondences, "Correspondences");
+ISORING_PORT_TYPE(isoring::Hypotheses, "Hypotheses");
 ISORING_PORT_TYPE(isoring::LaplaceBasis, "LaplaceBasis");
 ISORING_PORT_TYPE(isoring::Metrics, "Metrics");

@@ -1,4 +1,4 @@
-// zoomout: Correspondences x source and target LaplaceBasis -> Correspondences, the map made smooth and
+// zoomout: Hypotheses x source and target LaplaceBasis -> Correspondences, the map made smooth and
 // near-isometric by ZoomOut in the Laplace-Beltrami bases (beyond the thesis).
 #include "nodes/builtin.h"
 #include "algorithms/matching/zoomout.h"
@@ -36,8 +36,9 @@ NodeType zoomout_node_type() {
   t.doc =
       "Refines a map by ZoomOut (Melzi et al. 2019): functional maps in growing Laplace-Beltrami bases, each fitted to "
       "the point map the last one induces; the input's source vertices are placed again, on any target vertex";
-  t.inputs = {port<Correspondences>("correspondences",
-                                    "the map to start from, or several labelled as hypotheses (an alternatives node)"),
+  t.inputs = {port<Hypotheses>("correspondences",
+                               "the maps to start from: a discretize or refine node's hypotheses, or an alternatives "
+                               "node's two maps"),
               port<LaplaceBasis>("source", "the source mesh's basis"),
               port<LaplaceBasis>("target", "the target mesh's basis")};
   t.outputs = {port<Correspondences>("correspondences", "the (first hypothesis's) source vertices, placed again"),
@@ -112,7 +113,7 @@ NodeType zoomout_node_type() {
     return std::nullopt;
   };
   t.run = [](NodeContext& ctx) {
-    auto c = ctx.in<Correspondences>("correspondences");
+    auto c = ctx.in<Hypotheses>("correspondences");
     auto bs = ctx.in<LaplaceBasis>("source");
     auto bt = ctx.in<LaplaceBasis>("target");
     if (bs->mesh != c->source || bt->mesh != c->target)
@@ -129,20 +130,21 @@ NodeType zoomout_node_type() {
     if (o.k_end > k_have)
       throw NodeError(
           fmt::format("k_end = {} exceeds the bases' {} eigenpairs (laplacian eigenpairs)", o.k_end, k_have));
-    // Hypotheses (group labels, as an alternatives node gives) are maps to start from; the first
-    // one's source vertices are placed.
-    std::vector<zoomout::Pair> pairs;
+    // Every hypothesis is a map to start from; the first one's source vertices are placed.
+    std::vector<std::vector<zoomout::Pair>> hypotheses;
+    for (const auto& map : c->maps) {
+      hypotheses.emplace_back();
+      for (const Match& m : map) hypotheses.back().push_back({m.source_vertex, m.target_vertex});
+    }
+    // An empty map at the end adds no start.
+    while (!hypotheses.empty() && hypotheses.back().empty()) hypotheses.pop_back();
     std::vector<int> queries;
     std::vector<const Match*> first;
-    for (size_t i = 0; i < c->matches.size(); ++i) {
-      const Match& m = c->matches[i];
-      pairs.push_back({m.source_vertex, m.target_vertex});
-      if (c->preferred(i)) {
+    if (!c->maps.empty())
+      for (const Match& m : c->maps.front()) {
         queries.push_back(m.source_vertex);
         first.push_back(&m);
       }
-    }
-    const auto hypotheses = zoomout_starts::group_by_label(pairs, c->group);
     if (hypotheses.empty())
       throw NodeError("no matches to start from");
     for (size_t h = 0; h < hypotheses.size(); ++h)
@@ -336,7 +338,7 @@ NodeType zoomout_node_type() {
         for (const Value& v : outputs) persisted::write_correspondences(out, *std::static_pointer_cast<const Correspondences>(v.data));
       },
       [](std::istream& in, const std::vector<Value>& inputs, const Params&) {
-        auto c = persisted::input<Correspondences>(inputs, 0);
+        auto c = persisted::input<Hypotheses>(inputs, 0);
         std::vector<Value> outputs;
         for (int k = 0; k < 2; ++k)
           outputs.push_back(Value{persisted::read_correspondences(in, c->source, c->target), typeid(Correspondences)});

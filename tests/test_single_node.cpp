@@ -27,21 +27,30 @@ std::shared_ptr<const Correspondences> map_of(const std::shared_ptr<const Mesh>&
 
 }  // namespace
 
-TEST_CASE("single node: alternatives labels two maps as hypotheses, and refuses nested ones and other meshes") {
+TEST_CASE("single node: alternatives passes two maps on as hypotheses, and refuses nested ones and other meshes") {
   const auto mesh = procedural("creature");
   SingleNode both("alternatives");
   both.input<Correspondences>("first", map_of(mesh, 10, 0)).input<Correspondences>("second", map_of(mesh, 4, 1));
   REQUIRE(both.run().ok);
-  const auto labelled = both.output<Correspondences>("correspondences");
-  REQUIRE(labelled->matches.size() == 14);
-  CHECK(labelled->group == std::vector<int>{0, 0, 0, 0, 0, 0, 0, 0, 0, 0, 1, 1, 1, 1});
-  CHECK(labelled->matches[10].target_vertex == 1);
+  const auto hypotheses = both.output<Hypotheses>("correspondences");
+  REQUIRE(hypotheses->maps.size() == 2);
+  CHECK(hypotheses->maps[0].size() == 10);
+  REQUIRE(hypotheses->maps[1].size() == 4);
+  CHECK(hypotheses->maps[1][0].target_vertex == 1);
 
+  // A map holding consensus groups is several already.
+  auto grouped = std::make_shared<Correspondences>(*map_of(mesh, 4, 0));
+  grouped->group = {0, 0, 1, 1};
   SingleNode nested("alternatives");
-  nested.input<Correspondences>("first", labelled).input<Correspondences>("second", map_of(mesh, 4, 0));
+  nested.input<Correspondences>("first", grouped).input<Correspondences>("second", map_of(mesh, 4, 0));
   CHECK_FALSE(nested.run().ok);
   CHECK(nested.outcome().error.find("already holds hypotheses") != std::string::npos);
-  CHECK_FALSE(nested.output<Correspondences>("correspondences"));
+  CHECK_FALSE(nested.output<Hypotheses>("correspondences"));
+  // The same groups as hypotheses, group 0 first, as a discretize node gives them.
+  const auto split = hypotheses_of(*grouped);
+  REQUIRE(split->maps.size() == 2);
+  CHECK(split->maps[1].front().source_vertex == 2);
+  CHECK(hypotheses_of(*map_of(mesh, 3, 0))->maps.size() == 1);
 
   SingleNode apart("alternatives");
   apart.input<Correspondences>("first", map_of(mesh, 4, 0))

@@ -326,7 +326,7 @@ TEST_CASE("zoomout::refine validates its input") {
 
 TEST_CASE("laplacian and zoomout nodes: through the engine, zoomout improves the procedural pair's match") {
   if (skipped_without_spectra()) return;
-  const std::string graph = testing::kSmallPairGraph + zoomout_nodes("match.correspondences");
+  const std::string graph = testing::kSmallPairGraph + zoomout_nodes("match.hypotheses");
   auto run = testing::run_snippet(graph);
   REQUIRE_MESSAGE(run.result.ok, run.result.error);
   const auto before = run.output<Metrics>("error", "metrics");
@@ -341,30 +341,37 @@ TEST_CASE("laplacian and zoomout nodes: through the engine, zoomout improves the
   CHECK(basis->eigenvalues[0] < 1e-6);
 }
 
-TEST_CASE("alternatives node: two maps labelled as hypotheses, zoomout placing the first one's vertices") {
+TEST_CASE("alternatives node: two maps as hypotheses, zoomout placing the first one's vertices") {
   if (skipped_without_spectra()) return;
   const std::string graph = testing::kSmallPairGraph +
                             "  shuffled: {type: alternatives, in: {first: match.correspondences, second: match.correspondences}}\n" +
                             zoomout_nodes("shuffled.correspondences");
   auto run = testing::run_snippet(graph);
   REQUIRE_MESSAGE(run.result.ok, run.result.error);
-  const auto both = run.output<Correspondences>("shuffled", "correspondences");
+  const auto both = run.output<Hypotheses>("shuffled", "correspondences");
   const auto one = run.output<Correspondences>("match", "correspondences");
-  REQUIRE(both->matches.size() == 2 * one->matches.size());
-  CHECK(both->group.front() == 0);
-  CHECK(both->group.back() == 1);
+  REQUIRE(both->maps.size() == 2);
+  CHECK(both->maps[0].size() == one->matches.size());
+  CHECK(both->maps[1].size() == one->matches.size());
   const auto after = run.output<Metrics>("zo_error", "metrics");
   // The first hypothesis's source vertices are the ones placed.
   CHECK(after->values["n_matches"].get<int>() == static_cast<int>(one->matches.size()));
   CHECK(after->values["best_error"].get<double>() < 0.02);
   // Maps that already hold hypotheses are refused: tests/test_single_node.cpp, on hand-made maps.
+  // Hypotheses are no map to score: the loader refuses them on the error node's input.
+  CHECK_THROWS_WITH(testing::run_snippet(testing::kSmallPairGraph +
+                                         "  shuffled: {type: alternatives, in: {first: match.correspondences, second: "
+                                         "match.correspondences}}\n"
+                                         "  wrong: {type: error, in: {correspondences: shuffled.correspondences, "
+                                         "geodesics: geo_tgt.geodesics}}\n"),
+                    doctest::Contains("type mismatch: shuffled.correspondences gives Hypotheses"));
 }
 
 TEST_CASE("laplacian and zoomout nodes refuse bad params, naming the problem") {
   const std::string base = testing::kSmallPairGraph + R"(
   lap_src:  {type: laplacian, in: {mesh: src.mesh}, params: {eigenpairs: 20}}
   lap_tgt:  {type: laplacian, in: {mesh: tgt.mesh}, params: {eigenpairs: 20}}
-  zoomout:  {type: zoomout, in: {correspondences: match.correspondences, source: lap_src.basis, target: lap_tgt.basis}, params: {k_end: 20}}
+  zoomout:  {type: zoomout, in: {correspondences: match.hypotheses, source: lap_src.basis, target: lap_tgt.basis}, params: {k_end: 20}}
 )";
   auto failing = [&](const std::vector<std::string>& overrides) {
     auto run = testing::run_snippet(base, overrides);

@@ -15,18 +15,6 @@ TEST_CASE("zoomout::first_basis_size counts up from k_start by 2, as refine's ru
   CHECK(zoomout::first_basis_size(o, 2) == 9);
 }
 
-TEST_CASE("zoomout_starts::group_by_label: one map per label, in label order, and one map without labels") {
-  const std::vector<zoomout::Pair> pairs = {{0, 10}, {1, 11}, {2, 12}, {3, 13}};
-  const auto one = zoomout_starts::group_by_label(pairs, {});
-  REQUIRE(one.size() == 1);
-  CHECK(one[0].size() == 4);
-  const auto two = zoomout_starts::group_by_label(pairs, {1, 0, 1, 0});
-  REQUIRE(two.size() == 2);
-  CHECK(two[0].front().source == 1);
-  CHECK(two[1].back().target == 12);
-  CHECK(zoomout_starts::group_by_label({}, {}).empty());
-}
-
 TEST_CASE("zoomout_starts::plan: orientation any, or faces that disagree, starts from the maps as given") {
   // A mesh matched to itself by the identity: every match agrees with the majority.
   const Surface s = procedural::creature({32, 14, 0.0, 0.0});

@@ -82,17 +82,6 @@ const char* part_note(Part part) {
   return "";
 }
 
-std::vector<std::vector<zoomout::Pair>> group_by_label(const std::vector<zoomout::Pair>& pairs,
-                                                       const std::vector<int>& labels) {
-  std::vector<std::vector<zoomout::Pair>> maps;
-  for (size_t k = 0; k < pairs.size(); ++k) {
-    const size_t h = labels.empty() ? 0 : static_cast<size_t>(labels[k]);
-    if (h >= maps.size()) maps.resize(h + 1);
-    maps[h].push_back(pairs[k]);
-  }
-  return maps;
-}
-
 Result plan(const std::vector<std::vector<zoomout::Pair>>& hypotheses, const Surface& source, const Surface& target,
             const Eigen::MatrixXd& vectors, const Eigen::VectorXd& eigenvalues, const zoomout::Options& runs,
             const Options& options) {

@@ -61,11 +61,6 @@ struct Result {
   int regions = 0;                   // region starts made (the others repeat the first map or are too small)
 };
 
-// The maps a group of matches labelled by hypothesis holds: labels[k] is pair k's (0 the preferred);
-// empty labels: one map.
-std::vector<std::vector<zoomout::Pair>> group_by_label(const std::vector<zoomout::Pair>& pairs,
-                                                       const std::vector<int>& labels);
-
 // The starts from the given maps (the first preferred, each of at least runs.k_start pairs), their
 // orientation on `source` and `target` and the first map's regions in the source's basis (`vectors`,
 // `eigenvalues`, one row per vertex). `runs` are the refinement's options: a part must be large enough
