@@ -57,7 +57,7 @@ NodeType refine_node_type() {
     o.min_anchors = static_cast<int>(p.integer("min_anchors"));
     o.hypotheses = static_cast<int>(p.integer("hypotheses"));
     o.iterations = static_cast<int>(p.integer("iterations"));
-    std::vector<trilateration::Anchor> anchors;
+    std::vector<VertexPair> anchors;
     for (const auto& m : c->matches) anchors.push_back({m.source_vertex, m.target_vertex});
     if (static_cast<int>(anchors.size()) < o.min_anchors)
       throw NodeError(fmt::format("{} matches to refine from, fewer than min_anchors = {}", anchors.size(),

@@ -131,7 +131,7 @@ NodeType zoomout_node_type() {
       throw NodeError(
           fmt::format("k_end = {} exceeds the bases' {} eigenpairs (laplacian eigenpairs)", o.k_end, k_have));
     // Every hypothesis is a map to start from; the first one's source vertices are placed.
-    std::vector<std::vector<zoomout::Pair>> hypotheses;
+    std::vector<std::vector<VertexPair>> hypotheses;
     for (const auto& map : c->maps) {
       hypotheses.emplace_back();
       for (const Match& m : map) hypotheses.back().push_back({m.source_vertex, m.target_vertex});

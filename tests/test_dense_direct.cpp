@@ -173,7 +173,7 @@ TEST_CASE("pair_distances::measure: exact up to exact_within, beyond it estimate
   const auto oracle = geodesic::make_propagation_oracle(s, geodesic::Method::fmm);
   std::mt19937 rng(3);
   std::uniform_int_distribution<int> any(0, s.n_vertices() - 1);
-  std::vector<pair_distances::Pair> pairs;
+  std::vector<VertexPair> pairs;
   for (int i = 0; i < 300; ++i) pairs.push_back({any(rng), any(rng)});
   pair_distances::Options o;
   o.exact_within = 0.25 * std::sqrt(s.area);
@@ -182,7 +182,7 @@ TEST_CASE("pair_distances::measure: exact up to exact_within, beyond it estimate
   CHECK(r.n_estimated > 0);
   CHECK(r.n_estimated < static_cast<int>(pairs.size()));
   for (size_t i = 0; i < pairs.size(); ++i) {
-    const double exact = oracle->between(pairs[i].a, pairs[i].b);
+    const double exact = oracle->between(pairs[i].source, pairs[i].target);
     if (r.estimated[i]) {
       CHECK(exact > o.exact_within);
       CHECK(r.distances[i] == doctest::Approx(exact).epsilon(0.25));
@@ -197,7 +197,7 @@ TEST_CASE("pair_distances::measure: exact up to exact_within, beyond it estimate
   const auto bounds = pair_distances::measure(*oracle, landmarks, pairs, {o.exact_within, false});
   CHECK(bounds.n_estimated == static_cast<int>(pairs.size()));
   double sum = 0;
-  for (const auto& p : pairs) sum += oracle->between(p.a, p.b);
+  for (const auto& p : pairs) sum += oracle->between(p.source, p.target);
   CHECK(bounds.lower_sum <= sum * (1 + 1e-9));
   CHECK(bounds.upper_sum >= sum * (1 - 1e-9));
 }
@@ -212,7 +212,7 @@ TEST_CASE("zoomout::refine: with an orientation test, the admissible start wins 
   const auto ba = laplace::smallest_eigenpairs(a, 20), bb = laplace::smallest_eigenpairs(b, 20);
   std::mt19937 rng(11);
   std::uniform_int_distribution<int> any(0, b.n_vertices() - 1);
-  std::vector<zoomout::Pair> right, wrong;
+  std::vector<VertexPair> right, wrong;
   std::vector<int> queries;
   for (int v = 0; v < a.n_vertices(); v += 4) {
     right.push_back({v, v});

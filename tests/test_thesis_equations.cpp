@@ -157,14 +157,14 @@ TEST_CASE("trilateration: on a flat grid with Euclidean distance fields, each po
     CHECK(placed.cost == doctest::Approx(0.0));
   }
   // pairwise_distortion: identical fields give zero distortion between every two anchors.
-  std::vector<trilateration::Anchor> pairs;
+  std::vector<VertexPair> pairs;
   for (int a : anchors) pairs.push_back({a, a});
   const Eigen::MatrixXd distortion = trilateration::pairwise_distortion(fields, fields, pairs, 0.0);
   CHECK(distortion.cwiseAbs().maxCoeff() == doctest::Approx(0.0));
   // One anchor's image moved by one vertex: its distortion against the centre anchor is
   // |D_S - D_T| / ((D_S + D_T) / 2).
   std::vector<std::vector<double>> moved = fields;
-  std::vector<trilateration::Anchor> shifted = pairs;
+  std::vector<VertexPair> shifted = pairs;
   shifted[0].target = 1;
   for (int v = 0; v < side * side; ++v) moved[0][v] = (position(v) - position(1)).norm();
   const Eigen::MatrixXd d2 = trilateration::pairwise_distortion(fields, moved, shifted, 0.0);

@@ -50,7 +50,7 @@ struct BentPair {
 // Two maps of every 5th vertex of a BentPair to start from: `noise` sends each to a random vertex,
 // `near` to the next vertex (the identity, slightly off); with the samples and candidates they map.
 struct TwoStarts {
-  std::vector<zoomout::Pair> noise, near;
+  std::vector<VertexPair> noise, near;
   std::vector<int> queries, samples, candidates;
   TwoStarts(const BentPair& pair, unsigned seed) {
     std::mt19937 rng(seed);
@@ -198,7 +198,7 @@ TEST_CASE("zoomout::refine recovers the identity between a creature and its bent
   // four to a random vertex.
   std::mt19937 rng(11);
   std::uniform_int_distribution<int> any(0, b.n_vertices() - 1);
-  std::vector<zoomout::Pair> pairs;
+  std::vector<VertexPair> pairs;
   std::vector<int> start;
   for (int q : queries) {
     int t = any(rng);
@@ -231,7 +231,7 @@ TEST_CASE("zoomout::refine: the bijective fit recovers the identity too") {
   const Surface &a = pair.a, &b = pair.b;
   const laplace::Basis &ba = pair.ba, &bb = pair.bb;
   // Start from every third vertex sent three cross-sections (of 28 vertices) along the axis.
-  std::vector<zoomout::Pair> pairs;
+  std::vector<VertexPair> pairs;
   std::vector<int> queries;
   for (int v = 0; v + 84 < a.n_vertices(); v += 3) {
     pairs.push_back({v, v + 84});
@@ -295,7 +295,7 @@ TEST_CASE("zoomout::refine: the runs go in parallel, yet the result is the same 
 
 TEST_CASE("zoomout::refine validates its input") {
   const Eigen::MatrixXd phi = Eigen::MatrixXd::Random(50, 10);
-  std::vector<zoomout::Pair> pairs;
+  std::vector<VertexPair> pairs;
   std::vector<int> all;
   for (int i = 0; i < 50; ++i) {
     pairs.push_back({i, i});

@@ -18,7 +18,7 @@ TEST_CASE("zoomout::first_basis_size counts up from k_start by 2, as refine's ru
 TEST_CASE("zoomout_starts::plan: orientation any, or faces that disagree, starts from the maps as given") {
   // A mesh matched to itself by the identity: every match agrees with the majority.
   const Surface s = procedural::creature({32, 14, 0.0, 0.0});
-  std::vector<zoomout::Pair> identity;
+  std::vector<VertexPair> identity;
   for (int v = 0; v < s.n_vertices(); v += 7) identity.push_back({v, v});
   const Eigen::MatrixXd vectors = Eigen::MatrixXd::Zero(s.n_vertices(), 4);
   const Eigen::VectorXd eigenvalues = Eigen::VectorXd::LinSpaced(4, 0, 3);

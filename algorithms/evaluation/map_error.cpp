@@ -18,7 +18,7 @@ constexpr int kLandmarks = 24;
 
 // The (image, true image) pairs of a map, and the match each belongs to.
 struct TruthPairs {
-  std::vector<pair_distances::Pair> pairs;
+  std::vector<VertexPair> pairs;  // (image, true image), both on the target
   std::vector<size_t> slot;
 };
 
@@ -59,7 +59,7 @@ Errors assemble(size_t n_matches, const TruthPairs& t, const std::vector<double>
 // Through the target's own distances (an all-pairs table or a memo where it has one).
 Errors measured_errors(size_t n_matches, const Target& target, const TruthPairs& t) {
   std::vector<double> d(t.pairs.size());
-  tbb::parallel_for(size_t{0}, t.pairs.size(), [&](size_t i) { d[i] = target.distance(t.pairs[i].a, t.pairs[i].b); });
+  tbb::parallel_for(size_t{0}, t.pairs.size(), [&](size_t i) { d[i] = target.distance(t.pairs[i].source, t.pairs[i].target); });
   return assemble(n_matches, t, d, 0);
 }
 

@@ -36,7 +36,7 @@ Landmarks make_landmarks(const geodesic::DistanceOracle& oracle, const std::vect
   return out;
 }
 
-Result measure(const geodesic::DistanceOracle& oracle, const Landmarks& landmarks, const std::vector<Pair>& pairs,
+Result measure(const geodesic::DistanceOracle& oracle, const Landmarks& landmarks, const std::vector<VertexPair>& pairs,
                const Options& options, const std::function<void()>& poll) {
   Result r;
   r.distances.assign(pairs.size(), std::numeric_limits<double>::quiet_NaN());
@@ -48,9 +48,9 @@ Result measure(const geodesic::DistanceOracle& oracle, const Landmarks& landmark
     if (poll) poll();
     tbb::parallel_for(first, std::min(blocks, first + 16), [&](size_t b) {
       for (size_t i = b * kBlock; i < std::min(pairs.size(), (b + 1) * kBlock); ++i) {
-        const Pair& p = pairs[i];
+        const VertexPair& p = pairs[i];
         for (const auto& f : landmarks.fields) {
-          const double da = f[p.a], db = f[p.b];
+          const double da = f[p.source], db = f[p.target];
           if (!std::isfinite(da) || !std::isfinite(db)) continue;
           lower[i] = std::max(lower[i], std::abs(da - db));
           upper[i] = std::min(upper[i], da + db);
@@ -58,10 +58,10 @@ Result measure(const geodesic::DistanceOracle& oracle, const Landmarks& landmark
         const bool bounded = !landmarks.empty() && std::isfinite(upper[i]);
         double measured = std::numeric_limits<double>::infinity();
         if (!bounded)
-          measured = oracle.between(p.a, p.b);
+          measured = oracle.between(p.source, p.target);
         else if (options.measure && lower[i] <= options.exact_within)
           // Measured when it may lie within exact_within, by a propagation that stops there.
-          measured = oracle.between_within(p.a, p.b, options.exact_within);
+          measured = oracle.between_within(p.source, p.target, options.exact_within);
         if (std::isfinite(measured) || !bounded) {
           r.distances[i] = measured;
         } else {

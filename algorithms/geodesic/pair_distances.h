@@ -11,16 +11,12 @@
 #pragma once
 
 #include "algorithms/geodesic/distance_oracle.h"
+#include "algorithms/geometry/vertex_pair.h"
 
 #include <functional>
 #include <vector>
 
 namespace isoring::pair_distances {
-
-struct Pair {
-  int a;
-  int b;
-};
 
 // Geodesic fields from landmarks spread over the vertices by farthest-point sampling in space (cheap,
 // and spread like the geodesic version on these shapes), computed in parallel.
@@ -42,9 +38,10 @@ struct Result {
   double lower_sum = 0, upper_sum = 0;  // of the bounds over the pairs (+inf when a pair has none)
 };
 
-// `landmarks` may be empty (then every pair is measured). `poll` (may be empty) is called between
+// Each pair's two vertices (source, target) are on the oracle's mesh. `landmarks` may be empty (then
+// every pair is measured). `poll` (may be empty) is called between
 // blocks of pairs; it throws to stop.
-Result measure(const geodesic::DistanceOracle& oracle, const Landmarks& landmarks, const std::vector<Pair>& pairs,
+Result measure(const geodesic::DistanceOracle& oracle, const Landmarks& landmarks, const std::vector<VertexPair>& pairs,
                const Options& options, const std::function<void()>& poll = {});
 
 }  // namespace isoring::pair_distances

@@ -25,7 +25,7 @@ std::vector<std::vector<double>> fields(const geodesic::DistanceOracle& oracle, 
 }  // namespace
 
 Eigen::MatrixXd pairwise_distortion(const std::vector<std::vector<double>>& sf,
-                                    const std::vector<std::vector<double>>& tf, const std::vector<Anchor>& anchors,
+                                    const std::vector<std::vector<double>>& tf, const std::vector<VertexPair>& anchors,
                                     double floor) {
   const int k = static_cast<int>(anchors.size());
   Eigen::MatrixXd e = Eigen::MatrixXd::Zero(k, k);
@@ -142,7 +142,7 @@ Placement place(const std::vector<double>& dq, const std::vector<std::vector<dou
   return best;
 }
 
-Result run(const geodesic::DistanceOracle& source, const geodesic::DistanceOracle& target, std::vector<Anchor> anchors,
+Result run(const geodesic::DistanceOracle& source, const geodesic::DistanceOracle& target, std::vector<VertexPair> anchors,
            const std::vector<int>& queries, const Options& o, const std::function<void()>& poll,
            const std::vector<std::vector<int>>& given_groups) {
   Result result;
@@ -183,7 +183,7 @@ Result run(const geodesic::DistanceOracle& source, const geodesic::DistanceOracl
   result.hypotheses = static_cast<int>(groups.size());
   result.winning_cost = std::isfinite(best_cost) ? best_cost : 0.0;
 
-  std::vector<Anchor> a;
+  std::vector<VertexPair> a;
   std::vector<std::vector<double>> s, t;
   if (!groups.empty())
     for (int i : groups[best]) {

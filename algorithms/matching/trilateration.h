@@ -12,6 +12,7 @@
 #pragma once
 
 #include "algorithms/geodesic/distance_oracle.h"
+#include "algorithms/geometry/vertex_pair.h"
 
 #include <Eigen/Core>
 
@@ -19,11 +20,6 @@
 #include <vector>
 
 namespace isoring::trilateration {
-
-struct Anchor {
-  int source;
-  int target;
-};
 
 struct Options {
   double alpha = 0.1;                // relative distortion tolerated, per unit of distance
@@ -43,7 +39,7 @@ struct Placement {
 // |D_S(i,j) - D_T(i,j)| / ((D_S(i,j) + D_T(i,j)) / 2 + floor), from their distance fields.
 Eigen::MatrixXd pairwise_distortion(const std::vector<std::vector<double>>& source_fields,
                                     const std::vector<std::vector<double>>& target_fields,
-                                    const std::vector<Anchor>& anchors, double floor);
+                                    const std::vector<VertexPair>& anchors, double floor);
 
 // A group grown from `seed`: the anchor with the smallest mean distortion against the group joins,
 // while that mean is within `tolerance`. Indices ascending.
@@ -61,7 +57,7 @@ Placement place(const std::vector<double>& dq, const std::vector<std::vector<dou
                 const Options& options, int skip = -1);
 
 struct Result {
-  std::vector<Anchor> anchors;        // the winning group, with re-placed targets
+  std::vector<VertexPair> anchors;    // the winning group, with re-placed targets
   std::vector<Placement> placements;  // one per query
   int hypotheses = 0;                 // groups tried
   double winning_cost = 0.0;          // mean placement cost of the winner before re-placement
@@ -70,8 +66,9 @@ struct Result {
 // The whole procedure: groups of consistent anchors, the best-fitting one, re-placement of its images
 // `iterations` times, then every query vertex placed. Propagations run on the oracles (one full field
 // per anchor and side, and one per re-placed image).
-// `groups` (indices into anchors), when not empty, are the hypotheses instead of candidate_groups().
-Result run(const geodesic::DistanceOracle& source, const geodesic::DistanceOracle& target, std::vector<Anchor> anchors,
+// `anchors`: source vertex, its target vertex. `groups` (indices into anchors), when not empty, are the
+// hypotheses instead of candidate_groups().
+Result run(const geodesic::DistanceOracle& source, const geodesic::DistanceOracle& target, std::vector<VertexPair> anchors,
            const std::vector<int>& queries, const Options& options, const std::function<void()>& poll = {},
            const std::vector<std::vector<int>>& groups = {});
 

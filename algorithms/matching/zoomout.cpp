@@ -40,15 +40,15 @@ void check_vertices(const std::vector<int>& v, Eigen::Index n, const char* what)
       throw std::invalid_argument(std::string("zoomout: ") + what + " vertex " + std::to_string(x) + " out of range");
 }
 
-std::vector<int> sources_of(const std::vector<Pair>& pairs) {
+std::vector<int> sources_of(const std::vector<VertexPair>& pairs) {
   std::vector<int> s;
-  for (const Pair& p : pairs) s.push_back(p.source);
+  for (const VertexPair& p : pairs) s.push_back(p.source);
   return s;
 }
 
-std::vector<int> targets_of(const std::vector<Pair>& pairs) {
+std::vector<int> targets_of(const std::vector<VertexPair>& pairs) {
   std::vector<int> t;
-  for (const Pair& p : pairs) t.push_back(p.target);
+  for (const VertexPair& p : pairs) t.push_back(p.target);
   return t;
 }
 
@@ -108,7 +108,7 @@ Nearest nearest_both_ways(const Eigen::MatrixXd& points, const Eigen::MatrixXd& 
   return {nearest_rows(points, sites), nearest_rows(sites, points)};
 }
 
-Result refine(const Eigen::MatrixXd& phi_s, const Eigen::MatrixXd& phi_t, const std::vector<std::vector<Pair>>& hypotheses,
+Result refine(const Eigen::MatrixXd& phi_s, const Eigen::MatrixXd& phi_t, const std::vector<std::vector<VertexPair>>& hypotheses,
               const std::vector<int>& samples, const std::vector<int>& candidates, const std::vector<int>& queries,
               const Options& options, const std::function<void()>& stop, const std::vector<int>& starts) {
   schedule(options.k_start, options);  // checks the sizes

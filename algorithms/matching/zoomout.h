@@ -11,17 +11,14 @@
 // Only intrinsic quantities enter, so a map and its left-right mirror are refined alike.
 #pragma once
 
+#include "algorithms/geometry/vertex_pair.h"
+
 #include <Eigen/Core>
 
 #include <functional>
 #include <vector>
 
 namespace isoring::zoomout {
-
-struct Pair {
-  int source;
-  int target;
-};
 
 struct Options {
   int k_start = 4;          // basis size of the first functional map, fitted to the given pairs
@@ -68,7 +65,7 @@ int first_basis_size(const Options& options, int start);
 // `starts`, when not empty, gives each hypothesis its own number of runs (1 to options.starts), in place
 // of options.starts for all.
 // Throws std::invalid_argument on bad sizes or indices.
-Result refine(const Eigen::MatrixXd& phi_s, const Eigen::MatrixXd& phi_t, const std::vector<std::vector<Pair>>& hypotheses,
+Result refine(const Eigen::MatrixXd& phi_s, const Eigen::MatrixXd& phi_t, const std::vector<std::vector<VertexPair>>& hypotheses,
               const std::vector<int>& samples, const std::vector<int>& candidates, const std::vector<int>& queries,
               const Options& options, const std::function<void()>& stop = {}, const std::vector<int>& starts = {});
 

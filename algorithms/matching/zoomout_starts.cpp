@@ -15,14 +15,14 @@ namespace {
 // on 48 tosca5k pairs (docs/results.md).
 constexpr int kSecondRoundFirstBasis = 6;
 
-std::vector<Start> as_given(const std::vector<std::vector<zoomout::Pair>>& hypotheses) {
+std::vector<Start> as_given(const std::vector<std::vector<VertexPair>>& hypotheses) {
   std::vector<Start> given;
   for (size_t h = 0; h < hypotheses.size(); ++h) given.push_back({hypotheses[h], static_cast<int>(h), Part::whole});
   return given;
 }
 
 // Each map as it is and/or its matches whose local orientation agrees with the map's majority.
-void add_oriented_starts(Result& r, const std::vector<std::vector<zoomout::Pair>>& hypotheses, const Surface& source,
+void add_oriented_starts(Result& r, const std::vector<std::vector<VertexPair>>& hypotheses, const Surface& source,
                          const Surface& target, Orientation orientation, size_t enough) {
   r.voted = true;
   for (size_t h = 0; h < hypotheses.size(); ++h) {
@@ -32,7 +32,7 @@ void add_oriented_starts(Result& r, const std::vector<std::vector<zoomout::Pair>
       sv.push_back(q.source);
       tv.push_back(q.target);
     }
-    std::vector<zoomout::Pair> agree;
+    std::vector<VertexPair> agree;
     for (int i : orientation::agreeing(orientation::votes(source, target, sv, tv))) agree.push_back(pairs[i]);
     const bool usable = agree.size() >= enough;
     const bool differs = agree.size() < pairs.size();
@@ -47,7 +47,7 @@ void add_oriented_starts(Result& r, const std::vector<std::vector<zoomout::Pair>
 
 // Starts from regions of the first map: a map that is direct on one part of the shape and flipped on
 // another holds consistent regions.
-int add_region_starts(std::vector<Start>& starts, const std::vector<zoomout::Pair>& first, const Eigen::MatrixXd& vectors,
+int add_region_starts(std::vector<Start>& starts, const std::vector<VertexPair>& first, const Eigen::MatrixXd& vectors,
                       const Eigen::VectorXd& eigenvalues, const Options& options, size_t enough) {
   if (options.regions == 0) return 0;
   std::vector<int> vertices;
@@ -82,7 +82,7 @@ const char* part_note(Part part) {
   return "";
 }
 
-Result plan(const std::vector<std::vector<zoomout::Pair>>& hypotheses, const Surface& source, const Surface& target,
+Result plan(const std::vector<std::vector<VertexPair>>& hypotheses, const Surface& source, const Surface& target,
             const Eigen::MatrixXd& vectors, const Eigen::VectorXd& eigenvalues, const zoomout::Options& runs,
             const Options& options) {
   Result r;
@@ -133,7 +133,7 @@ Runs runs_of(const std::vector<Start>& starts, const zoomout::Options& runs) {
   return out;
 }
 
-std::vector<std::vector<zoomout::Pair>> second_round(const zoomout::Result& first_round, const std::vector<int>& samples,
+std::vector<std::vector<VertexPair>> second_round(const zoomout::Result& first_round, const std::vector<int>& samples,
                                                      const Surface& source, const Surface& target,
                                                      Direction direction, double margin,
                                                      const std::vector<int>& mirror,
@@ -146,9 +146,9 @@ std::vector<std::vector<zoomout::Pair>> second_round(const zoomout::Result& firs
       wrong_side.push_back(i);
   std::sort(wrong_side.begin(), wrong_side.end(),
             [&](size_t a, size_t b) { return r.start_residuals[a] < r.start_residuals[b]; });
-  std::vector<std::vector<zoomout::Pair>> twins;
+  std::vector<std::vector<VertexPair>> twins;
   for (size_t i = 0; i < std::min<size_t>(wrong_side.size(), 2); ++i) {
-    std::vector<zoomout::Pair> twin, target_twin;
+    std::vector<VertexPair> twin, target_twin;
     const auto& t = r.start_sample_targets[wrong_side[i]];
     for (size_t k = 0; k < samples.size(); ++k) {
       twin.push_back({mirror[static_cast<size_t>(samples[k])], t[k]});

@@ -32,7 +32,7 @@ enum class Orientation { any, agreeing, both };
 enum class Direction { direct, mirrored, either };
 
 struct Start {
-  std::vector<zoomout::Pair> pairs;
+  std::vector<VertexPair> pairs;
   int origin = 0;  // the given map it came from (-1: none, the descriptors' map)
   Part part = Part::whole;
   int runs = 0;    // first basis sizes tried from it (0: zoomout::Options::starts)
@@ -65,7 +65,7 @@ struct Result {
 // orientation on `source` and `target` and the first map's regions in the source's basis (`vectors`,
 // `eigenvalues`, one row per vertex). `runs` are the refinement's options: a part must be large enough
 // for every first basis size it is tried from, with room.
-Result plan(const std::vector<std::vector<zoomout::Pair>>& hypotheses, const Surface& source, const Surface& target,
+Result plan(const std::vector<std::vector<VertexPair>>& hypotheses, const Surface& source, const Surface& target,
             const Eigen::MatrixXd& vectors, const Eigen::VectorXd& eigenvalues, const zoomout::Options& runs,
             const Options& options);
 
@@ -83,7 +83,7 @@ void add_mirror_twins(std::vector<Start>& starts, const std::vector<int>& mirror
 
 // The pairs and the number of runs of each start, as zoomout::refine takes them.
 struct Runs {
-  std::vector<std::vector<zoomout::Pair>> hypotheses;
+  std::vector<std::vector<VertexPair>> hypotheses;
   std::vector<int> counts;
 };
 Runs runs_of(const std::vector<Start>& starts, const zoomout::Options& runs);
@@ -92,7 +92,7 @@ Runs runs_of(const std::vector<Start>& starts, const zoomout::Options& runs);
 // votes beyond `margin` on the side opposite `direction` (not either) are refined maps of the mirror
 // image; each gives two twins, composed with the source's symmetry (`mirror`) and with the target's
 // (`target_mirror`): where one shape's symmetry is poorly found, the other's may not be.
-std::vector<std::vector<zoomout::Pair>> second_round(const zoomout::Result& first_round, const std::vector<int>& samples,
+std::vector<std::vector<VertexPair>> second_round(const zoomout::Result& first_round, const std::vector<int>& samples,
                                                      const Surface& source, const Surface& target,
                                                      Direction direction, double margin,
                                                      const std::vector<int>& mirror,
