@@ -138,15 +138,9 @@ NodeType zoomout_node_type() {
     }
     // An empty map at the end adds no start.
     while (!hypotheses.empty() && hypotheses.back().empty()) hypotheses.pop_back();
-    std::vector<int> queries;
-    std::vector<const Match*> first;
-    if (!c->maps.empty())
-      for (const Match& m : c->maps.front()) {
-        queries.push_back(m.source_vertex);
-        first.push_back(&m);
-      }
     if (hypotheses.empty())
       throw NodeError("no matches to start from");
+    const std::vector<Match>& placed = c->maps.front();
     for (size_t h = 0; h < hypotheses.size(); ++h)
       if (static_cast<int>(hypotheses[h].size()) < o.k_start)
         throw NodeError(fmt::format("{} matches{} cannot fit a functional map of k_start = {} functions",
@@ -297,10 +291,10 @@ NodeType zoomout_node_type() {
     out->source = c->source;
     out->target = c->target;
     int moved = 0;
-    for (size_t q = 0; q < queries.size(); ++q) {
-      const int target = r.targets[static_cast<size_t>(queries[q])];
-      out->matches.push_back({queries[q], target, first[q]->score});
-      moved += target != first[q]->target_vertex;
+    for (const Match& m : placed) {
+      const int target = r.targets[static_cast<size_t>(m.source_vertex)];
+      out->matches.push_back({m.source_vertex, target, m.score});
+      moved += target != m.target_vertex;
     }
     auto dense = std::make_shared<Correspondences>();
     dense->source = c->source;
@@ -312,7 +306,7 @@ NodeType zoomout_node_type() {
         "{} runs, {} iterations up to {} functions over {} samples and {} target vertices; the run from "
         "hypothesis {}{} and {} functions won (residual {:.3f}, orientation vote {:+.2f}); {} of {} matches moved",
         r.start_residuals.size(), r.iterations, o.k_end, samples.size(), candidates.size(), winner_origin,
-        zoomout_starts::part_note(winner_part), r.winning_start, r.residual, orientation_vote, moved, queries.size()));
+        zoomout_starts::part_note(winner_part), r.winning_start, r.residual, orientation_vote, moved, placed.size()));
     ctx.metric("zoomout_residual", r.residual);
     ctx.metric("zoomout_moved", moved);
     ctx.metric("zoomout_start", r.winning_start);
