@@ -83,18 +83,18 @@ const char* part_note(Part part) {
 }
 
 Result plan(const std::vector<std::vector<VertexPair>>& hypotheses, const Surface& source, const Surface& target,
-            const Eigen::MatrixXd& vectors, const Eigen::VectorXd& eigenvalues, const zoomout::Options& runs,
+            const Eigen::MatrixXd& vectors, const Eigen::VectorXd& eigenvalues, const zoomout::Options& refinement,
             const Options& options) {
   Result r;
   // Enough pairs for every run's first fit, with room.
-  const size_t enough = static_cast<size_t>(zoomout::first_basis_size(runs, runs.starts - 1) + 4);
+  const size_t enough = static_cast<size_t>(zoomout::first_basis_size(refinement, refinement.starts - 1) + 4);
   if (options.orientation == Orientation::any || !options.faces_consistent)
     r.starts = as_given(hypotheses);
   else
     add_oriented_starts(r, hypotheses, source, target, options.orientation, enough);
   // A region is tried from k_start alone.
   r.regions = add_region_starts(r.starts, hypotheses.front(), vectors, eigenvalues, options,
-                                static_cast<size_t>(zoomout::first_basis_size(runs, 0) + 4));
+                                static_cast<size_t>(zoomout::first_basis_size(refinement, 0) + 4));
   return r;
 }
 
@@ -124,11 +124,11 @@ void add_mirror_twins(std::vector<Start>& starts, const std::vector<int>& mirror
   }
 }
 
-Runs runs_of(const std::vector<Start>& starts, const zoomout::Options& runs) {
+Runs runs_of(const std::vector<Start>& starts, const zoomout::Options& refinement) {
   Runs out;
   for (const Start& s : starts) {
     out.hypotheses.push_back(s.pairs);
-    out.counts.push_back(s.runs > 0 ? s.runs : runs.starts);
+    out.counts.push_back(s.runs > 0 ? s.runs : refinement.starts);
   }
   return out;
 }

@@ -61,12 +61,12 @@ struct Result {
   int regions = 0;                   // region starts made (the others repeat the first map or are too small)
 };
 
-// The starts from the given maps (the first preferred, each of at least runs.k_start pairs), their
-// orientation on `source` and `target` and the first map's regions in the source's basis (`vectors`,
-// `eigenvalues`, one row per vertex). `runs` are the refinement's options: a part must be large enough
-// for every first basis size it is tried from, with room.
+// The starts from the given maps (the first preferred, each of at least refinement.k_start pairs),
+// their orientation on `source` and `target` and the first map's regions in the source's basis
+// (`vectors`, `eigenvalues`, one row per vertex). `refinement` is zoomout::refine's options: a part must
+// be large enough for every first basis size it is tried from, with room.
 Result plan(const std::vector<std::vector<VertexPair>>& hypotheses, const Surface& source, const Surface& target,
-            const Eigen::MatrixXd& vectors, const Eigen::VectorXd& eigenvalues, const zoomout::Options& runs,
+            const Eigen::MatrixXd& vectors, const Eigen::VectorXd& eigenvalues, const zoomout::Options& refinement,
             const Options& options);
 
 // The start from a functional map `c` between the bases `phi_s` and `phi_t`: its point map of the
@@ -86,7 +86,7 @@ struct Runs {
   std::vector<std::vector<VertexPair>> hypotheses;
   std::vector<int> counts;
 };
-Runs runs_of(const std::vector<Start>& starts, const zoomout::Options& runs);
+Runs runs_of(const std::vector<Start>& starts, const zoomout::Options& refinement);
 
 // The second round's starts: the best-fitting two first-round runs whose final map of the `samples`
 // votes beyond `margin` on the side opposite `direction` (not either) are refined maps of the mirror
