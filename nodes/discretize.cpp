@@ -19,6 +19,9 @@ namespace {
 
 constexpr Input<Scores> kScores{"scores", "the eigenvector over the candidates"};
 constexpr Output<Correspondences> kCorrespondences{"correspondences", "matched source and target vertices"};
+constexpr Output<Hypotheses> kHypotheses{"hypotheses", "the same matches as hypotheses for a zoomout node: each "
+                                                       "consensus group one (method consensus, groups > 1), else the "
+                                                       "one map"};
 
 }  // namespace
 
@@ -29,7 +32,7 @@ NodeType discretize_node_type() {
   t.doc = "One-to-one correspondences from the eigenvector: Hungarian (max sum of entries) or greedy "
           "(Leordeanu-Hebert); optional IPFP refinement of x^T M x";
   t.inputs = {kScores};
-  t.outputs = {kCorrespondences};
+  t.outputs = {kCorrespondences, kHypotheses};
   t.params = {
       choice_param("method", "hungarian", {"hungarian", "greedy", "consensus"},
                    "hungarian or greedy: every feature matched one-to-one (thesis); consensus: the largest group of "
@@ -101,6 +104,7 @@ NodeType discretize_node_type() {
                                 s->vector[static_cast<int>(k)]});
           if (groups > 1) c->group.push_back(g);
         }
+      ctx.out(kHypotheses, hypotheses_of(*c));
       ctx.out(kCorrespondences, std::move(c));
       return;
     } else if (ipfp) {
@@ -130,14 +134,13 @@ NodeType discretize_node_type() {
       if (score < p.real("min_score") * top) continue;
       c->matches.push_back({a.source->vertices[i], a.target->vertices[j], score});
     }
+    ctx.out(kHypotheses, hypotheses_of(*c));
     ctx.out(kCorrespondences, std::move(c));
   };
-  t.persistence = persisted::one_output<Correspondences>(
-      persisted::write_correspondences, [](std::istream& in, const auto& inputs) {
-        const Affinity& a = *persisted::input<Scores>(inputs, 0)->affinity;
-        return persisted::read_correspondences(in, a.source->descriptor->geodesics->mesh,
-                                               a.target->descriptor->geodesics->mesh);
-      });
+  t.persistence = persisted::map_and_hypotheses([](const std::vector<Value>& inputs) {
+    const Affinity& a = *persisted::input<Scores>(inputs, 0)->affinity;
+    return std::pair{a.source->descriptor->geodesics->mesh, a.target->descriptor->geodesics->mesh};
+  });
   return t;
 }
 

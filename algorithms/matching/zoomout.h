@@ -11,17 +11,14 @@
 // Only intrinsic quantities enter, so a map and its left-right mirror are refined alike.
 #pragma once
 
+#include "algorithms/geometry/vertex_pair.h"
+
 #include <Eigen/Core>
 
 #include <functional>
 #include <vector>
 
 namespace isoring::zoomout {
-
-struct Pair {
-  int source;
-  int target;
-};
 
 struct Options {
   int k_start = 4;          // basis size of the first functional map, fitted to the given pairs
@@ -57,6 +54,9 @@ struct Result {
 // The basis sizes one run uses: first, first + step, ..., k_end.
 std::vector<int> schedule(int first, const Options& options);
 
+// The first basis size of a hypothesis's run number `start` (0, 1, ...): k_start, k_start + 2, ...
+int first_basis_size(const Options& options, int start);
+
 // phi_s, phi_t: the bases (one row per vertex, at least k_end columns). Each set of pairs is a map to
 // start from (at least one).
 // The iterations map `samples` (source vertices) onto `candidates` (target vertices); at the end each
@@ -65,7 +65,7 @@ std::vector<int> schedule(int first, const Options& options);
 // `starts`, when not empty, gives each hypothesis its own number of runs (1 to options.starts), in place
 // of options.starts for all.
 // Throws std::invalid_argument on bad sizes or indices.
-Result refine(const Eigen::MatrixXd& phi_s, const Eigen::MatrixXd& phi_t, const std::vector<std::vector<Pair>>& hypotheses,
+Result refine(const Eigen::MatrixXd& phi_s, const Eigen::MatrixXd& phi_t, const std::vector<std::vector<VertexPair>>& hypotheses,
               const std::vector<int>& samples, const std::vector<int>& candidates, const std::vector<int>& queries,
               const Options& options, const std::function<void()>& stop = {}, const std::vector<int>& starts = {});
 
