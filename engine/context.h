@@ -58,15 +58,6 @@ class NodeContext {
     outputs_[k] = Value{std::move(value), typeid(T)};
   }
 
-  template <class T>
-  std::shared_ptr<const T> in(const std::string& port) const {
-    return in(Input<T>{port.c_str(), ""});
-  }
-  template <class T>
-  void out(const std::string& port, std::shared_ptr<const T> value) {
-    out(Output<T>{port.c_str(), ""}, std::move(value));
-  }
-
   // A number or object that goes to metrics.json (and to a sweep's results table).
   void metric(const std::string& key, nlohmann::json value) { metrics_[key] = std::move(value); }
 

@@ -53,11 +53,6 @@ struct Input {
 };
 
 template <class T>
-PortSpec port(std::string name, std::string doc) {
-  return PortSpec{std::move(name), typeid(T), PortTypeName<T>::value, std::move(doc)};
-}
-
-template <class T>
 struct Output {
   const char* name;
   const char* doc;

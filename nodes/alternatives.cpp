@@ -8,16 +8,24 @@ namespace isoring::nodes {
 
 using namespace engine;
 
+namespace {
+
+constexpr Input<Correspondences> kFirst{"first", "hypothesis 0"};
+constexpr Input<Correspondences> kSecond{"second", "hypothesis 1"};
+constexpr Output<Hypotheses> kHypotheses{"correspondences", "both maps, the first preferred"};
+
+}  // namespace
+
 NodeType alternatives_node_type() {
   NodeType t;
   t.name = "alternatives";
   t.doc = "Passes two maps between the same meshes on as hypotheses for a zoomout node to choose from; the first "
           "one's source vertices are the ones zoomout places";
-  t.inputs = {port<Correspondences>("first", "hypothesis 0"), port<Correspondences>("second", "hypothesis 1")};
-  t.outputs = {port<Hypotheses>("correspondences", "both maps, the first preferred")};
+  t.inputs = {kFirst, kSecond};
+  t.outputs = {kHypotheses};
   t.run = [](NodeContext& ctx) {
-    auto a = ctx.in<Correspondences>("first");
-    auto b = ctx.in<Correspondences>("second");
+    auto a = ctx.in(kFirst);
+    auto b = ctx.in(kSecond);
     if (a->source != b->source || a->target != b->target)
       throw NodeError("the two maps must be between the same source and target meshes");
     if (!a->group.empty() || !b->group.empty())
@@ -27,7 +35,7 @@ NodeType alternatives_node_type() {
     out->target = a->target;
     out->maps = {a->matches, b->matches};
     ctx.info(fmt::format("{} and {} matches as two hypotheses", a->matches.size(), b->matches.size()));
-    ctx.out<Hypotheses>("correspondences", std::move(out));
+    ctx.out(kHypotheses, std::move(out));
   };
   return t;
 }

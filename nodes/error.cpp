@@ -50,6 +50,10 @@ ParamSpec truth_param(std::string name, std::string doc) {
   return p;
 }
 
+constexpr Input<Correspondences> kCorrespondences{"correspondences", "the matches"};
+constexpr Input<Geodesics> kGeodesics{"geodesics", "the target's geodesics, for the error distances"};
+constexpr Output<Metrics> kMetrics{"metrics", "the metrics and the per-correspondence errors"};
+
 }  // namespace
 
 NodeType error_node_type() {
@@ -57,9 +61,8 @@ NodeType error_node_type() {
   t.name = "error";
   t.doc = "Geodesic error of the correspondences on the target, against ground truth (identity, sym:FILE, "
           "vts:A.vts,B.vts); direct, left-right flipped and the best of both, over sqrt(target area)";
-  t.inputs = {port<Correspondences>("correspondences", "the matches"),
-              port<Geodesics>("geodesics", "the target's geodesics, for the error distances")};
-  t.outputs = {port<Metrics>("metrics", "the metrics and the per-correspondence errors")};
+  t.inputs = {kCorrespondences, kGeodesics};
+  t.outputs = {kMetrics};
   t.params = {
       truth_param("truth", "direct ground truth: identity, sym:FILE, vts:A.vts,B.vts, or empty"),
       truth_param("truth_sym", "left-right flipped ground truth, same forms (empty: none)"),
@@ -77,8 +80,8 @@ NodeType error_node_type() {
     for (const auto& m : *list) t.metrics.push_back({m.name, m.doc});
   for (const auto& m : map_error::benchmark_columns()) t.benchmark_columns.push_back(m.name);
   t.run = [](NodeContext& ctx) {
-    auto c = ctx.in<Correspondences>("correspondences");
-    auto g = ctx.in<Geodesics>("geodesics");
+    auto c = ctx.in(kCorrespondences);
+    auto g = ctx.in(kGeodesics);
     if (g->mesh != c->target && g->mesh->surface.n_vertices() != c->target->surface.n_vertices())
       throw NodeError("the geodesics are not those of the correspondences' target mesh");
     const Mesh& source = *c->source;
@@ -146,7 +149,7 @@ NodeType error_node_type() {
     for (const auto& [k, v] : m.items())
       if (!v.is_array()) ctx.metric(k, v);
     ctx.metric(prefix + "curve", m.contains(prefix + "curve") ? m[prefix + "curve"] : nlohmann::json::array());
-    ctx.out<Metrics>("metrics", std::move(metrics));
+    ctx.out(kMetrics, std::move(metrics));
   };
   t.persistence = persisted::one_output<Metrics>(persisted::write_metrics,
                                                  [](std::istream& in, const auto&) { return persisted::read_metrics(in); });

@@ -82,6 +82,9 @@ std::vector<Value> load_geodesics(std::istream& in, const std::vector<Value>& in
   return {Value{std::move(g), typeid(Geodesics)}};
 }
 
+constexpr Input<Mesh> kMesh{"mesh", "the mesh"};
+constexpr Output<Geodesics> kGeodesics{"geodesics", "distance oracle, with vicinities in local mode"};
+
 }  // namespace
 
 NodeType geodesic_node_type() {
@@ -90,8 +93,8 @@ NodeType geodesic_node_type() {
   t.doc = "Geodesic distance oracle: fast marching (Kimmel-Sethian with obtuse unfolding), exact (CGAL) or Dijkstra; "
           "local vicinities up to a radius, or the all-pairs map. Exact computes each vicinity with a full exact "
           "propagation (about 3 s per centre on 28k vertices): use it on small meshes";
-  t.inputs = {port<Mesh>("mesh", "the mesh")};
-  t.outputs = {port<Geodesics>("geodesics", "distance oracle, with vicinities in local mode")};
+  t.inputs = {kMesh};
+  t.outputs = {kGeodesics};
   t.params = {
       choice_param("method", "fmm", {"fmm", "exact", "dijkstra"}, "how distances are computed"),
       choice_param("mode", "local", {"local", "all_pairs"},
@@ -110,7 +113,7 @@ NodeType geodesic_node_type() {
   t.metrics = {{"map_mib", "mode: all_pairs: the distance map's size in MiB"},
                {"mean_vicinity", "mean vertices per vicinity"}};
   t.run = [](NodeContext& ctx) {
-    auto mesh = ctx.in<Mesh>("mesh");
+    auto mesh = ctx.in(kMesh);
     const Surface& s = mesh->surface;
     const std::string method = ctx.params().string("method");
     auto result = std::make_shared<Geodesics>();
@@ -154,7 +157,7 @@ NodeType geodesic_node_type() {
                            method, radius, result->balls.rows(), mean, result->balls.bytes() / (1024.0 * 1024.0)));
       ctx.metric("mean_vicinity", mean);
     }
-    ctx.out<Geodesics>("geodesics", std::move(result));
+    ctx.out(kGeodesics, std::move(result));
   };
   t.persistence = Persistence{save_geodesics, load_geodesics};
   return t;

@@ -14,15 +14,23 @@ namespace isoring::nodes {
 
 using namespace engine;
 
+namespace {
+
+constexpr Input<Correspondences> kCorrespondencesIn{"correspondences", "matches to use as anchors"};
+constexpr Input<Geodesics> kSource{"source", "source geodesics"};
+constexpr Input<Geodesics> kTarget{"target", "target geodesics"};
+constexpr Output<Correspondences> kCorrespondencesOut{"correspondences", "refined matches"};
+constexpr Output<Hypotheses> kHypotheses{"hypotheses", "the refined matches as the one hypothesis, for a zoomout node"};
+
+}  // namespace
+
 NodeType refine_node_type() {
   NodeType t;
   t.name = "refine";
   t.doc = "Keeps the best-fitting group of mutually consistent matches, then places source points on any target vertex by geodesic "
           "trilateration from the kept matches (beyond the thesis)";
-  t.inputs = {port<Correspondences>("correspondences", "matches to use as anchors"),
-              port<Geodesics>("source", "source geodesics"), port<Geodesics>("target", "target geodesics")};
-  t.outputs = {port<Correspondences>("correspondences", "refined matches"),
-               port<Hypotheses>("hypotheses", "the refined matches as the one hypothesis, for a zoomout node")};
+  t.inputs = {kCorrespondencesIn, kSource, kTarget};
+  t.outputs = {kCorrespondencesOut, kHypotheses};
   t.params = {
       choice_param("queries", "samples", {"anchors", "samples"},
                    "what is placed: the anchors' source vertices, or an even sample of the source"),
@@ -44,9 +52,9 @@ NodeType refine_node_type() {
                {"refine_cost", "mean placement cost of the placed vertices (lower is better)"},
                {"refine_hypotheses", "groups of anchors tried"}};
   t.run = [](NodeContext& ctx) {
-    auto c = ctx.in<Correspondences>("correspondences");
-    auto src = ctx.in<Geodesics>("source");
-    auto tgt = ctx.in<Geodesics>("target");
+    auto c = ctx.in(kCorrespondencesIn);
+    auto src = ctx.in(kSource);
+    auto tgt = ctx.in(kTarget);
     if (src->mesh != c->source || tgt->mesh != c->target)
       throw NodeError("the geodesics must be those of the correspondences' source and target meshes");
     const auto& p = ctx.params();
@@ -89,8 +97,8 @@ NodeType refine_node_type() {
     for (const auto& pl : r.placements) cost += pl.cost;
     ctx.metric("refine_cost", r.placements.empty() ? 0.0 : cost / r.placements.size());
     ctx.metric("refine_hypotheses", r.hypotheses);
-    ctx.out<Hypotheses>("hypotheses", hypotheses_of(*out));
-    ctx.out<Correspondences>("correspondences", std::move(out));
+    ctx.out(kHypotheses, hypotheses_of(*out));
+    ctx.out(kCorrespondencesOut, std::move(out));
   };
   t.persistence = persisted::map_and_hypotheses([](const std::vector<Value>& inputs) {
     auto c = persisted::input<Correspondences>(inputs, 0);

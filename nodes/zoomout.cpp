@@ -28,6 +28,12 @@ using zoomout_starts::Part;
 
 functional_map::Shape shape_of(const LaplaceBasis& b) { return {&b.mesh->surface, b.eigenvalues, b.vectors}; }
 
+constexpr Input<Hypotheses> kHypotheses{"correspondences", "the maps to start from: a discretize or refine node's hypotheses, or an alternatives node's two maps"};
+constexpr Input<LaplaceBasis> kSource{"source", "the source mesh's basis"};
+constexpr Input<LaplaceBasis> kTarget{"target", "the target mesh's basis"};
+constexpr Output<Correspondences> kCorrespondences{"correspondences", "the (first hypothesis's) source vertices, placed again"};
+constexpr Output<Correspondences> kDenseMap{"dense_map", "every source vertex, in vertex order, with its target vertex"};
+
 }  // namespace
 
 NodeType zoomout_node_type() {
@@ -36,13 +42,8 @@ NodeType zoomout_node_type() {
   t.doc =
       "Refines a map by ZoomOut (Melzi et al. 2019): functional maps in growing Laplace-Beltrami bases, each fitted to "
       "the point map the last one induces; the input's source vertices are placed again, on any target vertex";
-  t.inputs = {port<Hypotheses>("correspondences",
-                               "the maps to start from: a discretize or refine node's hypotheses, or an alternatives "
-                               "node's two maps"),
-              port<LaplaceBasis>("source", "the source mesh's basis"),
-              port<LaplaceBasis>("target", "the target mesh's basis")};
-  t.outputs = {port<Correspondences>("correspondences", "the (first hypothesis's) source vertices, placed again"),
-               port<Correspondences>("dense_map", "every source vertex, in vertex order, with its target vertex")};
+  t.inputs = {kHypotheses, kSource, kTarget};
+  t.outputs = {kCorrespondences, kDenseMap};
   t.params = {
       int_param("k_start", 4, "basis size of the first functional map, fitted to the input's matches", 1),
       int_param("k_end", 60, "basis size of the last (at most the bases' eigenpairs)", 1),
@@ -113,9 +114,9 @@ NodeType zoomout_node_type() {
     return std::nullopt;
   };
   t.run = [](NodeContext& ctx) {
-    auto c = ctx.in<Hypotheses>("correspondences");
-    auto bs = ctx.in<LaplaceBasis>("source");
-    auto bt = ctx.in<LaplaceBasis>("target");
+    auto c = ctx.in(kHypotheses);
+    auto bs = ctx.in(kSource);
+    auto bt = ctx.in(kTarget);
     if (bs->mesh != c->source || bt->mesh != c->target)
       throw NodeError("the bases must be those of the correspondences' source and target meshes");
     const auto& p = ctx.params();
@@ -323,8 +324,8 @@ NodeType zoomout_node_type() {
     ctx.metric("map_orientation", orientation_vote);
     ctx.metric("orientation_trusted", static_cast<int>(trusted));
     ctx.metric("direction_met", static_cast<int>(r.admissible_found));
-    ctx.out<Correspondences>("dense_map", std::move(dense));
-    ctx.out<Correspondences>("correspondences", std::move(out));
+    ctx.out(kDenseMap, std::move(dense));
+    ctx.out(kCorrespondences, std::move(out));
   };
   // The refined matches and the dense map, both between the input map's meshes.
   t.persistence = Persistence{
