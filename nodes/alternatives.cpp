@@ -12,7 +12,7 @@ namespace {
 
 constexpr Input<Correspondences> kFirst{"first", "hypothesis 0"};
 constexpr Input<Correspondences> kSecond{"second", "hypothesis 1"};
-constexpr Output<Hypotheses> kHypotheses{"correspondences", "both maps, the first preferred"};
+constexpr Output<Hypotheses> kHypotheses{"hypotheses", "both maps, the first preferred"};
 
 }  // namespace
 

@@ -28,7 +28,7 @@ using zoomout_starts::Part;
 
 functional_map::Shape shape_of(const LaplaceBasis& b) { return {&b.mesh->surface, b.eigenvalues, b.vectors}; }
 
-constexpr Input<Hypotheses> kHypotheses{"correspondences", "the maps to start from: a discretize or refine node's hypotheses, or an alternatives node's two maps"};
+constexpr Input<Hypotheses> kHypotheses{"hypotheses", "the maps to start from: a discretize or refine node's hypotheses, or an alternatives node's two maps"};
 constexpr Input<LaplaceBasis> kSource{"source", "the source mesh's basis"};
 constexpr Input<LaplaceBasis> kTarget{"target", "the target mesh's basis"};
 constexpr Output<Correspondences> kCorrespondences{"correspondences", "the (first hypothesis's) source vertices, placed again"};

@@ -429,7 +429,7 @@ TEST_CASE("contracts among params and across nodes are checked by validate, at t
                "  s: {type: spectral, in: {affinity: a.affinity}}\n",
        "nodes.x.params.method: method consensus needs geodesic distances among the features, and the affinity "
        "upstream has order first"},
-      {"  x: {type: zoomout, in: {correspondences: c.hypotheses, source: l.basis, target: l.basis}, "
+      {"  x: {type: zoomout, in: {hypotheses: c.hypotheses, source: l.basis, target: l.basis}, "
        "params: {k_start: 30, k_end: 20}}\n",
        chain + "  a: {type: affinity, in: {source: f.features, target: f.features}}\n"
                "  s: {type: spectral, in: {affinity: a.affinity}}\n  c: {type: discretize, in: {scores: s.scores}}\n"

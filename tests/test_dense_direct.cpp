@@ -304,7 +304,7 @@ TEST_CASE("export_dense_map: header source,target, one row per source vertex in 
   const std::string graph = testing::kSmallPairGraph +
                             "  lap_src:  {type: laplacian, in: {mesh: src.mesh}, params: {eigenpairs: 41}}\n"
                             "  lap_tgt:  {type: laplacian, in: {mesh: tgt.mesh}, params: {eigenpairs: 41}}\n"
-                            "  zoomout:  {type: zoomout, in: {correspondences: match.hypotheses, source: "
+                            "  zoomout:  {type: zoomout, in: {hypotheses: match.hypotheses, source: "
                             "lap_src.basis, target: lap_tgt.basis}, params: {k_end: 30, step: 3, fmap_k: 20}}\n"
                             "  export:   {type: export_dense_map, in: {map: zoomout.dense_map}}\n";
   auto run = testing::run_snippet(graph, {}, 0, dir / "run");

@@ -178,7 +178,7 @@ TEST_CASE("graph files: each ablation is graphs/paper.yaml with one change") {
       std::vector<std::string> want = inputs_of(paper, node);
       if (stem == "no_refine")
         for (auto& in : want)
-          if (in == "correspondences=starts.correspondences") in = "correspondences=match.hypotheses";
+          if (in == "hypotheses=starts.hypotheses") in = "hypotheses=match.hypotheses";
       CHECK_MESSAGE(inputs_of(ablation, other) == want, (where + ": its inputs differ from graphs/paper.yaml's"));
     }
     const size_t expected_nodes = paper.nodes.size() - (stem == "no_refine" ? 2 : 0);

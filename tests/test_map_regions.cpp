@@ -130,7 +130,7 @@ TEST_CASE("zoomout node: each region of the first map is one more run, from k_st
       "target: geo_tgt.geodesics}, params: {spacing: 0.06}}\n"
       "  lap_src:  {type: laplacian, in: {mesh: src.mesh}, params: {eigenpairs: 30}}\n"
       "  lap_tgt:  {type: laplacian, in: {mesh: tgt.mesh}, params: {eigenpairs: 30}}\n"
-      "  zoomout:  {type: zoomout, in: {correspondences: refine.hypotheses, source: lap_src.basis, "
+      "  zoomout:  {type: zoomout, in: {hypotheses: refine.hypotheses, source: lap_src.basis, "
       "target: lap_tgt.basis}, params: {k_end: 30, step: 2, orientation: any, regions: 3, descriptor_start: false, "
       "flipped_starts: false, direction: either}}\n"
       "  zo_error: {type: error, in: {correspondences: zoomout.correspondences, geodesics: geo_tgt.geodesics}, "

@@ -129,7 +129,7 @@ TEST_CASE("zoomout node: orientation agreeing starts from the majority part and 
                             "target: geo_tgt.geodesics}, params: {spacing: 0.06}}\n"
                             "  lap_src:  {type: laplacian, in: {mesh: src.mesh}, params: {eigenpairs: 30}}\n"
                             "  lap_tgt:  {type: laplacian, in: {mesh: tgt.mesh}, params: {eigenpairs: 30}}\n"
-                            "  zoomout:  {type: zoomout, in: {correspondences: refine.hypotheses, source: lap_src.basis, "
+                            "  zoomout:  {type: zoomout, in: {hypotheses: refine.hypotheses, source: lap_src.basis, "
                             "target: lap_tgt.basis}, params: {k_end: 30, step: 2, orientation: agreeing, regions: 0, "
                             "descriptor_start: false, flipped_starts: false, direction: either}}\n"
                             "  zo_error: {type: error, in: {correspondences: zoomout.correspondences, geodesics: geo_tgt.geodesics}, "
@@ -176,7 +176,7 @@ TEST_CASE("zoomout node: a mesh with half its faces turned over is re-oriented a
   const std::string graph = testing::kSmallPairGraph +
                             "  lap_src:  {type: laplacian, in: {mesh: src.mesh}, params: {eigenpairs: 30}}\n"
                             "  lap_tgt:  {type: laplacian, in: {mesh: tgt.mesh}, params: {eigenpairs: 30}}\n"
-                            "  zoomout:  {type: zoomout, in: {correspondences: match.hypotheses, source: lap_src.basis, "
+                            "  zoomout:  {type: zoomout, in: {hypotheses: match.hypotheses, source: lap_src.basis, "
                             "target: lap_tgt.basis}, params: {k_end: 30, step: 2, orientation: both}}\n";
   auto flipped = testing::run_snippet(graph, {"src.path=" + file.string()});
   REQUIRE_MESSAGE(flipped.result.ok, flipped.result.error);

@@ -35,7 +35,7 @@ const char* kEveryKeptNode = R"(nodes:
   refine:   {type: refine, in: {correspondences: match.correspondences, source: geo_src.geodesics, target: geo_tgt.geodesics}}
   lap_src:  {type: laplacian, in: {mesh: dec_src.mesh}, params: {eigenpairs: 16}}
   lap_tgt:  {type: laplacian, in: {mesh: dec_tgt.mesh}, params: {eigenpairs: 16}}
-  zoomout:  {type: zoomout, in: {correspondences: refine.hypotheses, source: lap_src.basis, target: lap_tgt.basis}, params: {k_start: 4, k_end: 16}}
+  zoomout:  {type: zoomout, in: {hypotheses: refine.hypotheses, source: lap_src.basis, target: lap_tgt.basis}, params: {k_start: 4, k_end: 16}}
   error:    {type: error, in: {correspondences: zoomout.dense_map, geodesics: geo_tgt.geodesics}, params: {truth: identity}}
 )";
 

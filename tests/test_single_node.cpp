@@ -32,7 +32,7 @@ TEST_CASE("single node: alternatives passes two maps on as hypotheses, and refus
   SingleNode both("alternatives");
   both.input<Correspondences>("first", map_of(mesh, 10, 0)).input<Correspondences>("second", map_of(mesh, 4, 1));
   REQUIRE(both.run().ok);
-  const auto hypotheses = both.output<Hypotheses>("correspondences");
+  const auto hypotheses = both.output<Hypotheses>("hypotheses");
   REQUIRE(hypotheses->maps.size() == 2);
   CHECK(hypotheses->maps[0].size() == 10);
   REQUIRE(hypotheses->maps[1].size() == 4);
@@ -45,7 +45,7 @@ TEST_CASE("single node: alternatives passes two maps on as hypotheses, and refus
   nested.input<Correspondences>("first", grouped).input<Correspondences>("second", map_of(mesh, 4, 0));
   CHECK_FALSE(nested.run().ok);
   CHECK(nested.outcome().error.find("already holds hypotheses") != std::string::npos);
-  CHECK_FALSE(nested.output<Hypotheses>("correspondences"));
+  CHECK_FALSE(nested.output<Hypotheses>("hypotheses"));
   // The same groups as hypotheses, group 0 first, as a discretize node gives them.
   const auto split = hypotheses_of(*grouped);
   REQUIRE(split->maps.size() == 2);

@@ -69,7 +69,7 @@ struct TwoStarts {
 std::string zoomout_nodes(const std::string& start) {
   return "  lap_src:  {type: laplacian, in: {mesh: src.mesh}, params: {eigenpairs: 30}}\n"
          "  lap_tgt:  {type: laplacian, in: {mesh: tgt.mesh}, params: {eigenpairs: 30}}\n"
-         "  zoomout:  {type: zoomout, in: {correspondences: " + start +
+         "  zoomout:  {type: zoomout, in: {hypotheses: " + start +
          ", source: lap_src.basis, target: lap_tgt.basis}, params: {k_end: 30, step: 2}}\n"
          "  zo_error: {type: error, in: {correspondences: zoomout.correspondences, geodesics: geo_tgt.geodesics}, "
          "params: {truth: identity}}\n";
@@ -345,10 +345,10 @@ TEST_CASE("alternatives node: two maps as hypotheses, zoomout placing the first 
   if (skipped_without_spectra()) return;
   const std::string graph = testing::kSmallPairGraph +
                             "  shuffled: {type: alternatives, in: {first: match.correspondences, second: match.correspondences}}\n" +
-                            zoomout_nodes("shuffled.correspondences");
+                            zoomout_nodes("shuffled.hypotheses");
   auto run = testing::run_snippet(graph);
   REQUIRE_MESSAGE(run.result.ok, run.result.error);
-  const auto both = run.output<Hypotheses>("shuffled", "correspondences");
+  const auto both = run.output<Hypotheses>("shuffled", "hypotheses");
   const auto one = run.output<Correspondences>("match", "correspondences");
   REQUIRE(both->maps.size() == 2);
   CHECK(both->maps[0].size() == one->matches.size());
@@ -362,16 +362,16 @@ TEST_CASE("alternatives node: two maps as hypotheses, zoomout placing the first 
   CHECK_THROWS_WITH(testing::run_snippet(testing::kSmallPairGraph +
                                          "  shuffled: {type: alternatives, in: {first: match.correspondences, second: "
                                          "match.correspondences}}\n"
-                                         "  wrong: {type: error, in: {correspondences: shuffled.correspondences, "
+                                         "  wrong: {type: error, in: {correspondences: shuffled.hypotheses, "
                                          "geodesics: geo_tgt.geodesics}}\n"),
-                    doctest::Contains("type mismatch: shuffled.correspondences gives Hypotheses"));
+                    doctest::Contains("type mismatch: shuffled.hypotheses gives Hypotheses"));
 }
 
 TEST_CASE("laplacian and zoomout nodes refuse bad params, naming the problem") {
   const std::string base = testing::kSmallPairGraph + R"(
   lap_src:  {type: laplacian, in: {mesh: src.mesh}, params: {eigenpairs: 20}}
   lap_tgt:  {type: laplacian, in: {mesh: tgt.mesh}, params: {eigenpairs: 20}}
-  zoomout:  {type: zoomout, in: {correspondences: match.hypotheses, source: lap_src.basis, target: lap_tgt.basis}, params: {k_end: 20}}
+  zoomout:  {type: zoomout, in: {hypotheses: match.hypotheses, source: lap_src.basis, target: lap_tgt.basis}, params: {k_end: 20}}
 )";
   auto failing = [&](const std::vector<std::string>& overrides) {
     auto run = testing::run_snippet(base, overrides);
