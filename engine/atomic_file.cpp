@@ -28,7 +28,6 @@ std::filesystem::path temporary_name(const std::filesystem::path& target) {
   return target.parent_path() / name;
 }
 
-
 // The temporary file is created here, exclusively and not through a link, before the stream opens it:
 // a link planted under the temporary name cannot redirect the write.
 std::filesystem::path create_temporary(const std::filesystem::path& target) {
@@ -76,7 +75,8 @@ void refuse_links_below(const std::filesystem::path& dir, const std::filesystem:
     at /= part;
     std::error_code ec;
     if (std::filesystem::is_symlink(std::filesystem::symlink_status(at, ec)))
-      throw std::runtime_error(at.string() + " is a symbolic link; isoring does not write through links in a run folder");
+      throw std::runtime_error(at.string() +
+                               " is a symbolic link; isoring does not write through links in a run folder");
   }
 }
 

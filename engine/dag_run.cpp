@@ -46,7 +46,8 @@ void run_dag(const std::vector<std::vector<int>>& producers, const std::function
       if (p < 0 || static_cast<size_t>(p) >= preds.size() || static_cast<size_t>(p) == i)
         throw std::invalid_argument("run_dag: node " + std::to_string(i) + " has producer " + std::to_string(p) +
                                     ", not another node of the graph");
-  if (!topological_order(preds).cycle.empty()) throw std::invalid_argument("run_dag: the graph has a cycle; its nodes could never run");
+  if (!topological_order(preds).cycle.empty())
+    throw std::invalid_argument("run_dag: the graph has a cycle; its nodes could never run");
   using Node = tbb::flow::continue_node<tbb::flow::continue_msg>;
   tbb::flow::graph g;
   std::vector<std::unique_ptr<Node>> nodes;

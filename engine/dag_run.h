@@ -18,11 +18,10 @@ namespace isoring::engine {
 std::vector<unsigned> chain_priorities(const std::vector<std::vector<int>>& producers);
 
 // Calls task(i) for every node, each after all of its producers' tasks returned. Throws
-// std::invalid_argument, before running anything, for a producer that is not another node or a cycle. Among ready nodes, a
-// higher `priorities[i]` goes first; empty: no priorities (oneTBB's own order, which finishes a branch
-// it has started before it starts another, but picks among ready branches last first).
-// An exception thrown by a task cancels the nodes not yet started and is rethrown here once the running
-// ones have finished.
+// std::invalid_argument, before running anything, for a producer that is not another node or a cycle. Among ready
+// nodes, a higher `priorities[i]` goes first; empty: no priorities (oneTBB's own order, which finishes a branch it has
+// started before it starts another, but picks among ready branches last first). An exception thrown by a task cancels
+// the nodes not yet started and is rethrown here once the running ones have finished.
 void run_dag(const std::vector<std::vector<int>>& producers, const std::function<void(size_t)>& task,
              const std::vector<unsigned>& priorities = {});
 

@@ -33,10 +33,10 @@ std::string describe_node_type(const NodeType& t) {
   if (t.params.empty()) out += "  (none)\n";
   for (const auto& p : t.params) {
     std::string range = p.range_text();
-    out += fmt::format("  {:<14} {:<8} default {}{}\n      {}\n", p.name, kind_name(p.kind),
-                       p.kind == ParamKind::string && to_string(p.default_value).empty() ? "\"\""
-                                                                                       : to_string(p.default_value),
-                       range.empty() ? "" : ", " + range, p.doc);
+    out += fmt::format(
+        "  {:<14} {:<8} default {}{}\n      {}\n", p.name, kind_name(p.kind),
+        p.kind == ParamKind::string && to_string(p.default_value).empty() ? "\"\"" : to_string(p.default_value),
+        range.empty() ? "" : ", " + range, p.doc);
   }
   out += "\nmetrics:\n";
   if (t.metrics.empty()) out += "  (none)\n";

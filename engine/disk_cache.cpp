@@ -149,7 +149,9 @@ void DiskCache::save(const GraphNode& node, const std::string& key, const NodeOu
     node.type->persistence->save(outcome.outputs, payload);
     const std::string body = std::move(payload).str();
     AtomicFile file(path_of(key));
-    file.stream() << header(node, key) << "\n" << "sha256 " << sha256_hex(body) << " " << body.size() << "\n" << body;
+    file.stream() << header(node, key) << "\n"
+                  << "sha256 " << sha256_hex(body) << " " << body.size() << "\n"
+                  << body;
     file.commit();
     if (max_bytes_ > 0) prune(max_bytes_);
   } catch (const std::exception& e) {

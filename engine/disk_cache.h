@@ -1,7 +1,7 @@
 // The on-disk cache: outputs of node types that declare Persistence (every node that computes
-// something, save loading a file and writing one), one file per key in a folder, written atomically, so a later run or sweep with the same key
-// reads them instead of recomputing. An unreadable or stale entry is a miss with a warning, never an
-// error. The folder can be bounded: past the bound, the least recently used entries are removed.
+// something, save loading a file and writing one), one file per key in a folder, written atomically, so a later run or
+// sweep with the same key reads them instead of recomputing. An unreadable or stale entry is a miss with a warning,
+// never an error. The folder can be bounded: past the bound, the least recently used entries are removed.
 #pragma once
 
 #include "engine/log.h"

@@ -18,10 +18,10 @@
 namespace isoring::engine {
 
 struct RunOptions {
-  int threads = 0;                    // 0: all cores; results never depend on it
-  std::filesystem::path run_dir;      // empty: no run folder
-  std::string command_line;           // recorded in the run folder
-  Log* log = nullptr;                 // nullptr: a quiet log
+  int threads = 0;                          // 0: all cores; results never depend on it
+  std::filesystem::path run_dir;            // empty: no run folder
+  std::string command_line;                 // recorded in the run folder
+  Log* log = nullptr;                       // nullptr: a quiet log
   const std::atomic<bool>* stop = nullptr;  // set by a signal handler to stop early
   const class DiskCache* cache = nullptr;   // nodes that persist are read from / kept in it
   double memory_budget_mib = 0;             // the whole process's budget (--memory-budget); 0: none
@@ -31,7 +31,7 @@ struct NodeRecord {
   std::string id;
   std::string type;
   NodeState status = NodeState::pending;
-  std::string reused;              // "" when computed here, else where it came from ("disk", "memory")
+  std::string reused;  // "" when computed here, else where it came from ("disk", "memory")
   double seconds = 0.0;
   std::string error;
   nlohmann::json metrics = nlohmann::json::object();
@@ -40,10 +40,10 @@ struct NodeRecord {
 
 struct RunResult {
   bool ok = false;
-  std::string error;        // "node 'x' (type): message" when a node failed
-  std::string failed_node;  // id of the node that failed
-  std::vector<NodeRecord> nodes;           // in graph order
-  std::vector<std::vector<Value>> outputs; // [node][output port]
+  std::string error;                        // "node 'x' (type): message" when a node failed
+  std::string failed_node;                  // id of the node that failed
+  std::vector<NodeRecord> nodes;            // in graph order
+  std::vector<std::vector<Value>> outputs;  // [node][output port]
   nlohmann::json metrics = nlohmann::json::object();
   double seconds = 0.0;
 
@@ -53,7 +53,8 @@ struct RunResult {
     if (i < 0) return nullptr;
     const auto& outs = graph.nodes[i].type->outputs;
     for (size_t k = 0; k < outs.size(); ++k)
-      if (outs[k].name == port && outputs[i][k].type == typeid(T)) return std::static_pointer_cast<const T>(outputs[i][k].data);
+      if (outs[k].name == port && outputs[i][k].type == typeid(T))
+        return std::static_pointer_cast<const T>(outputs[i][k].data);
     return nullptr;
   }
 };

@@ -33,7 +33,7 @@ struct SweepReport {
 };
 
 struct FolderReports {
-  std::function<void(const RunReport&)> run;      // writes the run's report files into report.dir
+  std::function<void(const RunReport&)> run;  // writes the run's report files into report.dir
   std::function<void(const std::filesystem::path& dir, const SweepReport&)> sweep;  // into the sweep folder
 };
 

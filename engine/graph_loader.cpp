@@ -28,7 +28,7 @@ std::string tab_hint(const std::string& text) {
     if (text[i] == '\n') {
       ++line;
     } else if (text[i] == '\t' && (i == 0 || text.find_last_not_of(" \t", i - 1) == std::string::npos ||
-                                    text[text.find_last_not_of(" \t", i - 1)] == '\n')) {
+                                   text[text.find_last_not_of(" \t", i - 1)] == '\n')) {
       return fmt::format("; line {} is indented with a tab, and YAML indents with spaces only", line);
     }
   }
@@ -37,11 +37,16 @@ std::string tab_hint(const std::string& text) {
 
 std::string node_kind(const YAML::Node& n) {
   switch (n.Type()) {
-    case YAML::NodeType::Map: return "a mapping";
-    case YAML::NodeType::Sequence: return "a list";
-    case YAML::NodeType::Scalar: return "a scalar";
-    case YAML::NodeType::Null: return "nothing";
-    default: return "an undefined value";
+    case YAML::NodeType::Map:
+      return "a mapping";
+    case YAML::NodeType::Sequence:
+      return "a list";
+    case YAML::NodeType::Scalar:
+      return "a scalar";
+    case YAML::NodeType::Null:
+      return "nothing";
+    default:
+      return "an undefined value";
   }
 }
 
@@ -120,9 +125,9 @@ class Loader {
   std::map<std::string, std::map<std::string, std::string>> param_overrides_;
   std::vector<std::pair<std::string, std::string>> node_overrides_;  // (node id, param) to check once nodes are known
   // Gathered while reading the nodes, used once all are known.
-  std::vector<std::vector<PendingInput>> pending_;                // per node, its inputs as written
-  std::vector<std::string> ids_;                                  // in file order
-  std::map<std::string, std::string> output_files_;               // file name -> the param that writes it
+  std::vector<std::vector<PendingInput>> pending_;                            // per node, its inputs as written
+  std::vector<std::string> ids_;                                              // in file order
+  std::map<std::string, std::string> output_files_;                           // file name -> the param that writes it
   std::map<std::string, std::map<std::string, SourceLocation>> param_where_;  // node -> param -> where set
 };
 
@@ -178,7 +183,8 @@ void Loader::parse_overrides(const std::vector<std::string>& overrides) {
         std::vector<std::string> names;
         for (const auto& [k, _] : vars_) names.push_back(k);
         fail(where, key,
-             fmt::format("unknown var \"{}\"{}; a node param is set as NODE.PARAM=VALUE", key, did_you_mean(key, names)));
+             fmt::format("unknown var \"{}\"{}; a node param is set as NODE.PARAM=VALUE", key,
+                         did_you_mean(key, names)));
       }
       it->second = Located{value, where, "command line"};
     } else {
@@ -235,7 +241,9 @@ YAML::Node Loader::parse_document(const std::string& text) const {
   const YAML::Node& doc = root;
   if (!doc.IsDefined() || doc.IsNull())
     fail(SourceLocation{file_, 1, 1}, "", "the graph file is empty; expected a mapping with a \"nodes\" key");
-  if (!doc.IsMap()) fail(doc, "", "expected a mapping at the top level (graph, description, vars, nodes, sweep), got " + node_kind(doc));
+  if (!doc.IsMap())
+    fail(doc, "",
+         "expected a mapping at the top level (graph, description, vars, nodes, sweep), got " + node_kind(doc));
   // `sweep` is read by plan_sweep (sweep_plan.h); a plain run ignores it.
   check_keys(doc, "", {"graph", "description", "vars", "nodes", "sweep"});
   return doc;
@@ -365,7 +373,8 @@ void Loader::bind_inputs(Graph& graph) const {
     GraphNode& node = graph.nodes[i];
     const std::string path = "nodes." + node.id;
     for (const auto& spec : node.type->inputs) {
-      auto p = std::find_if(pending_[i].begin(), pending_[i].end(), [&](const PendingInput& x) { return x.port == spec.name; });
+      auto p = std::find_if(pending_[i].begin(), pending_[i].end(),
+                            [&](const PendingInput& x) { return x.port == spec.name; });
       if (p == pending_[i].end())
         fail(node.where, path + ".in",
              fmt::format("missing input \"{}\" ({}) of node type {}", spec.name, spec.type_name, node.type->name));
@@ -396,7 +405,6 @@ void Loader::bind_inputs(Graph& graph) const {
       node.inputs.push_back(InputBinding{spec.name, producer, producer_port, port_index});
     }
   }
-
 }
 
 void Loader::sort_nodes(Graph& graph) const {
@@ -421,7 +429,6 @@ void Loader::sort_nodes(Graph& graph) const {
   for (auto& node : sorted)
     for (auto& in : node.inputs) in.producer = new_index[in.producer];
   graph.nodes = std::move(sorted);
-
 }
 
 void Loader::check_contracts(const Graph& graph) const {
@@ -450,9 +457,11 @@ std::string read_graph_file(const std::string& path) {
     throw GraphError(SourceLocation{path, 0, 0}, "", "is a FIFO (named pipe), not a graph file; give a regular file");
   if (!std::filesystem::is_regular_file(path, ec))
     throw GraphError(SourceLocation{path, 0, 0}, "", "is not a regular file (a device or a socket), not a graph file");
-  if (const auto size = std::filesystem::file_size(path, ec); !ec && size > static_cast<std::uintmax_t>(kMaxGraphFileBytes))
-    throw GraphError(SourceLocation{path, 0, 0}, "",
-                     fmt::format("the graph file has {} bytes, over the limit of {} MiB", size, kMaxGraphFileBytes >> 20));
+  if (const auto size = std::filesystem::file_size(path, ec);
+      !ec && size > static_cast<std::uintmax_t>(kMaxGraphFileBytes))
+    throw GraphError(
+        SourceLocation{path, 0, 0}, "",
+        fmt::format("the graph file has {} bytes, over the limit of {} MiB", size, kMaxGraphFileBytes >> 20));
   std::ifstream in(path, std::ios::binary);
   if (!in) throw GraphError(SourceLocation{path, 0, 0}, "", "cannot open the graph file");
   std::ostringstream text;

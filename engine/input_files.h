@@ -20,7 +20,7 @@ struct InputFile {
   std::string path;      // as the param gives it
   std::string absolute;  // made absolute against the working directory
   std::string sha256;
-  std::string used_by;   // the first "node.param" that names it
+  std::string used_by;  // the first "node.param" that names it
 };
 
 // The existing input files of the graphs, each once, in the order first named. Output-file params

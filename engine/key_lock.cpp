@@ -30,7 +30,8 @@ std::string read_note(int fd) {
 
 // Whether `fd` is still the file at `path` (its holder removes the file before releasing the lock).
 bool still_there(int fd, const std::filesystem::path& path) {
-  struct stat open_file {}, named {};
+  struct stat open_file {
+  }, named{};
   return ::fstat(fd, &open_file) == 0 && ::lstat(path.c_str(), &named) == 0 && open_file.st_dev == named.st_dev &&
          open_file.st_ino == named.st_ino;
 }

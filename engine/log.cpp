@@ -18,8 +18,9 @@ void Log::open_file(const std::filesystem::path& path) {
   const int fd = ::open(path.c_str(), O_WRONLY | O_APPEND | O_CREAT | O_NOFOLLOW | O_CLOEXEC, 0644);
   if (fd < 0)
     throw std::runtime_error("cannot write " + path.string() + ": " +
-                             (errno == ELOOP ? std::string("it is a symbolic link, which isoring does not write through")
-                                             : std::strerror(errno)));
+                             (errno == ELOOP
+                                  ? std::string("it is a symbolic link, which isoring does not write through")
+                                  : std::strerror(errno)));
   std::lock_guard lock(mutex_);
   if (fd_ >= 0) ::close(fd_);
   fd_ = fd;

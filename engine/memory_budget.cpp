@@ -18,9 +18,10 @@ std::string memory_budget_problem(double need_mib, double budget_mib, const std:
   if (budget_mib <= 0) return "";
   const double held = resident_mib();
   if (held + need_mib <= budget_mib) return "";
-  return fmt::format("{} needs about {:.0f} MiB and the process holds {:.0f} MiB already, over --memory-budget {:.0f} "
-                     "MiB; raise the budget, or make the input smaller (fewer vertices, features or eigenpairs)",
-                     what, need_mib, held, budget_mib);
+  return fmt::format(
+      "{} needs about {:.0f} MiB and the process holds {:.0f} MiB already, over --memory-budget {:.0f} "
+      "MiB; raise the budget, or make the input smaller (fewer vertices, features or eigenpairs)",
+      what, need_mib, held, budget_mib);
 }
 
 }  // namespace isoring::engine

@@ -37,8 +37,8 @@ NodeOutcome run_node(const GraphNode& node, std::vector<Value> inputs, Log& log,
 }
 
 NodeOutcome run_node_cached(const GraphNode& node, const std::string& key, std::vector<Value> inputs, Log& log,
-                            const std::filesystem::path& run_dir, const std::atomic<bool>* stop,
-                            const DiskCache* disk, double memory_budget_mib) {
+                            const std::filesystem::path& run_dir, const std::atomic<bool>* stop, const DiskCache* disk,
+                            double memory_budget_mib) {
   if (disk)
     if (auto cached = disk->load(node, key, inputs, log)) return std::move(*cached);
   // Processes sharing the folder (the ranks of an MPI sweep) compute an entry once: the others wait

@@ -14,11 +14,16 @@ enum class NodeState {
 
 constexpr const char* to_string(NodeState s) {
   switch (s) {
-    case NodeState::pending: return "pending";
-    case NodeState::ok: return "ok";
-    case NodeState::failed: return "failed";
-    case NodeState::skipped: return "skipped";
-    case NodeState::cancelled: return "cancelled";
+    case NodeState::pending:
+      return "pending";
+    case NodeState::ok:
+      return "ok";
+    case NodeState::failed:
+      return "failed";
+    case NodeState::skipped:
+      return "skipped";
+    case NodeState::cancelled:
+      return "cancelled";
   }
   return "unknown";
 }

@@ -10,11 +10,16 @@ namespace isoring::engine {
 
 std::string kind_name(ParamKind kind) {
   switch (kind) {
-    case ParamKind::integer: return "integer";
-    case ParamKind::real: return "number";
-    case ParamKind::boolean: return "boolean";
-    case ParamKind::string: return "string";
-    case ParamKind::choice: return "choice";
+    case ParamKind::integer:
+      return "integer";
+    case ParamKind::real:
+      return "number";
+    case ParamKind::boolean:
+      return "boolean";
+    case ParamKind::string:
+      return "string";
+    case ParamKind::choice:
+      return "choice";
   }
   return "?";
 }
@@ -85,7 +90,8 @@ std::variant<ParamValue, std::string> parse_param(const ParamSpec& spec, const s
       if (text == "true" || text == "yes" || text == "on") return ParamValue{true};
       if (text == "false" || text == "no" || text == "off") return ParamValue{false};
       return fmt::format("expected true or false, got \"{}\"", text);
-    case ParamKind::string: return ParamValue{text};
+    case ParamKind::string:
+      return ParamValue{text};
     case ParamKind::choice:
       for (const auto& c : spec.choices)
         if (c == text) return ParamValue{text};

@@ -28,10 +28,10 @@ struct Value {
 template <class T>
 struct PortTypeName;
 
-#define ISORING_PORT_TYPE(T, NAME)                          \
-  template <>                                               \
-  struct isoring::engine::PortTypeName<T> {                 \
-    static constexpr const char* value = NAME;              \
+#define ISORING_PORT_TYPE(T, NAME)             \
+  template <>                                  \
+  struct isoring::engine::PortTypeName<T> {    \
+    static constexpr const char* value = NAME; \
   }
 
 struct PortSpec {
@@ -125,12 +125,12 @@ class Registry {
 // Registers a node type of one's own in the global registry at static-initialization time (the
 // built-in ones are listed in nodes/builtin.cpp instead):
 //   ISORING_REGISTER_NODE(scale_node_type);   // a function returning NodeType
-#define ISORING_REGISTER_NODE(factory)                                              \
-  namespace {                                                                      \
-  const bool isoring_registered_##factory = [] {                                   \
-    ::isoring::engine::Registry::global().add(factory());                          \
-    return true;                                                                   \
-  }();                                                                             \
+#define ISORING_REGISTER_NODE(factory)                    \
+  namespace {                                             \
+  const bool isoring_registered_##factory = [] {          \
+    ::isoring::engine::Registry::global().add(factory()); \
+    return true;                                          \
+  }();                                                    \
   }
 
 // Helpers to declare params tersely in node files.

@@ -64,11 +64,12 @@ void RunFolder::finish(const RunResult& result) {
   metrics["timings"] = timings;
   metrics["total_seconds"] = result.seconds;
   write_file_atomically(dir_ / "metrics.json", dump_json(metrics, 2) + "\n");
-  if (const auto& write_report = folder_reports().run) write_report(RunReport{graph_name_, description_, command_line_, dir_, &result});
+  if (const auto& write_report = folder_reports().run)
+    write_report(RunReport{graph_name_, description_, command_line_, dir_, &result});
 }
 
 const std::vector<std::string>& run_folder_files() {
-  static const std::vector<std::string> names = {"graph.yaml", "command.txt", "nodes.json", "metrics.json",
+  static const std::vector<std::string> names = {"graph.yaml",  "command.txt", "nodes.json",      "metrics.json",
                                                  "report.html", "run.log",     "provenance.json", ".lock"};
   return names;
 }

@@ -27,7 +27,7 @@ class RunFolder {
   // graph of n nodes costs O(n) writes' worth in all, not O(n^2) (4,000 nodes once took 119 s). A
   // small graph's writes take microseconds, so in practice every node is still recorded as it ends.
   void update(const std::vector<NodeRecord>& nodes);
-  void finish(const RunResult& result);               // nodes.json, metrics.json and report.html
+  void finish(const RunResult& result);  // nodes.json, metrics.json and report.html
   const std::filesystem::path& dir() const { return dir_; }
 
  private:

@@ -43,8 +43,12 @@ class BatchRun {
     // Ready nodes of earlier points go first, so points finish in point order, a few at a time, and a
     // stop keeps a prefix of the points (oneTBB's own order finished one thread's points last first).
     std::vector<unsigned> priorities;
-    for (const auto& u : graph_.nodes) priorities.push_back(static_cast<unsigned>(plan_.points.size() - u->points.front()));
-    with_threads(options_.threads, [&] { run_dag(producers, [this](size_t i) { run_node(static_cast<int>(i)); }, priorities); });
+    for (const auto& u : graph_.nodes)
+      priorities.push_back(static_cast<unsigned>(plan_.points.size() - u->points.front()));
+    with_threads(options_.threads, [&] {
+      run_dag(
+          producers, [this](size_t i) { run_node(static_cast<int>(i)); }, priorities);
+    });
   }
 
  private:
@@ -75,10 +79,12 @@ class BatchRun {
   // or computed.
   void compute(UnionNode& u) {
     std::vector<Value> inputs;
-    for (size_t k = 0; k < u.producers.size(); ++k) inputs.push_back(graph_.nodes[u.producers[k]]->outputs[u.producer_ports[k]]);
+    for (size_t k = 0; k < u.producers.size(); ++k)
+      inputs.push_back(graph_.nodes[u.producers[k]]->outputs[u.producer_ports[k]]);
     // The node's lines name the point it serves, the first of them when points share it.
-    const std::string tag = u.points.size() == 1 ? fmt::format("[point {}] ", u.points[0])
-                                                 : fmt::format("[point {} and {} more] ", u.points[0], u.points.size() - 1);
+    const std::string tag = u.points.size() == 1
+                                ? fmt::format("[point {}] ", u.points[0])
+                                : fmt::format("[point {} and {} more] ", u.points[0], u.points.size() - 1);
     Log tagged(log_, tag);
     std::filesystem::path run_dir;
     if (options_.point_folders && writes_files(*u.node->type)) {
@@ -142,9 +148,15 @@ class BatchRun {
       records.push_back(std::move(r));
       seconds += u.seconds;
     }
-    nlohmann::json row{{"point", point.index}, {"id", point.id},       {"values", nlohmann::json::object()},
-                       {"overrides", point.overrides}, {"status", status}, {"error", error},
-                       {"seconds", seconds}, {"node_seconds", node_seconds}, {"metrics", status == "ok" ? merge_metrics(records) : nlohmann::json::object()}};
+    nlohmann::json row{{"point", point.index},
+                       {"id", point.id},
+                       {"values", nlohmann::json::object()},
+                       {"overrides", point.overrides},
+                       {"status", status},
+                       {"error", error},
+                       {"seconds", seconds},
+                       {"node_seconds", node_seconds},
+                       {"metrics", status == "ok" ? merge_metrics(records) : nlohmann::json::object()}};
     for (const auto& [name, label] : point.values) row["values"][name] = label;
     if (options_.point_folders) row["folder"] = point_folder(point.index).string();
     on_row_(std::move(row));
@@ -190,7 +202,8 @@ class SweepWatcher {
  public:
   SweepWatcher(const SweepOptions& options, const SweepFolder& folder, std::atomic<bool>& halt)
       : thread_([this, &options, &folder, &halt] {
-          const auto every = std::chrono::duration_cast<Clock::duration>(std::chrono::duration<double>(options.progress_every));
+          const auto every =
+              std::chrono::duration_cast<Clock::duration>(std::chrono::duration<double>(options.progress_every));
           auto next_line = Clock::now() + every;
           while (!done_.load()) {
             if (options.stop && options.stop->load()) halt.store(true);
@@ -243,15 +256,16 @@ SweepSummary run_sweep(const SweepPlan& plan, const SweepOptions& options) {
   summary.points = static_cast<int>(plan.points.size());
   SweepFolder folder(plan, options, summary);
   const std::vector<int> todo = folder.todo();
-  log.info("sweep: {} points ({} finished before, {} failed before and run again)", plan.points.size(),
-           summary.resumed, summary.retried);
+  log.info("sweep: {} points ({} finished before, {} failed before and run again)", plan.points.size(), summary.resumed,
+           summary.retried);
 
   // Nodes poll one flag; it is raised by a stop request from outside or by --fail-fast.
   std::atomic<bool> halt{false};
   BatchStats stats;
   {
     SweepWatcher watcher(options, folder, halt);
-    stats = run_points(plan, todo, options, log, halt, [&folder](nlohmann::json row) { folder.add_row(std::move(row)); });
+    stats =
+        run_points(plan, todo, options, log, halt, [&folder](nlohmann::json row) { folder.add_row(std::move(row)); });
   }
   if (options.progress && !todo.empty()) std::cerr << "\n";
   if (options.progress_every > 0) std::cerr << "isoring: sweep: " + folder.progress() + "\n";

@@ -36,13 +36,13 @@ struct SweepOptions {
   bool cache = true;              // false: every point computes every node itself
   bool point_folders = false;     // exports and pictures write into points/NNNN/, one folder per point
   const DiskCache* disk = nullptr;
-  bool progress = false;          // a progress line on stderr, rewritten in place (a terminal)
-  double progress_every = 0;      // seconds between progress lines on stderr (no terminal); 0: none
+  bool progress = false;      // a progress line on stderr, rewritten in place (a terminal)
+  double progress_every = 0;  // seconds between progress lines on stderr (no terminal); 0: none
   std::string command_line;
   std::vector<std::string> arguments;  // as given, kept in sweep.json so --resume can reuse them
-  Log* log = nullptr;             // node-level lines; sweep.log gets them too
+  Log* log = nullptr;                  // node-level lines; sweep.log gets them too
   const std::atomic<bool>* stop = nullptr;
-  double memory_budget_mib = 0;   // the whole process's budget (--memory-budget); 0: none
+  double memory_budget_mib = 0;  // the whole process's budget (--memory-budget); 0: none
   SweepReportChoices report;
 };
 
@@ -50,11 +50,11 @@ struct SweepOptions {
 struct RankShare {
   int rank = 0;
   std::string host;
-  int points = 0;       // rows it finished
-  int batches = 0;      // batches of points it was handed
-  double seconds = 0;   // wall time spent running its batches
-  int computed = 0;     // node computations
-  int reused = 0;       // node instances served by a shared computation, the disk or an earlier batch
+  int points = 0;      // rows it finished
+  int batches = 0;     // batches of points it was handed
+  double seconds = 0;  // wall time spent running its batches
+  int computed = 0;    // node computations
+  int reused = 0;      // node instances served by a shared computation, the disk or an earlier batch
 };
 
 struct SweepSummary {

@@ -127,7 +127,8 @@ SweepFolder::SweepFolder(const SweepPlan& plan, const SweepOptions& options, Swe
   for (const auto& p : plan.points) summary.resumed += finished_.count(p.id) > 0;
   // What the sweep is: a resume must be the same sweep, from the same graph text and, for the rows it
   // keeps, the same input files, or the folder would mix two.
-  nlohmann::json identity{{"file", plan.file}, {"base_overrides", plan.base_overrides}, {"axes", nlohmann::json::array()}};
+  nlohmann::json identity{
+      {"file", plan.file}, {"base_overrides", plan.base_overrides}, {"axes", nlohmann::json::array()}};
   for (const auto& a : plan.axes) identity["axes"].push_back({{"name", a.name}, {"values", a.labels}});
   const nlohmann::json pins = sweep_pins(plan);
   const auto identity_path = dir / "sweep.json";
@@ -140,8 +141,10 @@ SweepFolder::SweepFolder(const SweepPlan& plan, const SweepOptions& options, Swe
     nlohmann::json same = before;
     for (const char* key : {"arguments", "graph_sha256", "inputs"}) same.erase(key);
     if (same != identity)
-      throw std::runtime_error(dir.string() + " holds another sweep (other graph, axes or values); resume it with the "
-                               "arguments recorded in " + (dir / "command.txt").string());
+      throw std::runtime_error(dir.string() +
+                               " holds another sweep (other graph, axes or values); resume it with the "
+                               "arguments recorded in " +
+                               (dir / "command.txt").string());
     std::vector<const SweepPoint*> kept;
     for (const auto& p : plan.points)
       if (finished_.count(p.id)) kept.push_back(&p);

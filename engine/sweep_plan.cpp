@@ -203,7 +203,8 @@ SweepPlan plan_sweep_text(const std::string& text, const std::string& file, cons
   for (const auto& arg : arguments) {
     const size_t eq = arg.find('=');
     if (eq == std::string::npos || eq == 0)
-      throw GraphError(SourceLocation{kCommandLine, 0, 0}, arg, "an argument is NAME=VALUE, NAME=[a, b, ...] or pairs=FILE");
+      throw GraphError(SourceLocation{kCommandLine, 0, 0}, arg,
+                       "an argument is NAME=VALUE, NAME=[a, b, ...] or pairs=FILE");
     const std::string name = arg.substr(0, eq), value = arg.substr(eq + 1);
     auto same = [&](const SweepAxis& a) { return canonical_key(a.name) == canonical_key(name); };
     std::erase_if(plan.axes, same);
@@ -239,8 +240,8 @@ SweepPlan plan_sweep_text(const std::string& text, const std::string& file, cons
       } catch (const GraphError& e) {
         std::string message = e.message();
         // The loader takes an axis's value for a command-line override; here it is the axis's.
-        if (const size_t note = message.find(" (var "); note != std::string::npos &&
-                                                       message.find("was set on the command line)", note) != std::string::npos)
+        if (const size_t note = message.find(" (var ");
+            note != std::string::npos && message.find("was set on the command line)", note) != std::string::npos)
           message.erase(note, message.find(')', note) + 1 - note);
         std::string used_at;
         if (e.where().file != kCommandLine && e.where().line > 0)

@@ -22,16 +22,16 @@
 namespace isoring::engine {
 
 struct SweepAxis {
-  std::string name;                // the override key, or "pairs"
+  std::string name;  // the override key, or "pairs"
   SourceLocation where;
-  std::vector<std::string> labels;                          // one per value: what results.csv shows
-  std::vector<std::vector<std::string>> settings;           // one per value: the overrides it makes
+  std::vector<std::string> labels;                 // one per value: what results.csv shows
+  std::vector<std::vector<std::string>> settings;  // one per value: the overrides it makes
 };
 
 struct SweepPoint {
   int index = 0;
-  std::string id;                                  // stable across runs: what --resume matches on
-  std::vector<std::string> overrides;              // base overrides, then the axes' settings
+  std::string id;                                           // stable across runs: what --resume matches on
+  std::vector<std::string> overrides;                       // base overrides, then the axes' settings
   std::vector<std::pair<std::string, std::string>> values;  // (axis name, label)
   Graph graph;
 };

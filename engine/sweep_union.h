@@ -28,9 +28,9 @@ struct UnionNode {
   std::vector<int> points;          // the points that include it
   std::string reason;               // why it is computed rather than shared
   NodeState state = NodeState::pending;
-  std::string error;                // "node 'id' (type): message", also for skipped nodes (their cause)
+  std::string error;  // "node 'id' (type): message", also for skipped nodes (their cause)
   double seconds = 0;
-  std::string reused;               // "disk" when read from the disk cache, "batch" when kept from the last
+  std::string reused;  // "disk" when read from the disk cache, "batch" when kept from the last
   nlohmann::json metrics = nlohmann::json::object();
   std::vector<Value> outputs;
 };
@@ -38,8 +38,8 @@ struct UnionNode {
 struct UnionGraph {
   std::vector<std::unique_ptr<UnionNode>> nodes;  // producers first
   std::map<std::string, int> by_key;
-  std::map<int, std::vector<int>> point_nodes;    // per point, its union nodes in its graph's node order
-  int shared = 0;                                 // node instances served by a node made for another point
+  std::map<int, std::vector<int>> point_nodes;  // per point, its union nodes in its graph's node order
+  int shared = 0;                               // node instances served by a node made for another point
 };
 
 // Merges the points `points` (indices into plan.points) by the keys of merge_keys.

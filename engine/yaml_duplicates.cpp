@@ -82,8 +82,7 @@ class DuplicateFinder : public YAML::EventHandler {
   // Thrown from inside the parse: yaml-cpp's own limit is far deeper, and its message ("bad file") names
   // no place.
   void push(const YAML::Mark& mark, Frame frame) {
-    if (static_cast<int>(stack_.size()) >= kMaxGraphDepth)
-      throw TooDeep{mark};
+    if (static_cast<int>(stack_.size()) >= kMaxGraphDepth) throw TooDeep{mark};
     stack_.push_back(std::move(frame));
   }
 
@@ -103,8 +102,9 @@ void check_duplicate_keys(const std::string& text, const std::string& file_name)
   } catch (const YAML::Exception&) {
     return;  // the full parse reports syntax errors with their position
   } catch (const TooDeep& deep) {
-    throw GraphError(SourceLocation{file_name, deep.mark.line + 1, deep.mark.column + 1}, "",
-                     fmt::format("the YAML is nested more than {} levels deep (a graph needs about six)", kMaxGraphDepth));
+    throw GraphError(
+        SourceLocation{file_name, deep.mark.line + 1, deep.mark.column + 1}, "",
+        fmt::format("the YAML is nested more than {} levels deep (a graph needs about six)", kMaxGraphDepth));
   }
   if (finder.found) {
     const auto& d = *finder.found;

@@ -38,7 +38,8 @@ int main(int argc, char** argv) {
   using namespace isoring::engine;
   try {
     // The arguments are those of `isoring sweep`: a list value makes an axis.
-    const SweepPlan plan = plan_sweep_text(kGraph, "small_pair.yaml", {"radius=[0.045, 0.055]", "affinity.sd1=[0.2, 0.4]"});
+    const SweepPlan plan =
+        plan_sweep_text(kGraph, "small_pair.yaml", {"radius=[0.045, 0.055]", "affinity.sd1=[0.2, 0.4]"});
     std::cout << plan.points.size() << " points\n";
     SweepOptions options;
     options.out_dir = argv[1];

@@ -21,8 +21,9 @@ constexpr Output<Affinity> kAffinity{"affinity", "candidates and the sparse symm
 NodeType affinity_node_type() {
   NodeType t;
   t.name = "affinity";
-  t.doc = "Candidate assignments and the affinity matrix: first order (eq. 5.4) on the diagonal, second order "
-          "(eq. 5.7) off it; feature-to-feature distances come from each side's geodesics";
+  t.doc =
+      "Candidate assignments and the affinity matrix: first order (eq. 5.4) on the diagonal, second order "
+      "(eq. 5.7) off it; feature-to-feature distances come from each side's geodesics";
   t.inputs = {kSource, kTarget};
   t.outputs = {kAffinity};
   t.params = {
@@ -60,7 +61,8 @@ NodeType affinity_node_type() {
     affinity::Options o;
     const std::string order = p.string("order");
     o.order = p.choice<affinity::Order>(
-        "order", {{"first", affinity::Order::first}, {"second", affinity::Order::second}, {"double", affinity::Order::both}});
+        "order",
+        {{"first", affinity::Order::first}, {"second", affinity::Order::second}, {"double", affinity::Order::both}});
     o.sd1 = p.real("sd1");
     o.tolerance = p.choice<affinity::Tolerance>(
         "tolerance", {{"absolute", affinity::Tolerance::absolute}, {"distortion", affinity::Tolerance::distortion}});
@@ -74,10 +76,10 @@ NodeType affinity_node_type() {
     // Refuse before allocating: all pairs of hundreds of features is billions of entries.
     const auto [n_candidates, worst_mib] = affinity::estimate(src->vertices.size(), tgt->vertices.size(), o);
     if (o.order != affinity::Order::first && worst_mib > p.real("memory_budget_mib"))
-      throw NodeError(fmt::format("{} x {} features give up to {:.0f} candidates, a matrix of up to {:.0f} MiB, over "
-                                  "memory_budget_mib = {:.0f}; cap the features (nms max_features) or use candidates: k",
-                                  src->vertices.size(), tgt->vertices.size(), n_candidates, worst_mib,
-                                  p.real("memory_budget_mib")));
+      throw NodeError(fmt::format(
+          "{} x {} features give up to {:.0f} candidates, a matrix of up to {:.0f} MiB, over "
+          "memory_budget_mib = {:.0f}; cap the features (nms max_features) or use candidates: k",
+          src->vertices.size(), tgt->vertices.size(), n_candidates, worst_mib, p.real("memory_budget_mib")));
     if (o.order != affinity::Order::first)
       ctx.check_memory(worst_mib, fmt::format("the affinity matrix of {} x {} features", src->vertices.size(),
                                               tgt->vertices.size()));

@@ -19,8 +19,9 @@ constexpr Output<Hypotheses> kHypotheses{"hypotheses", "both maps, the first pre
 NodeType alternatives_node_type() {
   NodeType t;
   t.name = "alternatives";
-  t.doc = "Passes two maps between the same meshes on as hypotheses for a zoomout node to choose from; the first "
-          "one's source vertices are the ones zoomout places";
+  t.doc =
+      "Passes two maps between the same meshes on as hypotheses for a zoomout node to choose from; the first "
+      "one's source vertices are the ones zoomout places";
   t.inputs = {kFirst, kSecond};
   t.outputs = {kHypotheses};
   t.run = [](NodeContext& ctx) {

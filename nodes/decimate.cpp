@@ -36,8 +36,8 @@ DecimatedMesh decimate_mesh(const std::shared_ptr<const Mesh>& mesh, const decim
   if (!mesh->original_index.empty())
     for (int& i : out->original_index) i = mesh->original_index[i];
   // Aliasing: shares the input Mesh's surface instead of copying it.
-  out->original_surface = mesh->original_surface ? mesh->original_surface
-                                                 : std::shared_ptr<const Surface>(mesh, &mesh->surface);
+  out->original_surface =
+      mesh->original_surface ? mesh->original_surface : std::shared_ptr<const Surface>(mesh, &mesh->surface);
   out->surface = std::move(r.surface);
   const mesh_io::Topology topo = mesh_io::analyze(out->surface);
   out->components = topo.components;
@@ -54,13 +54,16 @@ constexpr Output<Mesh> kMeshOut{"mesh", "the decimated mesh, consistently orient
 NodeType decimate_node_type() {
   NodeType t;
   t.name = "decimate";
-  t.doc = "Quadric edge collapse (OpenMesh Decimater) to a vertex count; kept vertices stay where they were and map "
-          "back to the file's vertices (original_index), so ground truth still applies";
+  t.doc =
+      "Quadric edge collapse (OpenMesh Decimater) to a vertex count; kept vertices stay where they were and map "
+      "back to the file's vertices (original_index), so ground truth still applies";
   t.inputs = {kMeshIn};
   t.outputs = {kMeshOut};
   t.params = {
-      int_param("vertices", 6000, "vertices to keep (6000 is the thesis's scale); a smaller mesh passes unchanged; "
-                "0: use ratio", 0.0),
+      int_param("vertices", 6000,
+                "vertices to keep (6000 is the thesis's scale); a smaller mesh passes unchanged; "
+                "0: use ratio",
+                0.0),
       real_param("ratio", 1.0, "fraction of the vertices to keep, used when vertices is 0 (1: unchanged)", 0.0, 1.0,
                  /*min_exclusive=*/true),
   };
@@ -71,7 +74,8 @@ NodeType decimate_node_type() {
     const std::int64_t vertices = view.params().integer("vertices");
     if (vertices > 0 && vertices < 4)
       return ContractProblem{"vertices", fmt::format("param vertices = {} is below 4, the smallest closed mesh; give 0 "
-                                                     "to use ratio", vertices)};
+                                                     "to use ratio",
+                                                     vertices)};
     return std::nullopt;
   };
   t.run = [](NodeContext& ctx) {

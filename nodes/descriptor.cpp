@@ -12,7 +12,8 @@ using namespace engine;
 
 namespace {
 
-constexpr Input<Geodesics> kGeodesics{"geodesics", "geodesics in local mode (or all_pairs) reaching at least the radius"};
+constexpr Input<Geodesics> kGeodesics{"geodesics",
+                                      "geodesics in local mode (or all_pairs) reaching at least the radius"};
 constexpr Output<Descriptor> kDescriptor{"descriptor", "#V by R normalized ring areas"};
 
 }  // namespace
@@ -38,9 +39,10 @@ NodeType descriptor_node_type() {
     const Surface& s = geo->mesh->surface;
     const double radius = to_absolute(ctx.params(), "radius", s);
     if (geo->balls.empty() || geo->balls.radius < radius * (1 - 1e-9))
-      throw NodeError(fmt::format("the geodesics reach {:.6g} around each vertex, but the descriptor radius is {:.6g}; "
-                                  "give the geodesic node a radius at least as large",
-                                  geo->balls.radius, radius));
+      throw NodeError(
+          fmt::format("the geodesics reach {:.6g} around each vertex, but the descriptor radius is {:.6g}; "
+                      "give the geodesic node a radius at least as large",
+                      geo->balls.radius, radius));
     descriptor::Options options;
     const auto spacing = ctx.params().choice<descriptor::Spacing>(
         "spacing", {{"exponential", descriptor::Spacing::exponential}, {"linear", descriptor::Spacing::linear}});
@@ -56,9 +58,10 @@ NodeType descriptor_node_type() {
     ctx.metric("base_score_mean", d->scores.col(d->scores.cols() - 1).mean());
     ctx.out(kDescriptor, std::move(d));
   };
-  t.persistence = persisted::one_output<Descriptor>(persisted::write_descriptor, [](std::istream& in, const auto& inputs) {
-    return persisted::read_descriptor(in, persisted::input<Geodesics>(inputs, 0));
-  });
+  t.persistence =
+      persisted::one_output<Descriptor>(persisted::write_descriptor, [](std::istream& in, const auto& inputs) {
+        return persisted::read_descriptor(in, persisted::input<Geodesics>(inputs, 0));
+      });
   return t;
 }
 

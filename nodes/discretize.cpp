@@ -19,9 +19,10 @@ namespace {
 
 constexpr Input<Scores> kScores{"scores", "the eigenvector over the candidates"};
 constexpr Output<Correspondences> kCorrespondences{"correspondences", "matched source and target vertices"};
-constexpr Output<Hypotheses> kHypotheses{"hypotheses", "the same matches as hypotheses for a zoomout node: each "
-                                                       "consensus group one (method consensus, groups > 1), else the "
-                                                       "one map"};
+constexpr Output<Hypotheses> kHypotheses{"hypotheses",
+                                         "the same matches as hypotheses for a zoomout node: each "
+                                         "consensus group one (method consensus, groups > 1), else the "
+                                         "one map"};
 
 }  // namespace
 
@@ -29,8 +30,9 @@ NodeType discretize_node_type() {
   NodeType t;
   t.name = "discretize";
   t.version = 2;  // 2: with refine ipfp, method greedy projects greedily (it was ignored)
-  t.doc = "One-to-one correspondences from the eigenvector: Hungarian (max sum of entries) or greedy "
-          "(Leordeanu-Hebert); optional IPFP refinement of x^T M x";
+  t.doc =
+      "One-to-one correspondences from the eigenvector: Hungarian (max sum of entries) or greedy "
+      "(Leordeanu-Hebert); optional IPFP refinement of x^T M x";
   t.inputs = {kScores};
   t.outputs = {kCorrespondences, kHypotheses};
   t.params = {
@@ -39,11 +41,14 @@ NodeType discretize_node_type() {
                    "candidates that agree geodesically, grown from the strongest eigenvector entries"),
       real_param("tolerance", 0.1, "consensus: mean relative distortion against the group that still agrees", 0.0,
                  std::nullopt, true),
-      real_param("floor", 0.01, "consensus: added to the distances in the relative distortion, over sqrt(target "
-                 "area), so that near features are not held to a tolerance finer than the mesh", 0.0),
+      real_param("floor", 0.01,
+                 "consensus: added to the distances in the relative distortion, over sqrt(target "
+                 "area), so that near features are not held to a tolerance finer than the mesh",
+                 0.0),
       int_param("seeds", 20, "consensus: strongest candidates tried as seeds", 1),
       int_param("groups", 1, "consensus: how many distinct groups to pass on as hypotheses (a refine node picks)", 1),
-      choice_param("refine", "none", {"none", "ipfp"}, "ipfp: integer projected fixed point from the eigenvector, each step projected by `method` "
+      choice_param("refine", "none", {"none", "ipfp"},
+                   "ipfp: integer projected fixed point from the eigenvector, each step projected by `method` "
                    "(hungarian or greedy)"),
       int_param("ipfp_iterations", 50, "IPFP iteration cap", 1),
       real_param("min_score", 0.0, "drop matches whose eigenvector entry is below this fraction of the largest", 0.0,
@@ -55,8 +60,9 @@ NodeType discretize_node_type() {
   t.check = [](const ContractView& view) -> std::optional<ContractProblem> {
     const engine::Params* affinity = view.upstream("affinity");
     if (view.params().string("method") == "consensus" && affinity && affinity->string("order") == "first")
-      return ContractProblem{"method", "method consensus needs geodesic distances among the features, and the "
-                                       "affinity upstream has order first; use order second or double"};
+      return ContractProblem{"method",
+                             "method consensus needs geodesic distances among the features, and the "
+                             "affinity upstream has order first; use order second or double"};
     return std::nullopt;
   };
   t.run = [](NodeContext& ctx) {
@@ -70,13 +76,14 @@ NodeType discretize_node_type() {
       entries.push_back({a.candidates[k].source, a.candidates[k].target, s->vector[static_cast<int>(k)]});
 
     enum class Method { hungarian, greedy, consensus };
-    const auto method =
-        p.choice<Method>("method", {{"hungarian", Method::hungarian}, {"greedy", Method::greedy}, {"consensus", Method::consensus}});
+    const auto method = p.choice<Method>(
+        "method", {{"hungarian", Method::hungarian}, {"greedy", Method::greedy}, {"consensus", Method::consensus}});
     const bool ipfp = p.choice<bool>("refine", {{"none", false}, {"ipfp", true}});
     std::vector<int> row_to_col;
     if (method == Method::consensus) {
       if (a.source_distances.size() == 0)
-        throw NodeError("method consensus needs geodesic distances among the features: use affinity order second or double");
+        throw NodeError(
+            "method consensus needs geodesic distances among the features: use affinity order second or double");
       consensus::Options o;
       o.tolerance = p.real("tolerance");
       o.seeds = static_cast<int>(p.integer("seeds"));
@@ -100,8 +107,8 @@ NodeType discretize_node_type() {
       for (int g = 0; g < groups; ++g)
         for (int k : r.groups[g]) {
           const auto& cand = a.candidates[k];
-          c->matches.push_back({a.source->vertices[cand.source], a.target->vertices[cand.target],
-                                s->vector[static_cast<int>(k)]});
+          c->matches.push_back(
+              {a.source->vertices[cand.source], a.target->vertices[cand.target], s->vector[static_cast<int>(k)]});
           if (groups > 1) c->group.push_back(g);
         }
       ctx.out(kHypotheses, hypotheses_of(*c));
@@ -117,7 +124,7 @@ NodeType discretize_node_type() {
       ctx.metric("ipfp_score", r.score);
     } else {
       auto r = method == Method::greedy ? assignment::greedy(rows, cols, entries)
-                                             : assignment::solve_max_sparse(rows, cols, entries);
+                                        : assignment::solve_max_sparse(rows, cols, entries);
       row_to_col = std::move(r.row_to_col);
     }
     // The eigenvector entry of each chosen candidate is its score.

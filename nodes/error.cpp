@@ -59,8 +59,9 @@ constexpr Output<Metrics> kMetrics{"metrics", "the metrics and the per-correspon
 NodeType error_node_type() {
   NodeType t;
   t.name = "error";
-  t.doc = "Geodesic error of the correspondences on the target, against ground truth (identity, sym:FILE, "
-          "vts:A.vts,B.vts); direct, left-right flipped and the best of both, over sqrt(target area)";
+  t.doc =
+      "Geodesic error of the correspondences on the target, against ground truth (identity, sym:FILE, "
+      "vts:A.vts,B.vts); direct, left-right flipped and the best of both, over sqrt(target area)";
   t.inputs = {kCorrespondences, kGeodesics};
   t.outputs = {kMetrics};
   t.params = {
@@ -87,7 +88,8 @@ NodeType error_node_type() {
     const Mesh& source = *c->source;
     const Mesh& target = *c->target;
     const Surface& source_file = source.original_surface ? *source.original_surface : source.surface;
-    const int n_target_file = target.original_surface ? target.original_surface->n_vertices() : target.surface.n_vertices();
+    const int n_target_file =
+        target.original_surface ? target.original_surface->n_vertices() : target.surface.n_vertices();
     ground_truth::Map direct, flipped;
     try {
       direct = ground_truth::parse(ctx.params().string("truth"), source_file, n_target_file);
@@ -120,7 +122,8 @@ NodeType error_node_type() {
       map_error::Options o;
       o.listed_only = ctx.params().boolean("listed_only");
       o.exact_within = ctx.params().real("exact_within");
-      const auto r = map_error::evaluate(matches, source.original_index, direct, flipped, on, o, [&] { ctx.check_stop(); });
+      const auto r =
+          map_error::evaluate(matches, source.original_index, direct, flipped, on, o, [&] { ctx.check_stop(); });
       const double best_mean = (r.best_is_flipped ? r.flipped : r.direct).mean / r.scale;
       if (o.exact_within > 0) m["errors_estimated"] = r.direct.estimated + r.flipped.estimated;
       m["mean_error"] = r.direct.mean / r.scale;
@@ -132,13 +135,15 @@ NodeType error_node_type() {
       m["hit_0.10"] = r.share_within(0.10);
       m["hit_0.25"] = r.share_within(0.25);
       nlohmann::json curve = nlohmann::json::array();
-      for (double t : map_error::curve_thresholds()) curve.push_back({{"threshold", t}, {"fraction", r.share_within(t)}});
+      for (double t : map_error::curve_thresholds())
+        curve.push_back({{"threshold", t}, {"fraction", r.share_within(t)}});
       m["curve"] = curve;
       m["n_with_truth"] = r.with_truth;
       metrics->errors.assign(c->matches.size(), NAN);
       for (size_t k = 0; k < slot.size(); ++k) metrics->errors[slot[k]] = r.best[k];
       ctx.info(fmt::format("{} matches: mean_error {:.4f}, best_error {:.4f}{}, hit@0.10 {:.2f}", c->matches.size(),
-                           r.direct.mean / r.scale, best_mean, r.best_is_flipped ? " (flipped)" : "", r.share_within(0.10)));
+                           r.direct.mean / r.scale, best_mean, r.best_is_flipped ? " (flipped)" : "",
+                           r.share_within(0.10)));
     }
     const std::string& prefix = ctx.params().string("prefix");
     if (!prefix.empty()) {
@@ -151,8 +156,8 @@ NodeType error_node_type() {
     ctx.metric(prefix + "curve", m.contains(prefix + "curve") ? m[prefix + "curve"] : nlohmann::json::array());
     ctx.out(kMetrics, std::move(metrics));
   };
-  t.persistence = persisted::one_output<Metrics>(persisted::write_metrics,
-                                                 [](std::istream& in, const auto&) { return persisted::read_metrics(in); });
+  t.persistence = persisted::one_output<Metrics>(
+      persisted::write_metrics, [](std::istream& in, const auto&) { return persisted::read_metrics(in); });
   return t;
 }
 

@@ -33,8 +33,9 @@ NodeType export_correspondences_node_type() {
     for (size_t k = 0; k < c->matches.size(); ++k) {
       const Match& x = c->matches[k];
       const double e = k < m->errors.size() ? m->errors[k] : NAN;
-      out += fmt::format("{},{},{:.9g},{}\n", c->source->file_index(x.source_vertex), c->target->file_index(x.target_vertex),
-                         x.score, std::isfinite(e) ? fmt::format("{:.9g}", e) : "");
+      out += fmt::format("{},{},{:.9g},{}\n", c->source->file_index(x.source_vertex),
+                         c->target->file_index(x.target_vertex), x.score,
+                         std::isfinite(e) ? fmt::format("{:.9g}", e) : "");
     }
     ctx.write_file(ctx.params().string("csv"), out);
     ctx.out(kCorrespondencesOut, std::move(c));

@@ -18,8 +18,9 @@ constexpr Output<Correspondences> kMapOut{"map", "the same map, passed on"};
 NodeType export_dense_map_node_type() {
   NodeType t;
   t.name = "export_dense_map";
-  t.doc = "Writes a dense map as CSV into the run folder: header source,target, one row per source vertex in vertex "
-          "order, 0-based vertex ids of the files the meshes came from (.vts files are 1-based)";
+  t.doc =
+      "Writes a dense map as CSV into the run folder: header source,target, one row per source vertex in vertex "
+      "order, 0-based vertex ids of the files the meshes came from (.vts files are 1-based)";
   t.inputs = {kMapIn};
   t.outputs = {kMapOut};
   t.params = {output_file_param("csv", "dense_map.csv", "file name in the run folder")};
@@ -34,8 +35,8 @@ NodeType export_dense_map_node_type() {
     for (int v = 0; v < n; ++v) {
       const Match& m = c->matches[static_cast<size_t>(v)];
       if (m.source_vertex != v)
-        throw NodeError(fmt::format("a dense map lists the source vertices in order: row {} is vertex {}", v,
-                                    m.source_vertex));
+        throw NodeError(
+            fmt::format("a dense map lists the source vertices in order: row {} is vertex {}", v, m.source_vertex));
       out += fmt::format("{},{}\n", c->source->file_index(v), c->target->file_index(m.target_vertex));
     }
     ctx.write_file(ctx.params().string("csv"), out);

@@ -62,8 +62,8 @@ std::vector<Value> load_geodesics(std::istream& in, const std::vector<Value>& in
     throw std::runtime_error(fmt::format("it holds {} vertices, the mesh has {}", g->balls.n_vertices, n));
   const double radius = to_absolute(params, "radius", mesh->surface);
   if (radius > 0 && !(std::abs(g->balls.radius - radius) <= 1e-9 * radius))
-    throw std::runtime_error(fmt::format("it holds vicinities of radius {:.6g}, this node's is {:.6g}", g->balls.radius,
-                                         radius));
+    throw std::runtime_error(
+        fmt::format("it holds vicinities of radius {:.6g}, this node's is {:.6g}", g->balls.radius, radius));
   g->balls.centres = binary::read_vector<int>(in, n);
   g->balls.offsets = binary::read_vector<std::int64_t>(in, n + 1);
   g->balls.items = binary::read_vector<geodesic::Reached>(in, n * n);
@@ -72,7 +72,8 @@ std::vector<Value> load_geodesics(std::istream& in, const std::vector<Value>& in
     throw std::runtime_error("inconsistent vicinities");
   for (size_t k = 1; k < g->balls.offsets.size(); ++k)
     if (g->balls.offsets[k] < g->balls.offsets[k - 1]) throw std::runtime_error("inconsistent vicinities");
-  if (g->balls.offsets.front() != 0 || (!g->balls.centres.empty() && g->balls.centres.size() + 1 != g->balls.offsets.size()))
+  if (g->balls.offsets.front() != 0 ||
+      (!g->balls.centres.empty() && g->balls.centres.size() + 1 != g->balls.offsets.size()))
     throw std::runtime_error("inconsistent vicinities");
   for (int c : g->balls.centres)
     if (c < 0 || static_cast<std::uint64_t>(c) >= n) throw std::runtime_error("a centre out of range");
@@ -90,9 +91,10 @@ constexpr Output<Geodesics> kGeodesics{"geodesics", "distance oracle, with vicin
 NodeType geodesic_node_type() {
   NodeType t;
   t.name = "geodesic";
-  t.doc = "Geodesic distance oracle: fast marching (Kimmel-Sethian with obtuse unfolding), exact (CGAL) or Dijkstra; "
-          "local vicinities up to a radius, or the all-pairs map. Exact computes each vicinity with a full exact "
-          "propagation (about 3 s per centre on 28k vertices): use it on small meshes";
+  t.doc =
+      "Geodesic distance oracle: fast marching (Kimmel-Sethian with obtuse unfolding), exact (CGAL) or Dijkstra; "
+      "local vicinities up to a radius, or the all-pairs map. Exact computes each vicinity with a full exact "
+      "propagation (about 3 s per centre on 28k vertices): use it on small meshes";
   t.inputs = {kMesh};
   t.outputs = {kGeodesics};
   t.params = {
@@ -102,8 +104,8 @@ NodeType geodesic_node_type() {
       real_param("radius", 0.075, "vicinity radius for the descriptor and NMS (0: none), in `units`", 0.0),
       choice_param("centres", "all", {"all", "sample"},
                    "local mode: a vicinity around every vertex, or around an even sample (faster on big meshes)"),
-      real_param("spacing", 0.01, "centres sample: distance between centres along edges, in `units`", 0.0,
-                 std::nullopt, true),
+      real_param("spacing", 0.01, "centres sample: distance between centres along edges, in `units`", 0.0, std::nullopt,
+                 true),
       units_param(),
       real_param("memory_budget_mib", 4096,
                  "the n x n map (all_pairs) or the estimated vicinities (local) over this are refused before "
@@ -125,9 +127,10 @@ NodeType geodesic_node_type() {
       const double mib = static_cast<double>(n) * n * sizeof(float) / (1024.0 * 1024.0);
       const double budget = ctx.params().real("memory_budget_mib");
       if (mib > budget)
-        throw NodeError(fmt::format("all_pairs on {} ({} vertices) needs {:.0f} MiB, over memory_budget_mib = {:.0f}; "
-                                    "use mode: local, or decimate the mesh first",
-                                    mesh->name, n, mib, budget));
+        throw NodeError(
+            fmt::format("all_pairs on {} ({} vertices) needs {:.0f} MiB, over memory_budget_mib = {:.0f}; "
+                        "use mode: local, or decimate the mesh first",
+                        mesh->name, n, mib, budget));
       ctx.check_memory(mib, fmt::format("the all_pairs map of {} ({} vertices)", mesh->name, n));
       auto r = all_pairs::compute(*result->oracle, s, {radius}, [&] { ctx.check_stop(); });
       result->all_pairs = std::move(r.map);
@@ -143,13 +146,15 @@ NodeType geodesic_node_type() {
       const double mib = rows * share * n * sizeof(geodesic::Reached) / (1024.0 * 1024.0);
       const double budget = ctx.params().real("memory_budget_mib");
       if (mib > budget)
-        throw NodeError(fmt::format("vicinities of radius {:.4g} around {:.0f} centres of {} ({} vertices) need about "
-                                    "{:.0f} MiB, over memory_budget_mib = {:.0f}; lower the radius, use centres: sample "
-                                    "with a larger spacing, or decimate the mesh first",
-                                    radius, rows, mesh->name, n, mib, budget));
-      ctx.check_memory(mib, fmt::format("vicinities of radius {:.4g} around {:.0f} centres of {}", radius, rows,
-                                        mesh->name));
-      result->balls = geodesic::compute_balls(*result->oracle, n, std::move(centres), radius, [&] { ctx.check_stop(); });
+        throw NodeError(
+            fmt::format("vicinities of radius {:.4g} around {:.0f} centres of {} ({} vertices) need about "
+                        "{:.0f} MiB, over memory_budget_mib = {:.0f}; lower the radius, use centres: sample "
+                        "with a larger spacing, or decimate the mesh first",
+                        radius, rows, mesh->name, n, mib, budget));
+      ctx.check_memory(
+          mib, fmt::format("vicinities of radius {:.4g} around {:.0f} centres of {}", radius, rows, mesh->name));
+      result->balls =
+          geodesic::compute_balls(*result->oracle, n, std::move(centres), radius, [&] { ctx.check_stop(); });
     }
     if (!result->balls.empty()) {
       const double mean = static_cast<double>(result->balls.items.size()) / result->balls.rows();

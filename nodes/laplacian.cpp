@@ -47,14 +47,16 @@ constexpr Output<LaplaceBasis> kBasis{"basis", "eigenvalues (unit-area shape) an
 NodeType laplacian_node_type() {
   NodeType t;
   t.name = "laplacian";
-  t.doc = "The first eigenfunctions of the cotangent Laplace-Beltrami operator with lumped mass (shift-invert Lanczos, "
-          "Spectra)";
+  t.doc =
+      "The first eigenfunctions of the cotangent Laplace-Beltrami operator with lumped mass (shift-invert Lanczos, "
+      "Spectra)";
   t.inputs = {kMesh};
   t.outputs = {kBasis};
   t.params = {
       int_param("eigenpairs", 60, "how many eigenfunctions, from the constant one up", 2, 1000),
-      real_param("tolerance", 1e-8, "the eigen solver's convergence, relative to each eigenvalue of the shift-inverted operator",
-                 0.0, 0.1, true),
+      real_param("tolerance", 1e-8,
+                 "the eigen solver's convergence, relative to each eigenvalue of the shift-inverted operator", 0.0, 0.1,
+                 true),
       real_param("memory_budget_mib", 4096, "refuse bases larger than this", 0.0),
   };
   t.metrics = {{"eigenvalue_last", "the largest eigenvalue computed (unit-area shape)"}};
@@ -68,15 +70,16 @@ NodeType laplacian_node_type() {
     // the components' indicator functions, which no map can be refined in. Said before the solve, which
     // on a triangle soup of 10,000 faces then sent zoomout into 670 s of work on a useless basis.
     if (mesh->components >= k)
-      throw NodeError(fmt::format("{} has {} components, as many as the {} eigenpairs asked for: every one would have "
-                                  "eigenvalue 0 and say nothing of the shape; weld the mesh's duplicate vertices (it "
-                                  "may be a triangle soup), or keep its largest component",
-                                  mesh->name, mesh->components, k));
+      throw NodeError(
+          fmt::format("{} has {} components, as many as the {} eigenpairs asked for: every one would have "
+                      "eigenvalue 0 and say nothing of the shape; weld the mesh's duplicate vertices (it "
+                      "may be a triangle soup), or keep its largest component",
+                      mesh->name, mesh->components, k));
     // The vectors and the Lanczos workspace (about 2k + 1 vectors of n).
     const double mib = 8.0 * n * (3.0 * k + 1) / (1024.0 * 1024.0);
     if (mib > ctx.params().real("memory_budget_mib"))
-      throw NodeError(fmt::format("{} eigenpairs of {} ({} vertices) need {:.0f} MiB, over memory_budget_mib = {:.0f}", k,
-                                  mesh->name, n, mib, ctx.params().real("memory_budget_mib")));
+      throw NodeError(fmt::format("{} eigenpairs of {} ({} vertices) need {:.0f} MiB, over memory_budget_mib = {:.0f}",
+                                  k, mesh->name, n, mib, ctx.params().real("memory_budget_mib")));
     ctx.check_memory(mib, fmt::format("{} eigenpairs of {} ({} vertices)", k, mesh->name, n));
     auto basis = std::make_shared<LaplaceBasis>();
     basis->mesh = mesh;

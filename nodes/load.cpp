@@ -37,9 +37,10 @@ std::shared_ptr<Mesh> load_mesh(const std::string& path, NodeContext* ctx) {
     // Left and right are told apart by the faces' turning sense: make it consistent, and outward.
     const auto oriented = outward_orientation::orient(raw.positions, raw.faces);
     if (oriented.flipped > 0 && ctx)
-      ctx->warn(fmt::format("{}: {} of {} faces re-oriented (made to agree with their neighbours, each of the {} parts "
-                            "outward by signed volume)",
-                            path, oriented.flipped, raw.faces.size(), oriented.components));
+      ctx->warn(
+          fmt::format("{}: {} of {} faces re-oriented (made to agree with their neighbours, each of the {} parts "
+                      "outward by signed volume)",
+                      path, oriented.flipped, raw.faces.size(), oriented.components));
     mesh->surface = Surface::build(std::move(raw.positions), std::move(raw.faces));
   }
   const mesh_io::Topology topo = mesh_io::analyze(mesh->surface);
@@ -51,16 +52,18 @@ std::shared_ptr<Mesh> load_mesh(const std::string& path, NodeContext* ctx) {
       ctx->warn(fmt::format("{}: {} components; geodesics do not cross between them", path, topo.components));
     // Said at load, before the geodesics: a soup makes every later node's answer meaningless.
     if (topo.components > 100 && topo.components * 4 > mesh->surface.n_faces())
-      ctx->warn(fmt::format("{}: {} components for {} faces looks like a triangle soup (faces sharing no vertices); "
-                            "weld its duplicate vertices: the laplacian node refuses a mesh with as many components "
-                            "as eigenpairs",
-                            path, topo.components, mesh->surface.n_faces()));
+      ctx->warn(
+          fmt::format("{}: {} components for {} faces looks like a triangle soup (faces sharing no vertices); "
+                      "weld its duplicate vertices: the laplacian node refuses a mesh with as many components "
+                      "as eigenpairs",
+                      path, topo.components, mesh->surface.n_faces()));
     if (topo.boundary_loops > 0) ctx->warn(fmt::format("{}: {} boundary loops", path, topo.boundary_loops));
     if (topo.nonmanifold_edges > 0) ctx->warn(fmt::format("{}: {} non-manifold edges", path, topo.nonmanifold_edges));
     if (topo.inconsistent_edges > 0)
-      ctx->warn(fmt::format("{}: {} edges where faces disagree on orientation even after re-orienting (a "
-                            "non-orientable part): left cannot be told from right",
-                            path, topo.inconsistent_edges));
+      ctx->warn(
+          fmt::format("{}: {} edges where faces disagree on orientation even after re-orienting (a "
+                      "non-orientable part): left cannot be told from right",
+                      path, topo.inconsistent_edges));
     if (topo.isolated_vertices > 0)
       ctx->warn(fmt::format("{}: {} vertices in no face (kept, unreachable)", path, topo.isolated_vertices));
   }
@@ -90,8 +93,9 @@ constexpr Output<Mesh> kMesh{"mesh", "the mesh, validated"};
 NodeType load_node_type() {
   NodeType t;
   t.name = "load";
-  t.doc = "Reads a triangle mesh (OFF, PLY ascii/binary, OBJ) keeping the file's vertices and order, or makes a "
-          "procedural one from builtin:NAME (creature, creature-bent, creature-fine, creature-fine-bent)";
+  t.doc =
+      "Reads a triangle mesh (OFF, PLY ascii/binary, OBJ) keeping the file's vertices and order, or makes a "
+      "procedural one from builtin:NAME (creature, creature-bent, creature-fine, creature-fine-bent)";
   t.outputs = {kMesh};
   t.params = {string_param("path", "", "mesh file, relative to the working directory, or builtin:NAME")};
   // Before any node runs: a missing mesh is named at once, not after the other half of the graph ran.
@@ -102,7 +106,9 @@ NodeType load_node_type() {
       return "";
     return "no such file \"" + path + "\"";
   };
-  t.metrics = {{"vertices", "vertices of the mesh"}, {"faces", "faces of the mesh"}, {"area", "surface area, in mesh units squared"}};
+  t.metrics = {{"vertices", "vertices of the mesh"},
+               {"faces", "faces of the mesh"},
+               {"area", "surface area, in mesh units squared"}};
   t.check = [](const ContractView& view) -> std::optional<ContractProblem> {
     if (view.params().string("path").empty())
       return ContractProblem{"path", "param path is empty: give a mesh file or builtin:NAME"};

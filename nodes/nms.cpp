@@ -36,9 +36,10 @@ NodeType nms_node_type() {
     options.radius = d->radii.back() * ctx.params().real("radius_factor");
     options.max_features = static_cast<int>(ctx.params().integer("max_features"));
     if (balls.radius < options.radius * (1 - 1e-9))
-      throw NodeError(fmt::format("the suppression radius {:.6g} exceeds the geodesics' vicinity radius {:.6g}; "
-                                  "lower radius_factor or raise the geodesic radius",
-                                  options.radius, balls.radius));
+      throw NodeError(
+          fmt::format("the suppression radius {:.6g} exceeds the geodesics' vicinity radius {:.6g}; "
+                      "lower radius_factor or raise the geodesic radius",
+                      options.radius, balls.radius));
     auto f = std::make_shared<Features>();
     f->descriptor = d;
     const std::vector<int> rows =

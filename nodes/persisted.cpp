@@ -25,8 +25,8 @@ void write_matrix(std::ostream& out, const Eigen::MatrixXd& m) {
 Eigen::MatrixXd read_matrix(std::istream& in, std::int64_t rows, std::int64_t cols, std::int64_t max_rows,
                             const char* what) {
   const auto r = binary::read<std::int64_t>(in), c = binary::read<std::int64_t>(in);
-  const bool fits = r >= 0 && c >= 0 && r <= max_rows && c <= max_rows && (rows < 0 || r == rows) &&
-                    (cols < 0 || c == cols);
+  const bool fits =
+      r >= 0 && c >= 0 && r <= max_rows && c <= max_rows && (rows < 0 || r == rows) && (cols < 0 || c == cols);
   if (!fits) throw std::runtime_error(fmt::format("its {} are {} x {}, which the inputs do not give", what, r, c));
   Eigen::MatrixXd m(r, c);
   if (!in.read(reinterpret_cast<char*>(m.data()), static_cast<std::streamsize>(m.size() * sizeof(double))))
@@ -62,20 +62,21 @@ std::shared_ptr<const Mesh> read_decimated(std::istream& in, const std::shared_p
   auto faces = binary::read_vector<Face>(in, 2 * n_input + 8);
   auto original_index = binary::read_vector<int>(in, n_input);
   if (original_index.size() != positions.size())
-    throw std::runtime_error(fmt::format("it maps {} of its {} vertices to the file", original_index.size(),
-                                         positions.size()));
+    throw std::runtime_error(
+        fmt::format("it maps {} of its {} vertices to the file", original_index.size(), positions.size()));
   check_vertices(original_index, original.n_vertices(), "its map to the file");
   for (const Face& f : faces)
     for (int v : f)
-      if (v < 0 || v >= static_cast<int>(positions.size())) throw std::runtime_error("a face names a vertex out of range");
+      if (v < 0 || v >= static_cast<int>(positions.size()))
+        throw std::runtime_error("a face names a vertex out of range");
   auto mesh = std::make_shared<Mesh>();
   mesh->name = input->name;
   mesh->path = input->path;
   mesh->surface = Surface::build(std::move(positions), std::move(faces));
   mesh->original_index = std::move(original_index);
   // As decimate_mesh does: the input's original surface, or the input's own (shared, not copied).
-  mesh->original_surface = input->original_surface ? input->original_surface
-                                                   : std::shared_ptr<const Surface>(input, &input->surface);
+  mesh->original_surface =
+      input->original_surface ? input->original_surface : std::shared_ptr<const Surface>(input, &input->surface);
   const mesh_io::Topology topo = mesh_io::analyze(mesh->surface);
   mesh->components = topo.components;
   mesh->boundary_loops = topo.boundary_loops;
@@ -112,8 +113,8 @@ std::shared_ptr<const Features> read_features(std::istream& in, const std::share
   const int n = descriptor->geodesics->n();
   f->vertices = binary::read_vector<int>(in, static_cast<std::uint64_t>(n));
   check_vertices(f->vertices, n, "a feature");
-  f->scores = read_matrix(in, static_cast<std::int64_t>(f->vertices.size()), descriptor->scores.cols(),
-                          std::max(n, 64), "feature scores");
+  f->scores = read_matrix(in, static_cast<std::int64_t>(f->vertices.size()), descriptor->scores.cols(), std::max(n, 64),
+                          "feature scores");
   return f;
 }
 
@@ -174,8 +175,8 @@ std::shared_ptr<const Scores> read_scores(std::istream& in, const std::shared_pt
   s->affinity = affinity;
   const auto vector = binary::read_vector<double>(in, affinity->candidates.size());
   if (vector.size() != affinity->candidates.size())
-    throw std::runtime_error(fmt::format("it scores {} candidates, the affinity has {}", vector.size(),
-                                         affinity->candidates.size()));
+    throw std::runtime_error(
+        fmt::format("it scores {} candidates, the affinity has {}", vector.size(), affinity->candidates.size()));
   s->vector = Eigen::Map<const Eigen::VectorXd>(vector.data(), static_cast<Eigen::Index>(vector.size()));
   s->eigenvalue = binary::read<double>(in);
   s->iterations = binary::read<int>(in);

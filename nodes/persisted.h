@@ -50,13 +50,12 @@ std::shared_ptr<const T> input(const std::vector<engine::Value>& inputs, size_t 
 // `read(in, inputs) -> std::shared_ptr<const T>`.
 template <class T, class Write, class Read>
 engine::Persistence one_output(Write write, Read read) {
-  return engine::Persistence{
-      [write](const std::vector<engine::Value>& outputs, std::ostream& out) {
-        write(out, *std::static_pointer_cast<const T>(outputs.at(0).data));
-      },
-      [read](std::istream& in, const std::vector<engine::Value>& inputs, const engine::Params&) {
-        return std::vector<engine::Value>{engine::Value{read(in, inputs), typeid(T)}};
-      }};
+  return engine::Persistence{[write](const std::vector<engine::Value>& outputs, std::ostream& out) {
+                               write(out, *std::static_pointer_cast<const T>(outputs.at(0).data));
+                             },
+                             [read](std::istream& in, const std::vector<engine::Value>& inputs, const engine::Params&) {
+                               return std::vector<engine::Value>{engine::Value{read(in, inputs), typeid(T)}};
+                             }};
 }
 
 // The persistence of a node whose outputs are a map and the hypotheses it makes (hypotheses_of): the

@@ -15,7 +15,8 @@ std::vector<ParamSpec> picture_params(const std::string& default_file) {
       int_param("max_height", 1000,
                 "with height 0, a taller fit is drawn this tall and proportionally narrower (0: no limit)", 0, 4096),
       choice_param("up", "z", {"x", "y", "z", "-x", "-y", "-z"}, "the world axis that points up in the picture"),
-      real_param("turn", 0.0, "degrees to turn the camera about up, from the side where the shape is widest", -360, 360),
+      real_param("turn", 0.0, "degrees to turn the camera about up, from the side where the shape is widest", -360,
+                 360),
       real_param("tilt", 10.0, "degrees the camera looks down from the horizontal", -90, 90),
   };
 }
@@ -30,7 +31,8 @@ Vec3 axis(const std::string& name) {
 
 PicturePair picture_pair(const Surface& first, const Surface& second, const Params& params) {
   PicturePair p;
-  p.rotation = render::camera_rotation(first.positions, axis(params.string("up")), params.real("turn"), params.real("tilt"));
+  p.rotation =
+      render::camera_rotation(first.positions, axis(params.string("up")), params.real("turn"), params.real("tilt"));
   const Surface* surfaces[2] = {&first, &second};
   std::vector<std::vector<Vec3>> rotated(2);
   for (int s = 0; s < 2; ++s) {

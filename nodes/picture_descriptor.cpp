@@ -53,8 +53,9 @@ constexpr Input<Descriptor> kTarget{"target", "the target descriptor"};
 NodeType picture_descriptor_node_type() {
   NodeType t;
   t.name = "picture_descriptor";
-  t.doc = "PNG of one ring's vicinity area score as a heat map (viridis) on both meshes, on one scale "
-          "(skipped without a run folder, as in sweeps, or with draw off)";
+  t.doc =
+      "PNG of one ring's vicinity area score as a heat map (viridis) on both meshes, on one scale "
+      "(skipped without a run folder, as in sweeps, or with draw off)";
   t.inputs = {kSource, kTarget};
   t.outputs = {};
   t.params = picture_params("descriptor.png");
@@ -86,7 +87,8 @@ NodeType picture_descriptor_node_type() {
     }
     const std::string file = write_picture(ctx, scene);
     ctx.metric("descriptor_range", nlohmann::json::array({lo, hi}));
-    ctx.info(fmt::format("ring {} of {}, scores {:.4g} (dark) to {:.4g} (yellow), in {}", column + 1, rings, lo, hi, file));
+    ctx.info(
+        fmt::format("ring {} of {}, scores {:.4g} (dark) to {:.4g} (yellow), in {}", column + 1, rings, lo, hi, file));
   };
   return t;
 }

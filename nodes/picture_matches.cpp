@@ -50,8 +50,9 @@ constexpr Input<Features> kTarget{"target", "the target features"};
 NodeType picture_matches_node_type() {
   NodeType t;
   t.name = "picture_matches";
-  t.doc = "PNG of the matches: both meshes side by side, features as spheres, matched pairs in one colour joined "
-          "by lines (skipped without a run folder, as in sweeps, or with draw off)";
+  t.doc =
+      "PNG of the matches: both meshes side by side, features as spheres, matched pairs in one colour joined "
+      "by lines (skipped without a run folder, as in sweeps, or with draw off)";
   t.inputs = {kCorrespondences, kSource, kTarget};
   t.outputs = {};
   t.params = picture_params("matches.png");
@@ -98,7 +99,8 @@ NodeType picture_matches_node_type() {
     for (int side = 0; side < 2; ++side) {
       const Surface& s = side == 0 ? c->source->surface : c->target->surface;
       for (int v : features[side]->vertices)
-        if (!matched[side].count(v)) scene.spheres.push_back({pair.at(side, s.positions[v]), 0.6 * radius, {0.55f, 0.55f, 0.55f}});
+        if (!matched[side].count(v))
+          scene.spheres.push_back({pair.at(side, s.positions[v]), 0.6 * radius, {0.55f, 0.55f, 0.55f}});
     }
     scene.meshes = {pair.layers[0], pair.layers[1]};
     const std::string file = write_picture(ctx, scene);

@@ -27,8 +27,10 @@ constexpr Output<Hypotheses> kHypotheses{"hypotheses", "the refined matches as t
 NodeType refine_node_type() {
   NodeType t;
   t.name = "refine";
-  t.doc = "Keeps the best-fitting group of mutually consistent matches, then places source points on any target vertex by geodesic "
-          "trilateration from the kept matches (beyond the thesis)";
+  t.doc =
+      "Keeps the best-fitting group of mutually consistent matches, then places source points on any target vertex by "
+      "geodesic "
+      "trilateration from the kept matches (beyond the thesis)";
   t.inputs = {kCorrespondencesIn, kSource, kTarget};
   t.outputs = {kCorrespondencesOut, kHypotheses};
   t.params = {
@@ -68,8 +70,8 @@ NodeType refine_node_type() {
     std::vector<VertexPair> anchors;
     for (const auto& m : c->matches) anchors.push_back({m.source_vertex, m.target_vertex});
     if (static_cast<int>(anchors.size()) < o.min_anchors)
-      throw NodeError(fmt::format("{} matches to refine from, fewer than min_anchors = {}", anchors.size(),
-                                  o.min_anchors));
+      throw NodeError(
+          fmt::format("{} matches to refine from, fewer than min_anchors = {}", anchors.size(), o.min_anchors));
     std::vector<int> queries;
     if (p.choice<bool>("queries", {{"samples", false}, {"anchors", true}})) {
       for (size_t k = 0; k < anchors.size(); ++k)
@@ -83,7 +85,8 @@ NodeType refine_node_type() {
       if (c->group[k] >= static_cast<int>(groups.size())) groups.resize(c->group[k] + 1);
       groups[c->group[k]].push_back(static_cast<int>(k));
     }
-    auto r = trilateration::run(*src->oracle, *tgt->oracle, anchors, queries, o, [&] { ctx.check_stop(); }, groups);
+    auto r = trilateration::run(
+        *src->oracle, *tgt->oracle, anchors, queries, o, [&] { ctx.check_stop(); }, groups);
     auto out = std::make_shared<Correspondences>();
     out->source = c->source;
     out->target = c->target;

@@ -13,7 +13,8 @@ engine::ParamSpec units_param() {
 
 double to_absolute(const engine::Params& params, const std::string& name, const Surface& surface) {
   const double value = params.real(name);
-  return params.choice<bool>("units", {{"absolute", false}, {"relative", true}}) ? value * std::sqrt(surface.area) : value;
+  return params.choice<bool>("units", {{"absolute", false}, {"relative", true}}) ? value * std::sqrt(surface.area)
+                                                                                 : value;
 }
 
 }  // namespace isoring::nodes

@@ -59,7 +59,8 @@ NodeType spectral_node_type() {
       o.tolerance = ctx.params().real("tolerance");
       const bool lanczos = ctx.params().choice<bool>("solver", {{"power", false}, {"lanczos", true}});
       auto r = lanczos ? spectral::lanczos(a->matrix, o) : spectral::power_iteration(a->matrix, o);
-      if (!r.converged) ctx.warn(fmt::format("not converged after {} iterations (residual {:.3g})", r.iterations, r.residual));
+      if (!r.converged)
+        ctx.warn(fmt::format("not converged after {} iterations (residual {:.3g})", r.iterations, r.residual));
       s->vector = std::move(r.vector);
       s->eigenvalue = r.eigenvalue;
       s->iterations = r.iterations;

@@ -36,7 +36,8 @@ Eigen::MatrixXd Geodesics::among(const std::vector<int>& vertices) const {
 }
 
 double Geodesics::between(int a, int b) const {
-  const std::uint64_t key = (static_cast<std::uint64_t>(static_cast<std::uint32_t>(a)) << 32) | static_cast<std::uint32_t>(b);
+  const std::uint64_t key =
+      (static_cast<std::uint64_t>(static_cast<std::uint32_t>(a)) << 32) | static_cast<std::uint32_t>(b);
   {
     std::lock_guard lock(memo->mutex);
     if (auto it = memo->between.find(key); it != memo->between.end()) return it->second;

@@ -40,8 +40,8 @@ struct Mesh {
 // the memo, so results do not depend on it. Thread-safe.
 struct GeodesicsMemo {
   std::mutex mutex;
-  std::map<std::vector<int>, Eigen::MatrixXd> among;    // cleared past kAmongEntries
-  std::unordered_map<std::uint64_t, double> between;    // cleared past kBetweenEntries
+  std::map<std::vector<int>, Eigen::MatrixXd> among;  // cleared past kAmongEntries
+  std::unordered_map<std::uint64_t, double> between;  // cleared past kBetweenEntries
   std::once_flag diameter_once;
   double diameter = 0;
   static constexpr size_t kAmongEntries = 64;
@@ -51,8 +51,8 @@ struct GeodesicsMemo {
 struct Geodesics {
   std::shared_ptr<const Mesh> mesh;
   std::shared_ptr<const geodesic::DistanceOracle> oracle;
-  geodesic::Balls balls;          // local mode: every vertex's vicinity up to balls.radius
-  std::vector<float> all_pairs;   // all-pairs mode: n*n, symmetrized (D_ij + D_ji) / 2; else empty
+  geodesic::Balls balls;         // local mode: every vertex's vicinity up to balls.radius
+  std::vector<float> all_pairs;  // all-pairs mode: n*n, symmetrized (D_ij + D_ji) / 2; else empty
 
   int n() const { return mesh->surface.n_vertices(); }
   bool has_all_pairs() const { return !all_pairs.empty(); }
@@ -74,7 +74,8 @@ struct Descriptor {
   std::vector<double> radii;  // absolute, ascending; the last is the base radius rho_B
   std::string spacing;        // exponential or linear
   std::string area;           // whole or partial
-  Eigen::MatrixXd scores;     // one row per vicinity (geodesics->balls rows: every vertex, or the centres); column R-1 is the base ring
+  Eigen::MatrixXd scores;  // one row per vicinity (geodesics->balls rows: every vertex, or the centres); column R-1 is
+                           // the base ring
 };
 
 struct Features {

@@ -28,11 +28,15 @@ using zoomout_starts::Part;
 
 functional_map::Shape shape_of(const LaplaceBasis& b) { return {&b.mesh->surface, b.eigenvalues, b.vectors}; }
 
-constexpr Input<Hypotheses> kHypotheses{"hypotheses", "the maps to start from: a discretize or refine node's hypotheses, or an alternatives node's two maps"};
+constexpr Input<Hypotheses> kHypotheses{
+    "hypotheses",
+    "the maps to start from: a discretize or refine node's hypotheses, or an alternatives node's two maps"};
 constexpr Input<LaplaceBasis> kSource{"source", "the source mesh's basis"};
 constexpr Input<LaplaceBasis> kTarget{"target", "the target mesh's basis"};
-constexpr Output<Correspondences> kCorrespondences{"correspondences", "the (first hypothesis's) source vertices, placed again"};
-constexpr Output<Correspondences> kDenseMap{"dense_map", "every source vertex, in vertex order, with its target vertex"};
+constexpr Output<Correspondences> kCorrespondences{"correspondences",
+                                                   "the (first hypothesis's) source vertices, placed again"};
+constexpr Output<Correspondences> kDenseMap{"dense_map",
+                                            "every source vertex, in vertex order, with its target vertex"};
 
 }  // namespace
 
@@ -77,9 +81,10 @@ NodeType zoomout_node_type() {
       bool_param("descriptor_start", true,
                  "also start from a functional map of the wave kernel signatures with Ren et al.'s orientation term "
                  "for the direction: a start that does not descend from the feature matching"),
-      bool_param("flipped_starts", true,
-                 "also start from each input map composed with the source's left-right intrinsic symmetry (an "
-                 "orientation-reversing functional map of the source onto itself), so a mirrored map has a direct twin"),
+      bool_param(
+          "flipped_starts", true,
+          "also start from each input map composed with the source's left-right intrinsic symmetry (an "
+          "orientation-reversing functional map of the source onto itself), so a mirrored map has a direct twin"),
       real_param("min_vote", 0.3,
                  "a run counts for the direction when its mean orientation vote (+1 direct, -1 mirrored) is beyond "
                  "this on that side; maps mixing a direct and a mirrored part vote near 0",
@@ -87,7 +92,10 @@ NodeType zoomout_node_type() {
       int_param("dense_k", 40,
                 "target functions the final map is read in, for the dense map and the placed matches (at most k_end)",
                 1),
-      int_param("fmap_k", 40, "basis size of those two functional maps (at most the bases' eigenpairs - 1; fewer when the bases have fewer)", 2, 200),
+      int_param("fmap_k", 40,
+                "basis size of those two functional maps (at most the bases' eigenpairs - 1; fewer when the bases have "
+                "fewer)",
+                2, 200),
       units_param(),
   };
   t.metrics = {
@@ -109,8 +117,8 @@ NodeType zoomout_node_type() {
   t.check = [](const ContractView& view) -> std::optional<ContractProblem> {
     const auto& p = view.params();
     if (p.integer("k_start") > p.integer("k_end"))
-      return ContractProblem{"k_start", fmt::format("k_start = {} exceeds k_end = {}", p.integer("k_start"),
-                                                    p.integer("k_end"))};
+      return ContractProblem{"k_start",
+                             fmt::format("k_start = {} exceeds k_end = {}", p.integer("k_start"), p.integer("k_end"))};
     return std::nullopt;
   };
   t.run = [](NodeContext& ctx) {
@@ -139,8 +147,7 @@ NodeType zoomout_node_type() {
     }
     // An empty map at the end adds no start.
     while (!hypotheses.empty() && hypotheses.back().empty()) hypotheses.pop_back();
-    if (hypotheses.empty())
-      throw NodeError("no matches to start from");
+    if (hypotheses.empty()) throw NodeError("no matches to start from");
     const std::vector<Match>& placed = c->maps.front();
     for (size_t h = 0; h < hypotheses.size(); ++h)
       if (static_cast<int>(hypotheses[h].size()) < o.k_start)
@@ -161,9 +168,10 @@ NodeType zoomout_node_type() {
     std::vector<zoomout_starts::Start>& starts = plan.starts;
     if (so.orientation != Orientation::any && !trusted)
       // Vertex normals of a mesh whose faces disagree flip from patch to patch: the votes would be noise.
-      ctx.warn(fmt::format("orientation: {} and {} have {} and {} edges whose faces disagree on orientation; "
-                           "starting from the maps as given",
-                           c->source->name, c->target->name, c->source->inconsistent_edges, c->target->inconsistent_edges));
+      ctx.warn(
+          fmt::format("orientation: {} and {} have {} and {} edges whose faces disagree on orientation; "
+                      "starting from the maps as given",
+                      c->source->name, c->target->name, c->source->inconsistent_edges, c->target->inconsistent_edges));
     if (plan.voted) {
       std::vector<std::string> notes;
       for (const auto& a : plan.agreement)
@@ -181,8 +189,7 @@ NodeType zoomout_node_type() {
       candidates = sampling::poisson_sample(ts, to_absolute(p, "target_spacing", ts));
     } else {
       for (int v = 0; v < ts.n_vertices(); ++v)
-        if (ts.vertex_faces.size(v) > 0)
-          candidates.push_back(v);
+        if (ts.vertex_faces.size(v) > 0) candidates.push_back(v);
     }
     if (static_cast<int>(samples.size()) < o.k_end)
       throw NodeError(
@@ -192,10 +199,11 @@ NodeType zoomout_node_type() {
     Direction direction = p.choice<Direction>(
         "direction", {{"direct", Direction::direct}, {"mirrored", Direction::mirrored}, {"either", Direction::either}});
     if (!trusted && direction != Direction::either) {
-      ctx.warn(fmt::format("direction {}: {} and {} keep {} and {} edges whose faces disagree on orientation (not "
-                           "orientable as loaded); choosing among the maps as if direction were either",
-                           p.string("direction"), c->source->name, c->target->name, c->source->inconsistent_edges,
-                           c->target->inconsistent_edges));
+      ctx.warn(
+          fmt::format("direction {}: {} and {} keep {} and {} edges whose faces disagree on orientation (not "
+                      "orientable as loaded); choosing among the maps as if direction were either",
+                      p.string("direction"), c->source->name, c->target->name, c->source->inconsistent_edges,
+                      c->target->inconsistent_edges));
       direction = Direction::either;
     }
     functional_map::Options fo;
@@ -246,7 +254,9 @@ NodeType zoomout_node_type() {
     const double want = direction == Direction::direct ? 1.0 : -1.0;
     const double margin = p.real("min_vote");
     if (direction != Direction::either)
-      o.admissible = [&, want, margin](const std::vector<int>& t) { return want * orientation::mean_vote(ss, ts, samples, t) > margin; };
+      o.admissible = [&, want, margin](const std::vector<int>& t) {
+        return want * orientation::mean_vote(ss, ts, samples, t) > margin;
+      };
 
     const auto runs = zoomout_starts::runs_of(starts, o);
     // Every source vertex is a query: the dense map; the first hypothesis's sources are the sparse one.
@@ -263,11 +273,12 @@ NodeType zoomout_node_type() {
       const auto twins = zoomout_starts::second_round(r, samples, ss, ts, direction, margin, sym, target_sym);
       if (!twins.empty()) {
         const zoomout::Options o2 = zoomout_starts::second_round_options(o);
-        auto r2 = zoomout::refine(bs->vectors, bt->vectors, twins, samples, candidates, {}, o2,
-                                  [&] { ctx.check_stop(); });
+        auto r2 =
+            zoomout::refine(bs->vectors, bt->vectors, twins, samples, candidates, {}, o2, [&] { ctx.check_stop(); });
         const int first_round = static_cast<int>(r.start_residuals.size());
         ctx.info(fmt::format("second round: {} mirrored runs composed with either symmetry; best residual {:.3f}{}",
-                             twins.size() / 2, r2.residual, r2.admissible_found ? "" : " (none on the asked-for side)"));
+                             twins.size() / 2, r2.residual,
+                             r2.admissible_found ? "" : " (none on the asked-for side)"));
         if (r2.admissible_found && (!r.admissible_found || r2.residual < r.residual)) {
           r2.iterations += r.iterations;
           r2.start_residuals.insert(r2.start_residuals.begin(), r.start_residuals.begin(), r.start_residuals.end());
@@ -287,7 +298,8 @@ NodeType zoomout_node_type() {
     // In the first dense_k target functions: nearest-neighbour search in 60 dimensions costs ten times
     // that in 40 on these embeddings.
     const int dense_k = std::min(static_cast<int>(p.integer("dense_k")), o.k_end);
-    r.targets = kd_tree::Index(bt->vectors.leftCols(dense_k)).nearest(bs->vectors.leftCols(o.k_end) * r.map.leftCols(dense_k));
+    r.targets =
+        kd_tree::Index(bt->vectors.leftCols(dense_k)).nearest(bs->vectors.leftCols(o.k_end) * r.map.leftCols(dense_k));
     auto out = std::make_shared<Correspondences>();
     out->source = c->source;
     out->target = c->target;
@@ -330,7 +342,8 @@ NodeType zoomout_node_type() {
   // The refined matches and the dense map, both between the input map's meshes.
   t.persistence = Persistence{
       [](const std::vector<Value>& outputs, std::ostream& out) {
-        for (const Value& v : outputs) persisted::write_correspondences(out, *std::static_pointer_cast<const Correspondences>(v.data));
+        for (const Value& v : outputs)
+          persisted::write_correspondences(out, *std::static_pointer_cast<const Correspondences>(v.data));
       },
       [](std::istream& in, const std::vector<Value>& inputs, const Params&) {
         auto c = persisted::input<Hypotheses>(inputs, 0);

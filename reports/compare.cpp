@@ -46,7 +46,8 @@ std::map<std::string, nlohmann::json> read_rows(const fs::path& path) {
     try {
       auto j = nlohmann::json::parse(line);
       if (!j.contains("id")) continue;
-      const std::string id = j["id"].get<std::string>();  // before the move: json's operator= takes its argument by value
+      const std::string id =
+          j["id"].get<std::string>();  // before the move: json's operator= takes its argument by value
       rows[id] = std::move(j);
     } catch (const nlohmann::json::exception&) {
     }
@@ -125,7 +126,7 @@ std::string compare_sweeps(const fs::path& a, const fs::path& b, std::string met
   auto value = [&](const nlohmann::json& r) -> nlohmann::json {
     if (r.value("status", "") != "ok") return r.value("status", "");
     return r.contains("metrics") && r["metrics"].is_object() && r["metrics"].contains(metric) ? r["metrics"][metric]
-                                                                                             : nlohmann::json();
+                                                                                              : nlohmann::json();
   };
   std::vector<std::vector<std::string>> rows{{"point", "A " + metric, "B " + metric, "B - A"}};
   std::vector<double> va, vb;
@@ -145,14 +146,16 @@ std::string compare_sweeps(const fs::path& a, const fs::path& b, std::string met
   out += fmt::format("{} points in both ({} with the metric in both), {} only in A, {} only in B\n", rows.size() - 1,
                      va.size(), only_a, only_b);
   if (!va.empty()) {
-    auto under = [](const std::vector<double>& v) { return std::count_if(v.begin(), v.end(), [](double x) { return x <= 0.10; }); };
+    auto under = [](const std::vector<double>& v) {
+      return std::count_if(v.begin(), v.end(), [](double x) { return x <= 0.10; });
+    };
     std::vector<std::vector<std::string>> summary{{"over the points in both", "A", "B", "B - A"}};
-    for (const auto& [name, x, y] : {std::tuple{std::string("mean"), mean_of(va), mean_of(vb)},
-                                     std::tuple{std::string("median"), median_of(va), median_of(vb)},
-                                     std::tuple{std::string("worst"), *std::max_element(va.begin(), va.end()),
-                                                *std::max_element(vb.begin(), vb.end())},
-                                     std::tuple{std::string("at or under 0.10"), static_cast<double>(under(va)),
-                                                static_cast<double>(under(vb))}})
+    for (const auto& [name, x, y] :
+         {std::tuple{std::string("mean"), mean_of(va), mean_of(vb)},
+          std::tuple{std::string("median"), median_of(va), median_of(vb)},
+          std::tuple{std::string("worst"), *std::max_element(va.begin(), va.end()),
+                     *std::max_element(vb.begin(), vb.end())},
+          std::tuple{std::string("at or under 0.10"), static_cast<double>(under(va)), static_cast<double>(under(vb))}})
       summary.push_back({name + " " + metric, fmt::format("{:.6g}", x), fmt::format("{:.6g}", y),
                          difference(nlohmann::json(x), nlohmann::json(y))});
     out += table(summary);

@@ -11,12 +11,23 @@ std::string html_escape(std::string_view text) {
   out.reserve(text.size());
   for (char c : text) {
     switch (c) {
-      case '&': out += "&amp;"; break;
-      case '<': out += "&lt;"; break;
-      case '>': out += "&gt;"; break;
-      case '"': out += "&quot;"; break;
-      case '\'': out += "&#39;"; break;
-      default: out += c;
+      case '&':
+        out += "&amp;";
+        break;
+      case '<':
+        out += "&lt;";
+        break;
+      case '>':
+        out += "&gt;";
+        break;
+      case '"':
+        out += "&quot;";
+        break;
+      case '\'':
+        out += "&#39;";
+        break;
+      default:
+        out += c;
     }
   }
   return out;
@@ -87,8 +98,9 @@ window.addEventListener('load', function () {
 }  // namespace
 
 std::string html_page(const std::string& title, const std::string& body, const std::string& script) {
-  std::string s = "<!DOCTYPE html>\n<html lang=\"en\">\n<head>\n<meta charset=\"utf-8\">\n<title>" + html_escape(title) +
-                  "</title>\n<style>" + kStyle + "</style>\n<script>" + kErrorTrap + "</script>\n</head>\n<body data-status=\"loading\">\n";
+  std::string s = "<!DOCTYPE html>\n<html lang=\"en\">\n<head>\n<meta charset=\"utf-8\">\n<title>" +
+                  html_escape(title) + "</title>\n<style>" + kStyle + "</style>\n<script>" + kErrorTrap +
+                  "</script>\n</head>\n<body data-status=\"loading\">\n";
   s += body;
   s += "\n<script>\n";
   s += kStatusCheck;

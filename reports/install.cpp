@@ -16,8 +16,8 @@ void write_run_report(const engine::RunReport& report) {
 
 void write_sweep_report(const std::filesystem::path& dir, const engine::SweepReport& report) {
   const auto& rows = *report.rows;
-  engine::write_file_atomically(dir / "report.html", sweep_report_html(*report.plan, rows, *report.summary,
-                                                                       report.command_line, report.choices));
+  engine::write_file_atomically(
+      dir / "report.html", sweep_report_html(*report.plan, rows, *report.summary, report.command_line, report.choices));
   if (const std::string metric = report_metric(rows, report.choices.metric); !metric.empty())
     engine::write_file_atomically(dir / "settings.csv", settings_csv(settings_table(*report.plan, rows, metric)));
 }

@@ -8,8 +8,10 @@ std::string match_viewer_html(const std::string& id, const std::string& scene_js
   // "</" cannot end the script element early when written as "<\/".
   std::string safe;
   for (size_t i = 0; i < scene_json.size(); ++i) {
-    if (scene_json[i] == '<' && i + 1 < scene_json.size() && scene_json[i + 1] == '/') safe += "<\\";
-    else safe += scene_json[i];
+    if (scene_json[i] == '<' && i + 1 < scene_json.size() && scene_json[i + 1] == '/')
+      safe += "<\\";
+    else
+      safe += scene_json[i];
   }
   return "<canvas class=\"view\" width=\"1200\" height=\"600\" data-scene=\"" + html_escape(id) +
          "\"></canvas>\n<script type=\"application/json\" id=\"" + html_escape(id) + "\">" + safe + "</script>\n";

@@ -41,7 +41,8 @@ std::string metrics_table(const nlohmann::json& metrics) {
     if (!seen.count(k) && !v.is_structured()) keys.push_back(k);
   std::string s = "<table>\n<tr><th>metric</th><th>value</th></tr>\n";
   for (const auto& k : keys)
-    s += "<tr><td>" + html_escape(k) + "</td><td class=\"num\">" + html_escape(display_value(metrics[k])) + "</td></tr>\n";
+    s += "<tr><td>" + html_escape(k) + "</td><td class=\"num\">" + html_escape(display_value(metrics[k])) +
+         "</td></tr>\n";
   return s + "</table>\n";
 }
 
@@ -69,14 +70,16 @@ std::string curve_plot(const nlohmann::json& metrics) {
 }
 
 std::string nodes_table(const RunResult& result) {
-  std::string s = "<table>\n<tr><th>node</th><th>type</th><th>status</th><th>seconds</th><th>files</th><th>error</th></tr>\n";
+  std::string s =
+      "<table>\n<tr><th>node</th><th>type</th><th>status</th><th>seconds</th><th>files</th><th>error</th></tr>\n";
   for (const auto& r : result.nodes) {
     std::string files;
     for (const auto& f : r.files) files += (files.empty() ? "" : ", ") + f;
-    s += fmt::format("<tr><td>{}</td><td>{}</td><td>{}{}</td><td class=\"num\">{:.3f}</td><td>{}</td><td>{}</td></tr>\n",
-                     html_escape(r.id), html_escape(r.type), html_escape(to_string(r.status)),
-                     r.reused.empty() ? "" : " (" + html_escape(r.reused) + " cache)", r.seconds, html_escape(files),
-                     html_escape(r.error));
+    s +=
+        fmt::format("<tr><td>{}</td><td>{}</td><td>{}{}</td><td class=\"num\">{:.3f}</td><td>{}</td><td>{}</td></tr>\n",
+                    html_escape(r.id), html_escape(r.type), html_escape(to_string(r.status)),
+                    r.reused.empty() ? "" : " (" + html_escape(r.reused) + " cache)", r.seconds, html_escape(files),
+                    html_escape(r.error));
   }
   return s + "</table>\n";
 }
@@ -95,17 +98,18 @@ std::string run_report_html(const RunReport& report) {
   int view_count = 0;
   for (const auto& r : result.nodes)
     for (const auto& f : r.files) {
-      const std::string caption = html_escape(f) + " &mdash; node " + html_escape(r.id) + " (" + html_escape(r.type) + ")";
+      const std::string caption =
+          html_escape(f) + " &mdash; node " + html_escape(r.id) + " (" + html_escape(r.type) + ")";
       if (ends_with(f, ".png")) {
         const std::string png = read_file(report.dir / f);
         pictures += png.empty() ? "<p class=\"failed\">" + html_escape(f) + " is missing from the run folder</p>\n"
-                                : "<figure><img alt=\"" + html_escape(f) + "\" src=\"data:image/png;base64," + base64(png) +
-                                      "\"><figcaption>" + caption + "</figcaption></figure>\n";
+                                : "<figure><img alt=\"" + html_escape(f) + "\" src=\"data:image/png;base64," +
+                                      base64(png) + "\"><figcaption>" + caption + "</figcaption></figure>\n";
       } else if (ends_with(f, ".view.json")) {
         const std::string scene = read_file(report.dir / f);
         if (scene.empty()) continue;
-        views += match_viewer_html("scene-" + std::to_string(view_count++), scene) +
-                 "<p class=\"sub\">" + caption + ". Drag to turn, scroll to zoom.</p>\n";
+        views += match_viewer_html("scene-" + std::to_string(view_count++), scene) + "<p class=\"sub\">" + caption +
+                 ". Drag to turn, scroll to zoom.</p>\n";
       }
     }
   if (!pictures.empty()) body += "<h2>Pictures</h2>\n" + pictures;

@@ -17,8 +17,10 @@ const char* kPalette[] = {"#1f77b4", "#d62728", "#2ca02c", "#ff7f0e", "#9467bd",
 double nice(double x, bool round) {
   const double e = std::floor(std::log10(x)), f = x / std::pow(10, e);
   double n;
-  if (round) n = f < 1.5 ? 1 : f < 3 ? 2 : f < 7 ? 5 : 10;
-  else n = f <= 1 ? 1 : f <= 2 ? 2 : f <= 5 ? 5 : 10;
+  if (round)
+    n = f < 1.5 ? 1 : f < 3 ? 2 : f < 7 ? 5 : 10;
+  else
+    n = f <= 1 ? 1 : f <= 2 ? 2 : f <= 5 ? 5 : 10;
   return n * std::pow(10, e);
 }
 
@@ -34,7 +36,8 @@ std::vector<double> nice_ticks(double lo, double hi, int count) {
   const double step = nice(nice(hi - lo, false) / std::max(1, count - 1), true);
   std::vector<double> ticks;
   // Multiples of the step, each computed afresh so rounding does not add up.
-  for (long k = static_cast<long>(std::ceil(lo / step - 1e-9)); k * step <= hi + 1e-9 * step; ++k) ticks.push_back(k * step);
+  for (long k = static_cast<long>(std::ceil(lo / step - 1e-9)); k * step <= hi + 1e-9 * step; ++k)
+    ticks.push_back(k * step);
   return ticks;
 }
 
@@ -76,13 +79,15 @@ std::string render_svg(const Plot& plot) {
   if (!plot.title.empty())
     s += fmt::format("<text x=\"{}\" y=\"18\" text-anchor=\"middle\" font-size=\"13\" font-weight=\"bold\">{}</text>\n",
                      left + w / 2, html_escape(plot.title));
-  s += fmt::format("<rect x=\"{}\" y=\"{}\" width=\"{}\" height=\"{}\" fill=\"none\" stroke=\"#999\"/>\n", left, top, w, h);
+  s += fmt::format("<rect x=\"{}\" y=\"{}\" width=\"{}\" height=\"{}\" fill=\"none\" stroke=\"#999\"/>\n", left, top, w,
+                   h);
   // y ticks and grid.
   for (double t : nice_ticks(y_lo, y_hi, 6)) {
     if (t < y_lo || t > y_hi) continue;
-    s += fmt::format("<line x1=\"{:.1f}\" x2=\"{:.1f}\" y1=\"{:.1f}\" y2=\"{:.1f}\" stroke=\"#e4e4e4\"/>"
-                     "<text x=\"{:.1f}\" y=\"{:.1f}\" text-anchor=\"end\">{}</text>\n",
-                     left, left + w, py(t), py(t), left - 5, py(t) + 4, tick_label(t));
+    s += fmt::format(
+        "<line x1=\"{:.1f}\" x2=\"{:.1f}\" y1=\"{:.1f}\" y2=\"{:.1f}\" stroke=\"#e4e4e4\"/>"
+        "<text x=\"{:.1f}\" y=\"{:.1f}\" text-anchor=\"end\">{}</text>\n",
+        left, left + w, py(t), py(t), left - 5, py(t) + 4, tick_label(t));
   }
   // x ticks: categories, decades or round numbers.
   if (categorical) {
@@ -98,9 +103,10 @@ std::string render_svg(const Plot& plot) {
     for (double t : ticks) {
       if (t < x_lo || t > x_hi) continue;
       const double x = left + (t - x_lo) / (x_hi - x_lo) * w;
-      s += fmt::format("<line x1=\"{:.1f}\" x2=\"{:.1f}\" y1=\"{:.1f}\" y2=\"{:.1f}\" stroke=\"#e4e4e4\"/>"
-                       "<text x=\"{:.1f}\" y=\"{:.1f}\" text-anchor=\"middle\">{}</text>\n",
-                       x, x, top, top + h, x, top + h + 16, tick_label(plot.log_x ? std::pow(10, t) : t));
+      s += fmt::format(
+          "<line x1=\"{:.1f}\" x2=\"{:.1f}\" y1=\"{:.1f}\" y2=\"{:.1f}\" stroke=\"#e4e4e4\"/>"
+          "<text x=\"{:.1f}\" y=\"{:.1f}\" text-anchor=\"middle\">{}</text>\n",
+          x, x, top, top + h, x, top + h + 16, tick_label(plot.log_x ? std::pow(10, t) : t));
     }
   }
   s += fmt::format("<text x=\"{}\" y=\"{}\" text-anchor=\"middle\">{}</text>\n", left + w / 2, top + h + 32,
@@ -116,13 +122,16 @@ std::string render_svg(const Plot& plot) {
       if (!std::isfinite(x) || !std::isfinite(y) || (plot.log_x && x <= 0)) continue;
       path += fmt::format("{}{:.1f},{:.1f}", path.empty() ? "" : " ", px(x), py(y));
       if (ser.markers)
-        s += fmt::format("<circle cx=\"{:.1f}\" cy=\"{:.1f}\" r=\"2.6\" fill=\"{}\" fill-opacity=\"0.55\"/>", px(x), py(y), colour);
+        s += fmt::format("<circle cx=\"{:.1f}\" cy=\"{:.1f}\" r=\"2.6\" fill=\"{}\" fill-opacity=\"0.55\"/>", px(x),
+                         py(y), colour);
     }
     if (ser.line && !path.empty())
       s += fmt::format("\n<polyline points=\"{}\" fill=\"none\" stroke=\"{}\" stroke-width=\"1.8\"/>", path, colour);
     // The legend runs in a row under the plot, where it hides no point.
-    s += fmt::format("\n<rect x=\"{:.1f}\" y=\"{:.1f}\" width=\"10\" height=\"10\" fill=\"{}\"/><text x=\"{:.1f}\" y=\"{:.1f}\">{}</text>\n",
-                     legend_x, plot.height - 16.0, colour, legend_x + 14, plot.height - 7.0, html_escape(ser.name));
+    s += fmt::format(
+        "\n<rect x=\"{:.1f}\" y=\"{:.1f}\" width=\"10\" height=\"10\" fill=\"{}\"/><text x=\"{:.1f}\" "
+        "y=\"{:.1f}\">{}</text>\n",
+        legend_x, plot.height - 16.0, colour, legend_x + 14, plot.height - 7.0, html_escape(ser.name));
     legend_x += 30 + 6.5 * ser.name.size();
   }
   s += "</svg>\n";

@@ -12,9 +12,9 @@ namespace isoring::reports::svg {
 struct Series {
   std::string name;
   std::vector<std::pair<double, double>> points;  // (x, y); non-finite points are left out
-  bool line = true;      // join the points in order
-  bool markers = false;  // draw a dot at each point
-  std::string colour;    // CSS colour; empty picks from the palette
+  bool line = true;                               // join the points in order
+  bool markers = false;                           // draw a dot at each point
+  std::string colour;                             // CSS colour; empty picks from the palette
 };
 
 struct Plot {

@@ -30,7 +30,6 @@ std::optional<double> number(const std::string& s) {
   return v;
 }
 
-
 std::string axis_plot(const SweepAxis& axis, const std::vector<const nlohmann::json*>& ok, const std::string& metric) {
   svg::Plot plot;
   plot.title = metric + " against " + axis.name;
@@ -78,7 +77,9 @@ std::string axis_plot(const SweepAxis& axis, const std::vector<const nlohmann::j
 }
 
 std::string best_points_table(const SweepPlan& plan, std::vector<const nlohmann::json*> ok, const std::string& metric) {
-  std::erase_if(ok, [&](const nlohmann::json* r) { return !(*r)["metrics"].contains(metric) || !(*r)["metrics"][metric].is_number(); });
+  std::erase_if(ok, [&](const nlohmann::json* r) {
+    return !(*r)["metrics"].contains(metric) || !(*r)["metrics"][metric].is_number();
+  });
   std::sort(ok.begin(), ok.end(), [&](const auto* a, const auto* b) {
     return (*a)["metrics"][metric].template get<double>() < (*b)["metrics"][metric].template get<double>();
   });
@@ -97,9 +98,11 @@ std::string best_points_table(const SweepPlan& plan, std::vector<const nlohmann:
   for (const auto* r : ok) {
     s += "<tr><td>" + std::to_string((*r)["point"].get<int>()) + "</td>";
     for (const auto& a : plan.axes)
-      s += "<td>" + ((*r)["values"].contains(a.name) ? html_escape(display_value((*r)["values"][a.name])) : "") + "</td>";
+      s += "<td>" + ((*r)["values"].contains(a.name) ? html_escape(display_value((*r)["values"][a.name])) : "") +
+           "</td>";
     for (const auto& c : columns)
-      s += "<td class=\"num\">" + ((*r)["metrics"].contains(c) ? html_escape(display_value((*r)["metrics"][c])) : "") + "</td>";
+      s += "<td class=\"num\">" + ((*r)["metrics"].contains(c) ? html_escape(display_value((*r)["metrics"][c])) : "") +
+           "</td>";
     s += "</tr>\n";
   }
   return s + "</table>\n";
@@ -140,16 +143,18 @@ std::string cross_html(const CrossTable& t) {
 // An MPI sweep: each rank's points and time, and the node computations the split cost.
 std::string ranks_html(const SweepSummary& summary) {
   const int extra = summary.computed - summary.one_process_computations;
-  std::string s = fmt::format("<h2>Ranks</h2>\n<p>{} node computations over {} ranks, against {} for one process "
-                              "({:+d}: what splitting the points cost in sharing).</p>\n",
-                              summary.computed, summary.ranks.size(), summary.one_process_computations, extra);
+  std::string s = fmt::format(
+      "<h2>Ranks</h2>\n<p>{} node computations over {} ranks, against {} for one process "
+      "({:+d}: what splitting the points cost in sharing).</p>\n",
+      summary.computed, summary.ranks.size(), summary.one_process_computations, extra);
   s += "<table>\n<tr><th>rank</th><th>host</th><th>points</th><th>batches</th><th>busy seconds</th>"
        "<th>node computations</th><th>shared or read</th></tr>\n";
   for (const auto& r : summary.ranks)
-    s += fmt::format("<tr><td>rank {}</td><td>{}</td><td class=\"num\">{}</td><td class=\"num\">{}</td>{}<td "
-                     "class=\"num\">{}</td><td class=\"num\">{}</td></tr>\n",
-                     r.rank, html_escape(r.host.empty() ? "never ready" : r.host), r.points, r.batches,
-                     number_cell(r.seconds), r.computed, r.reused);
+    s += fmt::format(
+        "<tr><td>rank {}</td><td>{}</td><td class=\"num\">{}</td><td class=\"num\">{}</td>{}<td "
+        "class=\"num\">{}</td><td class=\"num\">{}</td></tr>\n",
+        r.rank, html_escape(r.host.empty() ? "never ready" : r.host), r.points, r.batches, number_cell(r.seconds),
+        r.computed, r.reused);
   return s + "</table>\n";
 }
 
@@ -170,8 +175,9 @@ std::string report_metric(const std::vector<nlohmann::json>& rows, const std::st
   return "";
 }
 
-std::string sweep_report_html(const SweepPlan& plan, const std::vector<nlohmann::json>& rows, const SweepSummary& summary,
-                              const std::string& command_line, const SweepReportChoices& choices) {
+std::string sweep_report_html(const SweepPlan& plan, const std::vector<nlohmann::json>& rows,
+                              const SweepSummary& summary, const std::string& command_line,
+                              const SweepReportChoices& choices) {
   std::vector<const nlohmann::json*> ok, failed;
   for (const auto& r : rows) (r["status"] == "ok" ? ok : failed).push_back(&r);
   std::string body = "<h1>Sweep of " + html_escape(plan.file) + "</h1>\n";
@@ -215,7 +221,8 @@ std::string sweep_report_html(const SweepPlan& plan, const std::vector<nlohmann:
     for (size_t i = 0; i < failed.size() && i < 50; ++i)
       body += "<tr><td>" + std::to_string((*failed[i])["point"].get<int>()) + "</td><td>" +
               html_escape((*failed[i])["error"].get<std::string>()) + "</td></tr>\n";
-    if (failed.size() > 50) body += fmt::format("<tr><td colspan=\"2\">and {} more (results.csv)</td></tr>\n", failed.size() - 50);
+    if (failed.size() > 50)
+      body += fmt::format("<tr><td colspan=\"2\">and {} more (results.csv)</td></tr>\n", failed.size() - 50);
     body += "</table>\n";
   }
   return html_page("sweep of " + plan.file + " - isoring", body);

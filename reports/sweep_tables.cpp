@@ -46,7 +46,8 @@ std::string csv_field(const std::string& s) {
 }
 }  // namespace
 
-SettingsTable settings_table(const SweepPlan& plan, const std::vector<nlohmann::json>& rows, const std::string& metric) {
+SettingsTable settings_table(const SweepPlan& plan, const std::vector<nlohmann::json>& rows,
+                             const std::string& metric) {
   SettingsTable table;
   table.metric = metric;
   for (const auto& a : plan.axes)
@@ -88,13 +89,15 @@ SettingsTable settings_table(const SweepPlan& plan, const std::vector<nlohmann::
 std::string settings_csv(const SettingsTable& table) {
   std::string out;
   for (const auto& a : table.axes) out += csv_field(a) + ",";
-  out += "points,failed,mean_" + table.metric + ",median_" + table.metric + ",worst_" + table.metric + ",at_or_under_0.10\n";
+  out += "points,failed,mean_" + table.metric + ",median_" + table.metric + ",worst_" + table.metric +
+         ",at_or_under_0.10\n";
   for (const auto& s : table.settings) {
     for (const auto& v : s.values) out += csv_field(v) + ",";
     if (s.points == 0)
       out += fmt::format("0,{},,,,0\n", s.failed);
     else
-      out += fmt::format("{},{},{:.6g},{:.6g},{:.6g},{}\n", s.points, s.failed, s.mean, s.median, s.worst, s.at_or_under_010);
+      out += fmt::format("{},{},{:.6g},{:.6g},{:.6g},{}\n", s.points, s.failed, s.mean, s.median, s.worst,
+                         s.at_or_under_010);
   }
   return out;
 }
@@ -115,7 +118,8 @@ CrossTable cross_table(const SweepPlan& plan, const std::vector<nlohmann::json>&
   std::map<std::string, size_t> ri, ci;
   for (size_t i = 0; i < r->labels.size(); ++i) ri.emplace(r->labels[i], i);
   for (size_t i = 0; i < c->labels.size(); ++i) ci.emplace(c->labels[i], i);
-  std::vector<std::vector<std::vector<double>>> cells(r->labels.size(), std::vector<std::vector<double>>(c->labels.size()));
+  std::vector<std::vector<std::vector<double>>> cells(r->labels.size(),
+                                                      std::vector<std::vector<double>>(c->labels.size()));
   for (const auto& row : rows) {
     const auto v = metric_of(row, metric);
     const auto a = ri.find(label_of(row, row_axis)), b = ci.find(label_of(row, column_axis));

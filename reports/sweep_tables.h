@@ -24,12 +24,13 @@ struct SettingStats {
 
 struct SettingsTable {
   std::string metric;
-  std::vector<std::string> axes;  // every axis but pairs
+  std::vector<std::string> axes;       // every axis but pairs
   std::vector<SettingStats> settings;  // in the sweep's point order
 };
 
 // `rows` are results.jsonl's rows.
-SettingsTable settings_table(const engine::SweepPlan& plan, const std::vector<nlohmann::json>& rows, const std::string& metric);
+SettingsTable settings_table(const engine::SweepPlan& plan, const std::vector<nlohmann::json>& rows,
+                             const std::string& metric);
 std::string settings_csv(const SettingsTable& table);
 
 struct CrossTable {
@@ -39,8 +40,8 @@ struct CrossTable {
 };
 
 // Throws std::runtime_error when an axis is not one of the plan's.
-CrossTable cross_table(const engine::SweepPlan& plan, const std::vector<nlohmann::json>& rows, const std::string& metric,
-                       const std::string& row_axis, const std::string& column_axis);
+CrossTable cross_table(const engine::SweepPlan& plan, const std::vector<nlohmann::json>& rows,
+                       const std::string& metric, const std::string& row_axis, const std::string& column_axis);
 
 // The mean of numbers, and the median (the middle one, or the mean of the two middle ones).
 double mean_of(const std::vector<double>& v);

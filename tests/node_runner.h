@@ -32,8 +32,8 @@ struct SnippetRun {
 
 // `yaml` is the `nodes:` mapping's content or a whole graph file (when it has a `nodes:` key).
 // `registry` must outlive the run (a test's own types: with_types below).
-inline SnippetRun run_snippet(const std::string& yaml, const std::vector<std::string>& overrides = {},
-                              int threads = 0, const std::filesystem::path& run_dir = {},
+inline SnippetRun run_snippet(const std::string& yaml, const std::vector<std::string>& overrides = {}, int threads = 0,
+                              const std::filesystem::path& run_dir = {},
                               const engine::Registry& registry = engine::Registry::global()) {
   const bool whole = yaml.find("nodes:") != std::string::npos;
   std::string text = whole ? yaml : "nodes:\n" + yaml;
@@ -149,8 +149,9 @@ nodes:
 // pairs files and input checks).
 inline std::string small_pair_graph_with_vars() {
   std::string g = kSmallPairGraph;
-  g.replace(g.find("vars:\n"), 6,
-            "vars:\n  source: builtin:creature\n  target: builtin:creature-bent\n  truth: identity\n  truth_sym: \"\"\n");
+  g.replace(
+      g.find("vars:\n"), 6,
+      "vars:\n  source: builtin:creature\n  target: builtin:creature-bent\n  truth: identity\n  truth_sym: \"\"\n");
   g.replace(g.find("path: builtin:creature}"), 23, "path: \"${source}\"}");
   g.replace(g.find("path: builtin:creature-bent}"), 28, "path: \"${target}\"}");
   g.replace(g.find("params: {truth: identity}"), 25, "params: {truth: \"${truth}\", truth_sym: \"${truth_sym}\"}");

@@ -16,8 +16,8 @@
 namespace {
 
 namespace fs = std::filesystem;
-using isoring::testing::Ran;
 using isoring::testing::isoring_run;
+using isoring::testing::Ran;
 using isoring::testing::read_text;
 using isoring::testing::sweep_rows;
 
@@ -32,7 +32,8 @@ TEST_CASE("validate checks the sweep block: a bad axis name or value is reported
   };
   const std::vector<Case> cases = {
       {"sweep:\n  radiu: [0.05, 0.06]\n",
-       fmt::format(":{}:10: error: sweep.radiu: value 0.05: radiu: unknown var \"radiu\" (did you mean \"radius\"?)", sweep_line + 1)},
+       fmt::format(":{}:10: error: sweep.radiu: value 0.05: radiu: unknown var \"radiu\" (did you mean \"radius\"?)",
+                   sweep_line + 1)},
       {"sweep:\n  affinity.sd1: [0.1, -2]\n",
        fmt::format(":{}:17: error: sweep.affinity.sd1: value -2: nodes.affinity.params.sd1:", sweep_line + 1)},
       // A var's bad value is blamed on the axis, not on the node that uses it, and not on a command line.
@@ -40,7 +41,8 @@ TEST_CASE("validate checks the sweep block: a bad axis name or value is reported
        fmt::format(":{}:11: error: sweep.radius: value abc: nodes.desc_src.params.radius: expected", sweep_line + 2)},
       {"sweep:\n  spectral.solver: [power, lanczo]\n",
        fmt::format(":{}:20: error: sweep.spectral.solver: value lanczo: nodes.spectral.params.solver: expected one of "
-                   "[power, lanczos], got \"lanczo\" (did you mean \"lanczos\"?)", sweep_line + 1)},
+                   "[power, lanczos], got \"lanczo\" (did you mean \"lanczos\"?)",
+                   sweep_line + 1)},
   };
   for (size_t k = 0; k < cases.size(); ++k) {
     const fs::path graph = dir / fmt::format("g{}.yaml", k);
@@ -61,8 +63,10 @@ TEST_CASE("validate checks the sweep block: a bad axis name or value is reported
 TEST_CASE("sweep --dry-run lists the points and runs nothing, resolve prints the graph with every override applied") {
   const fs::path dir = isoring::testing::fresh_dir("checks-dry-run");
   const fs::path graph = dir / "sweep.yaml";
-  std::ofstream(graph) << isoring::testing::kSmallPairGraph << "\nsweep:\n  radius: [0.05, 0.06]\n  affinity.sd1: [0.1, 0.2]\n";
-  Ran r = isoring_run({"sweep", graph.string(), "feat_src.max_features=12", "--dry-run", "--out", (dir / "out").string()}, dir);
+  std::ofstream(graph) << isoring::testing::kSmallPairGraph
+                       << "\nsweep:\n  radius: [0.05, 0.06]\n  affinity.sd1: [0.1, 0.2]\n";
+  Ran r = isoring_run(
+      {"sweep", graph.string(), "feat_src.max_features=12", "--dry-run", "--out", (dir / "out").string()}, dir);
   CAPTURE(r.said);
   CHECK(r.code == 0);
   CHECK_FALSE(fs::exists(dir / "out"));
@@ -75,7 +79,8 @@ TEST_CASE("sweep --dry-run lists the points and runs nothing, resolve prints the
   CAPTURE(r.said);
   CHECK(r.code == 0);
   CHECK(r.said.find("radius: 0.07") != std::string::npos);
-  CHECK(r.said.find("desc_src:\n    type: descriptor\n    in: {geodesics: geo_src.geodesics}\n    params: {") != std::string::npos);
+  CHECK(r.said.find("desc_src:\n    type: descriptor\n    in: {geodesics: geo_src.geodesics}\n    params: {") !=
+        std::string::npos);
   CHECK(r.said.find("sd2: 0.3") != std::string::npos);
   CHECK(r.said.find("${") == std::string::npos);
   // What resolve prints runs as it is.
@@ -87,12 +92,13 @@ TEST_CASE("missing inputs and bad ground-truth specs are refused before any node
   const fs::path dir = isoring::testing::fresh_dir("checks-inputs");
   const fs::path graph = dir / "pair.yaml";
   std::ofstream(graph) << isoring::testing::small_pair_graph_with_vars();
-  Ran r = isoring_run({"run", graph.string(), "target=" + (dir / "nosuch.off").string(), "--out", (dir / "run1").string(), "-q"}, dir);
+  Ran r = isoring_run(
+      {"run", graph.string(), "target=" + (dir / "nosuch.off").string(), "--out", (dir / "run1").string(), "-q"}, dir);
   CAPTURE(r.said);
   CHECK(r.code == 1);
   CHECK(r.said.find(graph.string() + ":") == 0);
-  CHECK(r.said.find("nodes.tgt.params.path: no such file \"" + (dir / "nosuch.off").string() + "\" (var target, set to") !=
-        std::string::npos);
+  CHECK(r.said.find("nodes.tgt.params.path: no such file \"" + (dir / "nosuch.off").string() +
+                    "\" (var target, set to") != std::string::npos);
   CHECK_FALSE(fs::exists(dir / "run1" / "nodes.json"));  // nothing ran
 
   r = isoring_run({"run", graph.string(), "truth=garbage", "--out", (dir / "run2").string(), "-q"}, dir);
@@ -100,8 +106,9 @@ TEST_CASE("missing inputs and bad ground-truth specs are refused before any node
   CHECK(r.code == 1);
   CHECK(r.said.find("nodes.error.params.truth: expected ground truth identity, sym:FILE, vts:A.vts,B.vts or empty, got "
                     "\"garbage\" (var truth") != std::string::npos);
-  r = isoring_run({"run", graph.string(), "truth=vts:" + (dir / "a.vts").string() + "," + (dir / "b.vts").string(), "-q",
-                   "--out", (dir / "run3").string()}, dir);
+  r = isoring_run({"run", graph.string(), "truth=vts:" + (dir / "a.vts").string() + "," + (dir / "b.vts").string(),
+                   "-q", "--out", (dir / "run3").string()},
+                  dir);
   CHECK(r.code == 1);
   CHECK(r.said.find("no such file \"" + (dir / "a.vts").string() + "\" (in the ground truth") != std::string::npos);
 
@@ -109,7 +116,8 @@ TEST_CASE("missing inputs and bad ground-truth specs are refused before any node
   fs::create_directories(dir / "meshes");
   std::ofstream(dir / "meshes" / "pairs.txt") << "cat0 cat1\n";
   r = isoring_run({"sweep", graph.string(), "pairs=" + (dir / "meshes" / "pairs.txt").string(), "--out",
-                   (dir / "sweep").string(), "-q"}, dir);
+                   (dir / "sweep").string(), "-q"},
+                  dir);
   CAPTURE(r.said);
   CHECK(r.code == 1);
   CHECK(r.said.find("nodes.src.params.path: sweep point pairs=cat0->cat1: no such file \"" +
@@ -129,15 +137,19 @@ TEST_CASE("small slips get messages that say what to do") {
   };
   // An unknown node in an override lists the graph's nodes.
   CHECK(said({"validate", graph.string(), "nosuch.param=1"})
-            .find("unknown node \"nosuch\"; the graph's nodes are [src, tgt, geo_src, geo_tgt, desc_src,") != std::string::npos);
+            .find("unknown node \"nosuch\"; the graph's nodes are [src, tgt, geo_src, geo_tgt, desc_src,") !=
+        std::string::npos);
   // An abbreviated choice gets its word.
-  CHECK(said({"validate", graph.string(), "desc_src.spacing=lin"}).find("(did you mean \"linear\"?)") != std::string::npos);
+  CHECK(said({"validate", graph.string(), "desc_src.spacing=lin"}).find("(did you mean \"linear\"?)") !=
+        std::string::npos);
   // A space after '=' made two arguments.
   CHECK(said({"validate", graph.string(), "affinity.sd2=", "0.1"})
-            .find("a space after the '=' of \"affinity.sd2=\" made two arguments: write affinity.sd2=0.1") != std::string::npos);
+            .find("a space after the '=' of \"affinity.sd2=\" made two arguments: write affinity.sd2=0.1") !=
+        std::string::npos);
   // A list given to run points to sweep.
   CHECK(said({"run", graph.string(), "radius=[0.05, 0.06]", "-q"})
-            .find("`isoring sweep " + graph.string() + " 'radius=[0.05, 0.06]'` runs one point per value") != std::string::npos);
+            .find("`isoring sweep " + graph.string() + " 'radius=[0.05, 0.06]'` runs one point per value") !=
+        std::string::npos);
   // A tab in the indentation is named.
   const fs::path tabbed = dir / "tabbed.yaml";
   std::ofstream(tabbed) << "nodes:\n  src:\n\ttype: load\n";

@@ -54,7 +54,6 @@ bool wait_for_rows(pid_t pid, const fs::path& jsonl, int rows) {
   return false;
 }
 
-
 // No point twice; at most `torn` lines cut short by a kill (resume drops them).
 std::set<std::string> ids_in(const fs::path& jsonl, int torn) {
   std::set<std::string> ids;
@@ -88,7 +87,8 @@ void stop_and_resume(int signal, const std::string& name) {
   CHECK(before.size() >= 3);
   CHECK(before.size() < kPoints);
   // A clean stop leaves the report of the finished points; a kill leaves none to look complete.
-  if (signal == SIGINT) CHECK(read_text(out / "report.html").find(std::to_string(before.size()) + " ok") != std::string::npos);
+  if (signal == SIGINT)
+    CHECK(read_text(out / "report.html").find(std::to_string(before.size()) + " ok") != std::string::npos);
   if (signal == SIGKILL) CHECK_FALSE(fs::exists(out / "report.html"));
 
   pid = spawn({ISORING_BINARY, "sweep", graph.string(), "--resume", out.string(), "-q"});
@@ -136,7 +136,8 @@ TEST_CASE("the binary refuses broken meshes and graphs within a second, with exi
     const fs::path graph = dir / (m.name + ".yaml"), out = dir / (m.name + ".txt");
     std::ofstream(graph) << "nodes:\n  src: {type: load, params: {path: \"" << mesh.string() << "\"}}\n";
     const auto start = std::chrono::steady_clock::now();
-    const int code = wait_exit(spawn({ISORING_BINARY, "run", graph.string(), "--out", (dir / "runs").string() + m.name, "-q"}, out));
+    const int code =
+        wait_exit(spawn({ISORING_BINARY, "run", graph.string(), "--out", (dir / "runs").string() + m.name, "-q"}, out));
     const double seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
     const std::string said = read_text(out);
     CAPTURE(m.name);
@@ -239,9 +240,8 @@ bool reused(const fs::path& out, const std::string& id) {
 std::vector<fs::path> entries(const fs::path& cache) {
   std::vector<fs::path> out;
   for (const auto& e : fs::directory_iterator(cache)) out.push_back(e.path());
-  std::sort(out.begin(), out.end(), [](const fs::path& a, const fs::path& b) {
-    return fs::last_write_time(a) < fs::last_write_time(b);
-  });
+  std::sort(out.begin(), out.end(),
+            [](const fs::path& a, const fs::path& b) { return fs::last_write_time(a) < fs::last_write_time(b); });
   return out;
 }
 
@@ -256,8 +256,9 @@ TEST_CASE("the disk cache reuses only what it can verify: corrupt, stale, foreig
   int runs = 0;
   auto run = [&] {
     const fs::path out = dir / ("run" + std::to_string(++runs));
-    CHECK(wait_exit(spawn({ISORING_BINARY, "run", graph.string(), "--out", out.string(), "--cache", cache.string(), "-q"},
-                          dir / ("run" + std::to_string(runs) + ".txt"))) == 0);
+    CHECK(
+        wait_exit(spawn({ISORING_BINARY, "run", graph.string(), "--out", out.string(), "--cache", cache.string(), "-q"},
+                        dir / ("run" + std::to_string(runs) + ".txt"))) == 0);
     return out;
   };
   CHECK_FALSE(reused(run(), "geo"));
@@ -379,9 +380,10 @@ TEST_CASE("export names that would overwrite the run's own files, or each other,
   struct Case {
     std::string nodes, expected;
   };
-  const std::string features = "  f: {type: nms, in: {descriptor: d.descriptor}}\n"
-                               "  d: {type: descriptor, in: {geodesics: g.geodesics}}\n"
-                               "  g: {type: geodesic, in: {mesh: m.mesh}}\n  m: {type: load, params: {path: builtin:creature}}\n";
+  const std::string features =
+      "  f: {type: nms, in: {descriptor: d.descriptor}}\n"
+      "  d: {type: descriptor, in: {geodesics: g.geodesics}}\n"
+      "  g: {type: geodesic, in: {mesh: m.mesh}}\n  m: {type: load, params: {path: builtin:creature}}\n";
   const std::vector<Case> cases = {
       {"  x: {type: export_features, in: {features: f.features}, params: {csv: graph.yaml}}\n",
        "nodes.x.params.csv: output file \"graph.yaml\": is one of the run folder's own files"},
@@ -405,9 +407,11 @@ TEST_CASE("export names that would overwrite the run's own files, or each other,
   }
   // Two pictures with the same file are fine while one of them does not draw.
   const fs::path graph = dir / "ok.yaml";
-  std::ofstream(graph) << "nodes:\n" << features
-                       << "  x: {type: export_features, in: {features: f.features}, params: {csv: a.csv}}\n"
-                          "  y: {type: export_features, in: {features: f.features}, params: {csv: b.csv, ply: sub/a.csv}}\n";
+  std::ofstream(graph)
+      << "nodes:\n"
+      << features
+      << "  x: {type: export_features, in: {features: f.features}, params: {csv: a.csv}}\n"
+         "  y: {type: export_features, in: {features: f.features}, params: {csv: b.csv, ply: sub/a.csv}}\n";
   CHECK(wait_exit(spawn({ISORING_BINARY, "validate", graph.string()}, dir / "ok.txt")) == 0);
 }
 
@@ -416,10 +420,11 @@ TEST_CASE("contracts among params and across nodes are checked by validate, at t
   struct Case {
     std::string first, rest, expected;
   };
-  const std::string chain = "  m: {type: load, params: {path: builtin:creature}}\n"
-                            "  g: {type: geodesic, in: {mesh: m.mesh}}\n"
-                            "  d: {type: descriptor, in: {geodesics: g.geodesics}}\n"
-                            "  f: {type: nms, in: {descriptor: d.descriptor}}\n";
+  const std::string chain =
+      "  m: {type: load, params: {path: builtin:creature}}\n"
+      "  g: {type: geodesic, in: {mesh: m.mesh}}\n"
+      "  d: {type: descriptor, in: {geodesics: g.geodesics}}\n"
+      "  f: {type: nms, in: {descriptor: d.descriptor}}\n";
   const std::vector<Case> cases = {
       {"  x: {type: load, params: {path: \"\"}}\n", "", "nodes.x.params.path: param path is empty"},
       {"  x: {type: decimate, in: {mesh: m.mesh}, params: {vertices: 3}}\n", chain,
@@ -448,7 +453,8 @@ TEST_CASE("contracts among params and across nodes are checked by validate, at t
   }
   // The same consensus with second-order distances upstream is fine.
   const fs::path ok = dir / "ok.yaml";
-  std::ofstream(ok) << "nodes:\n" << chain
+  std::ofstream(ok) << "nodes:\n"
+                    << chain
                     << "  a: {type: affinity, in: {source: f.features, target: f.features}, params: {order: double}}\n"
                        "  s: {type: spectral, in: {affinity: a.affinity}}\n"
                        "  x: {type: discretize, in: {scores: s.scores}, params: {method: consensus}}\n";
@@ -505,7 +511,8 @@ TEST_CASE("graph and ground-truth inputs that are not regular files, too large o
   }
 }
 
-TEST_CASE("a stop reaches inside the laplacian's Lanczos, and a second signal right after still leaves the folder whole") {
+TEST_CASE(
+    "a stop reaches inside the laplacian's Lanczos, and a second signal right after still leaves the folder whole") {
   const fs::path dir = isoring::testing::fresh_dir("cli-stop-lanczos");
   const fs::path graph = dir / "lap.yaml";
   // 600 eigenpairs of the 3,842-vertex creature: seconds of Lanczos restarts, no other node of note.
@@ -571,9 +578,9 @@ TEST_CASE("--memory-budget refuses a node's big allocation that would take the w
   // What the process holds before any node runs, as a budget of 1 MiB is refused at the load: sanitizer
   // builds start near 80 MiB, release builds far lower. The budget leaves room for the load, not the map.
   const fs::path probe = dir / "probe.txt";
-  CHECK(wait_exit(spawn({ISORING_BINARY, "run", graph.string(), "--out", (dir / "probe").string(), "--memory-budget",
-                         "1", "-q"},
-                        probe)) == 1);
+  CHECK(wait_exit(spawn(
+            {ISORING_BINARY, "run", graph.string(), "--out", (dir / "probe").string(), "--memory-budget", "1", "-q"},
+            probe)) == 1);
   const std::string probed = read_text(probe);
   const size_t at = probed.find("the process holds ");
   REQUIRE_MESSAGE(at != std::string::npos, probed);

@@ -161,9 +161,10 @@ TEST_CASE("decimate node: counts, the map to the file, chaining and passing smal
 }
 
 TEST_CASE("decimate node: a target below 4 is refused at load, at the param") {
-  CHECK_THROWS_WITH(isoring::testing::run_snippet(R"(
+  CHECK_THROWS_WITH(
+      isoring::testing::run_snippet(R"(
   src: {type: load, params: {path: "builtin:creature"}}
   dec: {type: decimate, in: {mesh: src.mesh}, params: {vertices: 2}}
 )"),
-                    doctest::Contains("snippet.yaml:4:66: error: nodes.dec.params.vertices: param vertices = 2 is below 4"));
+      doctest::Contains("snippet.yaml:4:66: error: nodes.dec.params.vertices: param vertices = 2 is below 4"));
 }

@@ -29,7 +29,8 @@ using namespace isoring;
 namespace {
 
 // The fraction of vertices v whose image lies within `tolerance` sqrt(area) (Euclidean) of truth[v].
-double hit_rate(const Surface& target, const std::vector<int>& images, const std::vector<int>& truth, double tolerance) {
+double hit_rate(const Surface& target, const std::vector<int>& images, const std::vector<int>& truth,
+                double tolerance) {
   int hits = 0;
   for (size_t v = 0; v < images.size(); ++v)
     hits += (target.positions[images[v]] - target.positions[truth[v]]).norm() <= tolerance * std::sqrt(target.area);
@@ -52,11 +53,14 @@ TEST_CASE("outward_orientation: half the faces flipped, or all of them, come bac
   auto r = outward_orientation::orient(clean.positions, faces);
   CHECK(r.flipped == 0);
   CHECK(r.components == 1);
-  CHECK(outward_orientation::signed_volume6(clean.positions, faces, [&] {
-          std::vector<int> all(faces.size());
-          for (size_t f = 0; f < all.size(); ++f) all[f] = static_cast<int>(f);
-          return all;
-        }(), Vec3::Zero()) > 0);
+  CHECK(outward_orientation::signed_volume6(
+            clean.positions, faces,
+            [&] {
+              std::vector<int> all(faces.size());
+              for (size_t f = 0; f < all.size(); ++f) all[f] = static_cast<int>(f);
+              return all;
+            }(),
+            Vec3::Zero()) > 0);
   // Every other face flipped: they agree with their neighbours again, outward.
   std::vector<Face> half = clean.faces;
   for (size_t f = 0; f < half.size(); f += 2) std::swap(half[f][1], half[f][2]);
@@ -82,8 +86,10 @@ TEST_CASE("load node: a mesh file with half its faces flipped is re-oriented, wi
     for (const Vec3& p : clean.positions) out << p.x() << " " << p.y() << " " << p.z() << "\n";
     for (int f = 0; f < clean.n_faces(); ++f) {
       const Face& t = clean.faces[f];
-      if (f % 2 == 0) out << "3 " << t[0] << " " << t[2] << " " << t[1] << "\n";
-      else out << "3 " << t[0] << " " << t[1] << " " << t[2] << "\n";
+      if (f % 2 == 0)
+        out << "3 " << t[0] << " " << t[2] << " " << t[1] << "\n";
+      else
+        out << "3 " << t[0] << " " << t[1] << " " << t[2] << "\n";
     }
   }
   auto run = testing::run_snippet("  m: {type: load, params: {path: \"" + path.string() + "\"}}\n", {}, 0, dir / "run");
@@ -132,8 +138,9 @@ TEST_CASE("functional_map: the wave kernel signature ignores rigid motion and is
   CHECK(functional_map::unit_area_mass(a).sum() == doctest::Approx(1.0));
 }
 
-TEST_CASE("functional_map::solve: the direct map of a symmetric creature onto its bent copy is the identity, the "
-          "mirrored one its left-right symmetry") {
+TEST_CASE(
+    "functional_map::solve: the direct map of a symmetric creature onto its bent copy is the identity, the "
+    "mirrored one its left-right symmetry") {
   if (!laplace::available()) {
     MESSAGE("skipped: this build has no Spectra, which the Laplace-Beltrami basis needs");
     return;
@@ -254,8 +261,9 @@ testing::SnippetRun run_symmetric(const std::string& sym_file, const std::string
 
 }  // namespace
 
-TEST_CASE("zoomout node: on a left-right symmetric pair, direct gives the identity, mirrored the mirror image, the "
-          "dense map covers every vertex once and is the same at 1 and 2 threads") {
+TEST_CASE(
+    "zoomout node: on a left-right symmetric pair, direct gives the identity, mirrored the mirror image, the "
+    "dense map covers every vertex once and is the same at 1 and 2 threads") {
   if (!laplace::available()) {
     MESSAGE("skipped: this build has no Spectra, which the Laplace-Beltrami basis needs");
     return;
@@ -288,7 +296,8 @@ TEST_CASE("zoomout node: on a left-right symmetric pair, direct gives the identi
       REQUIRE_MESSAGE(one.result.ok, one.result.error);
       const auto map1 = one.output<Correspondences>("zoomout", "dense_map");
       bool same = map1->matches.size() == map->matches.size();
-      for (size_t v = 0; same && v < map->matches.size(); ++v) same = map1->matches[v].target_vertex == map->matches[v].target_vertex;
+      for (size_t v = 0; same && v < map->matches.size(); ++v)
+        same = map1->matches[v].target_vertex == map->matches[v].target_vertex;
       CHECK_MESSAGE(same, "the dense map is the same at 1 and 2 threads");
     }
   }
@@ -323,7 +332,8 @@ TEST_CASE("export_dense_map: header source,target, one row per source vertex in 
   std::filesystem::remove_all(dir);
 }
 
-TEST_CASE("outward_orientation: a Moebius strip cannot be oriented, its disagreeing edges stay for the load node to report") {
+TEST_CASE(
+    "outward_orientation: a Moebius strip cannot be oriented, its disagreeing edges stay for the load node to report") {
   // A band of 24 x 3 quads, its ends glued with a half twist.
   const int around = 24, across = 4;
   std::vector<Vec3> positions;

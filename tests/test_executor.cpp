@@ -187,8 +187,8 @@ TEST_CASE("results do not depend on the thread count") {
 TEST_CASE("the run folder holds the resolved graph, the statuses and the metrics") {
   auto dir = std::filesystem::temp_directory_path() / "isoring-test-run-folder";
   std::filesystem::remove_all(dir);
-  auto run = run_snippet("  x: {type: test_constant, params: {value: 2}}\n  y: {type: test_add, in: {a: x.out, b: x.out}}\n",
-                         {}, 0, dir);
+  auto run = run_snippet(
+      "  x: {type: test_constant, params: {value: 2}}\n  y: {type: test_add, in: {a: x.out, b: x.out}}\n", {}, 0, dir);
   REQUIRE(run.result.ok);
   CHECK(std::filesystem::exists(dir / "graph.yaml"));
   CHECK(std::filesystem::exists(dir / "command.txt"));
@@ -222,7 +222,8 @@ TEST_CASE("a long graph costs time in proportion to its nodes (nodes.json was re
   // well under a second now; the bound leaves room for sanitizer builds.
   const int n = 4000;
   std::string yaml = "  n0: {type: test_constant, params: {value: 1}}\n";
-  for (int i = 1; i <= n; ++i) yaml += fmt::format("  n{}: {{type: test_add, in: {{a: n{}.out, b: n0.out}}}}\n", i, i - 1);
+  for (int i = 1; i <= n; ++i)
+    yaml += fmt::format("  n{}: {{type: test_add, in: {{a: n{}.out, b: n0.out}}}}\n", i, i - 1);
   const auto dir = isoring::testing::fresh_dir("executor-long");
   const auto start = std::chrono::steady_clock::now();
   auto run = run_snippet(yaml, {}, 0, dir / "run");

@@ -97,7 +97,8 @@ Errors errors(const Surface& s, const std::vector<double>& d, Exact exact, doubl
 
 Errors plane_errors(const Surface& s, Method m, int source, const Propagator::Options& options = {}) {
   const Vec3 c = s.positions[source];
-  return errors(s, field(s, m, source, options), [&](const Vec3& p) { return (p - c).norm(); }, 0.5);
+  return errors(
+      s, field(s, m, source, options), [&](const Vec3& p) { return (p - c).norm(); }, 0.5);
 }
 
 Errors sphere_errors(const Surface& s, double radius, int source) {
@@ -191,8 +192,8 @@ TEST_CASE("geodesic: fmm on an icosphere vs great-circle distance") {
   const double r = 1.0;
   const Errors s3 = sphere_errors(primitives::icosphere(r, 3), r, 0);  // 642 vertices
   const Errors s4 = sphere_errors(primitives::icosphere(r, 4), r, 0);  // 2562 vertices
-  CHECK(s3.max_abs < 0.06);  // measured 0.044 with edges of 0.15
-  CHECK(s4.max_abs < 0.04);  // measured 0.031 with edges of 0.075
+  CHECK(s3.max_abs < 0.06);                                            // measured 0.044 with edges of 0.15
+  CHECK(s4.max_abs < 0.04);                                            // measured 0.031 with edges of 0.075
   CHECK(s4.max_abs < 0.8 * s3.max_abs);
   CHECK(s4.mean_abs < 0.8 * s3.mean_abs);
   CHECK(s4.max_rel_far < 0.06);  // measured 0.048, at the nearest vertices counted (0.5 r)
@@ -213,8 +214,8 @@ TEST_CASE("geodesic: unfolding keeps fmm accurate on obtuse triangles") {
   plain.unfold_obtuse = false;
   const Errors unfolded = plane_errors(s, Method::fmm, centre_vertex(n));
   const Errors as_is = plane_errors(s, Method::fmm, centre_vertex(n), plain);
-  CHECK(unfolded.mean_abs < 0.006);     // measured 0.0036 (h = 0.05 along x)
-  CHECK(unfolded.max_rel_far < 0.08);   // measured 0.046, at the boundary
+  CHECK(unfolded.mean_abs < 0.006);                 // measured 0.0036 (h = 0.05 along x)
+  CHECK(unfolded.max_rel_far < 0.08);               // measured 0.046, at the boundary
   CHECK(as_is.mean_abs > 5.0 * unfolded.mean_abs);  // measured 15x
   CHECK(as_is.max_rel_far > 0.5);
 
@@ -247,9 +248,8 @@ TEST_CASE("geodesic: degenerate-looking triangles stay robust") {
     const int sources[] = {src};
     p.propagate(sources, kInf, scratch, out);
     REQUIRE(static_cast<int>(out.size()) == s.n_vertices());
-    CHECK(std::is_sorted(out.begin(), out.end(), [](const Reached& a, const Reached& b) {
-      return a.distance < b.distance;
-    }));
+    CHECK(std::is_sorted(out.begin(), out.end(),
+                         [](const Reached& a, const Reached& b) { return a.distance < b.distance; }));
   }
 }
 

@@ -57,8 +57,9 @@ TEST_CASE("overrides set vars and node params, unknown ones are refused with a h
 
 TEST_CASE("unknown keys, types, params and ports name the place and suggest the close name") {
   std::string e = error_of("nodes:\n  src: {type: lod}\n");
-  CHECK(e == "g.yaml:2:15: error: nodes.src.type: unknown node type \"lod\" (did you mean \"load\"?); "
-             "`isoring nodes` lists them");
+  CHECK(e ==
+        "g.yaml:2:15: error: nodes.src.type: unknown node type \"lod\" (did you mean \"load\"?); "
+        "`isoring nodes` lists them");
   e = error_of("nodes:\n  src: {type: load, params: {pth: x}}\n");
   CHECK(e.find("g.yaml:2:30: error: nodes.src.params.pth: unknown param \"pth\" of node type load (did you mean "
                "\"path\"?)") == 0);
@@ -110,15 +111,13 @@ TEST_CASE("inputs: missing, unknown producers and ports, type mismatches naming 
             .find("node \"src\" (load) has no output port \"msh\" (did you mean \"mesh\"?)") != std::string::npos);
   CHECK(error_of("nodes:\n  src: {type: load}\n  g: {type: geodesic, in: {mesh: src}}\n")
             .find("expected NODE.PORT, got \"src\"") != std::string::npos);
-  std::string e = error_of(
-      "nodes:\n  src: {type: load}\n  d: {type: descriptor, in: {geodesics: src.mesh}}\n");
+  std::string e = error_of("nodes:\n  src: {type: load}\n  d: {type: descriptor, in: {geodesics: src.mesh}}\n");
   CHECK(e.find("nodes.d.in.geodesics: type mismatch: src.mesh gives Mesh, but input \"geodesics\" of descriptor "
                "takes Geodesics") != std::string::npos);
 }
 
 TEST_CASE("cycles are refused with the cycle spelled out") {
-  std::string e = error_of(
-      "nodes:\n  a: {type: scale, in: {mesh: b.mesh}}\n  b: {type: scale, in: {mesh: a.mesh}}\n");
+  std::string e = error_of("nodes:\n  a: {type: scale, in: {mesh: b.mesh}}\n  b: {type: scale, in: {mesh: a.mesh}}\n");
   CHECK(e.find("error: nodes.") != std::string::npos);
   CHECK((e.find("cycle: a -> b -> a") != std::string::npos || e.find("cycle: b -> a -> b") != std::string::npos));
   e = error_of("nodes:\n  a: {type: scale, in: {mesh: a.mesh}}\n");
@@ -188,6 +187,7 @@ TEST_CASE("Params::choice maps each choice to its case, and a choice with no cas
         Spacing::linear);
   // As if the spec had gained a choice that the node's code was not taught.
   p.set("spacing", std::string("cubic"));
-  CHECK_THROWS_WITH_AS(p.choice<Spacing>("spacing", {{"exponential", Spacing::exponential}, {"linear", Spacing::linear}}),
-                       "param spacing = \"cubic\" is a choice the node's code has no case for", std::logic_error);
+  CHECK_THROWS_WITH_AS(
+      p.choice<Spacing>("spacing", {{"exponential", Spacing::exponential}, {"linear", Spacing::linear}}),
+      "param spacing = \"cubic\" is a choice the node's code has no case for", std::logic_error);
 }

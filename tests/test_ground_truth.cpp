@@ -63,13 +63,16 @@ TEST_CASE("ground truth: malformed specs and files are refused naming the file, 
   CHECK_THROWS_WITH(ground_truth::parse("garbage", grid, 6), Contains("unknown ground truth \"garbage\""));
   CHECK_THROWS_WITH(ground_truth::parse("vts:only-one.vts", grid, 6), Contains("vts:A.vts,B.vts"));
   const std::string word = write(dir, "word.sym", "1\n2\nthree\n4\n5\n6\n");
-  CHECK_THROWS_WITH(ground_truth::parse("sym:" + word, grid, 6), Contains((word + ":3: expected one vertex index").c_str()));
+  CHECK_THROWS_WITH(ground_truth::parse("sym:" + word, grid, 6),
+                    Contains((word + ":3: expected one vertex index").c_str()));
   const std::string zero = write(dir, "zero.sym", "1\n0\n3\n4\n5\n6\n");
-  CHECK_THROWS_WITH(ground_truth::parse("sym:" + zero, grid, 6), Contains((zero + ":2: vertex index 0 is out of range 1..6").c_str()));
+  CHECK_THROWS_WITH(ground_truth::parse("sym:" + zero, grid, 6),
+                    Contains((zero + ":2: vertex index 0 is out of range 1..6").c_str()));
   const std::string high = write(dir, "high.sym", "1\n2\n3\n4\n5\n7\n");
   CHECK_THROWS_WITH(ground_truth::parse("sym:" + high, grid, 6), Contains(":6: vertex index 7 is out of range"));
   const std::string short_sym = write(dir, "short.sym", "1\n2\n3\n");
-  CHECK_THROWS_WITH(ground_truth::parse("sym:" + short_sym, grid, 6), Contains("has 3 lines, but the source mesh has 6"));
+  CHECK_THROWS_WITH(ground_truth::parse("sym:" + short_sym, grid, 6),
+                    Contains("has 3 lines, but the source mesh has 6"));
   const std::string empty = write(dir, "empty.sym", "");
   CHECK_THROWS_WITH(ground_truth::parse("sym:" + empty, grid, 6), Contains("is empty"));
   CHECK_THROWS_WITH(ground_truth::parse("sym:" + (dir / "missing.sym").string(), grid, 6), Contains("missing.sym"));

@@ -36,9 +36,10 @@ TEST_CASE("no include runs back up the layers: algorithms <- engine, nodes, repo
       for (std::string line; std::getline(text, line);) {
         ++line_number;
         std::smatch m;
-        if (std::regex_search(line, m, include) && (m[1] == "algorithms" || m[1] == "engine" || m[1] == "nodes" ||
-                                                    m[1] == "reports" || m[1] == "api"))
-          CHECK_MESSAGE(allowed.count(m[1]) == 1, relative, ":", line_number, ": ", layer, "/ includes ", m[1].str(), "/");
+        if (std::regex_search(line, m, include) &&
+            (m[1] == "algorithms" || m[1] == "engine" || m[1] == "nodes" || m[1] == "reports" || m[1] == "api"))
+          CHECK_MESSAGE(allowed.count(m[1]) == 1, relative, ":", line_number, ": ", layer, "/ includes ", m[1].str(),
+                        "/");
       }
     }
   }

@@ -64,8 +64,9 @@ TEST_CASE("library: the paper graph's dense map has one target per source vertex
 }
 
 TEST_CASE("library: own node types live in an own registry, which the experiment keeps") {
-  const std::string text = "nodes:\n  src: {type: load, params: {path: builtin:creature}}\n"
-                           "  count: {type: vertex_count, in: {mesh: src.mesh}}\n";
+  const std::string text =
+      "nodes:\n  src: {type: load, params: {path: builtin:creature}}\n"
+      "  count: {type: vertex_count, in: {mesh: src.mesh}}\n";
   CHECK_THROWS_WITH(Experiment::from_text(text, "own.yaml"), doctest::Contains("unknown node type"));
   std::optional<Experiment> e;
   {

@@ -14,7 +14,8 @@ namespace {
 
 struct Grid {
   Surface surface = primitives::grid(8, 8, 1.0, 1.0);
-  std::unique_ptr<geodesic::DistanceOracle> oracle = geodesic::make_propagation_oracle(surface, geodesic::Method::dijkstra);
+  std::unique_ptr<geodesic::DistanceOracle> oracle =
+      geodesic::make_propagation_oracle(surface, geodesic::Method::dijkstra);
   map_error::Target target() const {
     map_error::Target t;
     t.surface = &surface;

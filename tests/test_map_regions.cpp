@@ -20,26 +20,24 @@ namespace {
 // Points 0, 1, ..., n - 1 on a line, one per row.
 Eigen::MatrixXd line(int n) {
   Eigen::MatrixXd p(n, 1);
-  for (int i = 0; i < n; ++i)
-    p(i, 0) = i;
+  for (int i = 0; i < n; ++i) p(i, 0) = i;
   return p;
 }
 
 std::vector<int> range(int first, int last) {
   std::vector<int> v;
-  for (int i = first; i <= last; ++i)
-    v.push_back(i);
+  for (int i = first; i <= last; ++i) v.push_back(i);
   return v;
 }
 
-} // namespace
+}  // namespace
 
 TEST_CASE("map_regions::embedding leaves out the constant and scales each eigenfunction by 1 / sqrt(lambda)") {
   const Surface s = primitives::icosphere(1.0, 2);
   const auto basis = laplace::smallest_eigenpairs(s, 9);
   const std::vector<int> vertices = {0, 7, 30, 41};
   const Eigen::MatrixXd e = map_regions::embedding(basis.vectors, basis.eigenvalues, vertices, 20);
-  REQUIRE(e.cols() == 8); // 9 eigenpairs, the constant left out
+  REQUIRE(e.cols() == 8);  // 9 eigenpairs, the constant left out
   REQUIRE(e.rows() == 4);
   for (int r = 0; r < 4; ++r)
     for (int c = 0; c < 8; ++c)
@@ -55,8 +53,7 @@ TEST_CASE("map_regions::embedding leaves out the constant and scales each eigenf
   const double ratio = (all.row(0) - all.row(1)).norm() / (s.positions[0] - s.positions[1]).norm();
   for (int i = 2; i < s.n_vertices(); i += 17) {
     const int j = (i * 7) % s.n_vertices();
-    if (i == j)
-      continue;
+    if (i == j) continue;
     CHECK((all.row(i) - all.row(j)).norm() / (s.positions[i] - s.positions[j]).norm() ==
           doctest::Approx(ratio).epsilon(0.02));
   }
@@ -68,10 +65,8 @@ TEST_CASE("map_regions::embedding leaves out every component's constant") {
   std::vector<Vec3> positions = one.positions;
   std::vector<Face> faces = one.faces;
   const int n = one.n_vertices();
-  for (const Vec3& p : one.positions)
-    positions.push_back(p + Vec3(5, 0, 0));
-  for (const Face& f : one.faces)
-    faces.push_back({f[0] + n, f[1] + n, f[2] + n});
+  for (const Vec3& p : one.positions) positions.push_back(p + Vec3(5, 0, 0));
+  for (const Face& f : one.faces) faces.push_back({f[0] + n, f[1] + n, f[2] + n});
   const Surface two = Surface::build(positions, faces);
   const auto basis = laplace::smallest_eigenpairs(two, 6);
   CHECK(basis.eigenvalues[1] < 1e-6);
@@ -138,7 +133,7 @@ TEST_CASE("zoomout node: each region of the first map is one more run, from k_st
   auto run = testing::run_snippet(graph);
   REQUIRE_MESSAGE(run.result.ok, run.result.error);
   const auto& metrics = run.metrics_of("zoomout");
-  CHECK(metrics["zoomout_runs"].get<int>() == 3 + 3); // the map as given from 3 first sizes, each region once
+  CHECK(metrics["zoomout_runs"].get<int>() == 3 + 3);  // the map as given from 3 first sizes, each region once
   CHECK(run.output<Metrics>("zo_error", "metrics")->values["best_error"].get<double>() < 0.03);
   // Without regions only the map as given runs.
   auto none = testing::run_snippet(graph, {"zoomout.regions=0"});

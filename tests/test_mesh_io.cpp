@@ -172,10 +172,12 @@ TEST_CASE("every mesh in ../shared/data loads with the file's vertex count") {
 TEST_CASE("loads from several threads at once agree (OpenMesh's readers keep state)") {
   // The source and target branches load at the same time; a race in the reader once turned a PLY's
   // faces into empty ones.
-  std::string ply = "ply\nformat ascii 1.0\nelement vertex 400\nproperty float x\nproperty float y\nproperty float z\n"
-                    "element face 722\nproperty list uchar int vertex_indices\nend_header\n";
+  std::string ply =
+      "ply\nformat ascii 1.0\nelement vertex 400\nproperty float x\nproperty float y\nproperty float z\n"
+      "element face 722\nproperty list uchar int vertex_indices\nend_header\n";
   for (int j = 0; j < 20; ++j)
-    for (int i = 0; i < 20; ++i) ply += std::to_string(i) + " " + std::to_string(j) + " " + std::to_string((i * j) % 3) + "\n";
+    for (int i = 0; i < 20; ++i)
+      ply += std::to_string(i) + " " + std::to_string(j) + " " + std::to_string((i * j) % 3) + "\n";
   for (int j = 0; j + 1 < 20; ++j)
     for (int i = 0; i + 1 < 20; ++i) {
       int a = j * 20 + i, b = a + 1, c = a + 20, d = c + 1;
@@ -255,8 +257,9 @@ TEST_CASE("the broken-input corpus: every file loads with its expected area or i
     const std::string bytes = testing::read_text(entry.path());
     REQUIRE(!bytes.empty());
     static const char* kExtensions[] = {".off", ".ply", ".obj"};
-    const fs::path file = write("corpus-" + entry.path().stem().string() + kExtensions[static_cast<unsigned char>(bytes[0]) % 3],
-                                bytes.substr(1));
+    const fs::path file =
+        write("corpus-" + entry.path().stem().string() + kExtensions[static_cast<unsigned char>(bytes[0]) % 3],
+              bytes.substr(1));
     const std::string refused = refusal(file);
     if (!it->second.refusal.empty()) {
       CHECK(refused.find(file.string() + ": ") == 0);

@@ -29,12 +29,14 @@ using isoring::testing::read_text;
 std::string pairs_graph(int values, int features = 15) {
   std::string graph = isoring::testing::small_pair_graph_with_vars();
   const std::string from = "max_features: 15", to = "max_features: " + std::to_string(features);
-  for (size_t at = 0; (at = graph.find(from, at)) != std::string::npos; at += to.size()) graph.replace(at, from.size(), to);
+  for (size_t at = 0; (at = graph.find(from, at)) != std::string::npos; at += to.size())
+    graph.replace(at, from.size(), to);
   return graph + fmt::format(R"(sweep:
   pairs: {{file: pairs.txt, source: "builtin:{{a}}", target: "builtin:{{b}}", truth: identity, truth_sym: ""}}
   radius: [0.05, 0.06]
   affinity.sd1: {{linspace: [0.05, 0.5, {}]}}
-)", values);
+)",
+                             values);
 }
 
 // A folder with the graph and its pairs file; the sweeps run from inside it.
@@ -168,7 +170,8 @@ TEST_CASE("mpi sweep: -np 2 and -np 3 give the rows of one process, and the repo
   if (skipped_without_mpi()) return;
 #ifdef ISORING_MPIEXEC
   const fs::path dir = sweep_dir("mpi-same-rows", 6);
-  auto ran = isoring::testing::run_command(in_dir(dir, one_process({"sweep", "sweep.yaml", "--out", "one", "-q"})), dir);
+  auto ran =
+      isoring::testing::run_command(in_dir(dir, one_process({"sweep", "sweep.yaml", "--out", "one", "-q"})), dir);
   REQUIRE_MESSAGE(ran.code == 0, ran.said);
   const auto one = rows_by_point(dir / "one");
   REQUIRE(one.size() == 24);
@@ -201,10 +204,12 @@ TEST_CASE("mpi sweep: a rank killed mid-sweep keeps every finished row, and --re
       in_dir(dir, mpirun(2, {"sweep", "sweep.yaml", "--out", "out", "--threads", "1", "-q"})), dir / "said.txt");
   pid_t worker = 0;
   // Once rank 1 is finishing points of its own (its log names the per-point nodes), it is killed.
-  REQUIRE_MESSAGE(wait_until(pid, [&] {
-                    if (!worker) worker = rank_pid(pid, 1);
-                    return worker && lines_with(out / "sweep.rank-1.log", "[error] error computed") >= 3;
-                  }), "the sweep ended before rank 1 could be killed");
+  REQUIRE_MESSAGE(wait_until(pid,
+                             [&] {
+                               if (!worker) worker = rank_pid(pid, 1);
+                               return worker && lines_with(out / "sweep.rank-1.log", "[error] error computed") >= 3;
+                             }),
+                  "the sweep ended before rank 1 could be killed");
   ::kill(worker, SIGKILL);
   const int code = wait_at_most(pid, 30);
   CHECK(code != -1);  // mpirun ends, no rank hangs
@@ -213,7 +218,8 @@ TEST_CASE("mpi sweep: a rank killed mid-sweep keeps every finished row, and --re
   CHECK(kept.size() >= 3);
   CHECK(kept.size() < 160);
 
-  auto ran = isoring::testing::run_command(in_dir(dir, mpirun(3, {"sweep", "sweep.yaml", "--resume", "out", "-q"})), dir);
+  auto ran =
+      isoring::testing::run_command(in_dir(dir, mpirun(3, {"sweep", "sweep.yaml", "--resume", "out", "-q"})), dir);
   CHECK_MESSAGE(ran.code == 0, ran.said);
   const auto after = rows_by_point(out);
   CHECK(after.size() == 160);
@@ -239,7 +245,8 @@ TEST_CASE("mpi sweep: SIGINT to mpirun stops every rank with the finished rows k
   CHECK(code != 0);
   const auto kept = isoring::testing::sweep_rows(out);
   CHECK(kept.size() < 160);
-  const auto ran = isoring::testing::run_command(in_dir(dir, one_process({"sweep", "sweep.yaml", "--resume", "out", "-q"})), dir);
+  const auto ran =
+      isoring::testing::run_command(in_dir(dir, one_process({"sweep", "sweep.yaml", "--resume", "out", "-q"})), dir);
   CHECK_MESSAGE(ran.code == 0, ran.said);
   const auto after = rows_by_point(out);
   CHECK(after.size() == 160);
@@ -256,10 +263,12 @@ TEST_CASE("mpi sweep: a rank that stops answering is taken for dead and its poin
       in_dir(dir, mpirun(2, {"sweep", "sweep.yaml", "--out", "out", "--threads", "1", "--rank-timeout", "2"})),
       dir / "said.txt");
   pid_t worker = 0;
-  REQUIRE_MESSAGE(wait_until(pid, [&] {
-                    if (!worker) worker = rank_pid(pid, 1);
-                    return worker && lines_with(out / "sweep.rank-1.log", "[error] error computed") >= 3;
-                  }), "the sweep ended before rank 1 could be frozen");
+  REQUIRE_MESSAGE(wait_until(pid,
+                             [&] {
+                               if (!worker) worker = rank_pid(pid, 1);
+                               return worker && lines_with(out / "sweep.rank-1.log", "[error] error computed") >= 3;
+                             }),
+                  "the sweep ended before rank 1 could be frozen");
   ::kill(worker, SIGSTOP);  // alive but silent: mpirun sees nothing wrong, only the heartbeats stop
   const int code = wait_at_most(pid, 60);
   ::kill(worker, SIGKILL);
@@ -307,7 +316,8 @@ TEST_CASE("mpi sweep: under mpirun, run is refused at once, and a bad sweep or a
   CHECK(ran.said.find("only `isoring sweep` spreads over MPI processes") != std::string::npos);
   CHECK(ran.seconds < 30);
   // A sweep rank 0 refuses (a misspelled axis) lets the other ranks go: no rank waits for points.
-  ran = isoring::testing::run_command(in_dir(dir, mpirun(3, {"sweep", "sweep.yaml", "radiu=[1, 2]", "--out", "bad"})), dir);
+  ran = isoring::testing::run_command(in_dir(dir, mpirun(3, {"sweep", "sweep.yaml", "radiu=[1, 2]", "--out", "bad"})),
+                                      dir);
   CHECK(ran.code == 1);
   CHECK(ran.said.find("radiu") != std::string::npos);
   CHECK(ran.seconds < 30);
@@ -356,7 +366,8 @@ TEST_CASE("sweep batches: points sharing a geodesic are one group, cut into cons
   CHECK_FALSE(d.next(1).has_value());
 }
 
-TEST_CASE("the cache's key lock: a second holder waits for the first, and a lock left by a killed process holds nobody") {
+TEST_CASE(
+    "the cache's key lock: a second holder waits for the first, and a lock left by a killed process holds nobody") {
   const fs::path dir = isoring::testing::fresh_dir("key-lock");
   const fs::path path = dir / "0123.lock";
   std::atomic<bool> second_held{false};
@@ -375,7 +386,7 @@ TEST_CASE("the cache's key lock: a second holder waits for the first, and a lock
   }
   CHECK(second_held.load());
   CHECK(holder.find(std::to_string(::getpid())) != std::string::npos);  // the waiter was told who holds it
-  CHECK_FALSE(fs::exists(path));  // the holder removes it
+  CHECK_FALSE(fs::exists(path));                                        // the holder removes it
 
   // A stop request ends the wait.
   auto held = KeyLock::acquire(path, nullptr);

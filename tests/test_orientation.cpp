@@ -105,8 +105,8 @@ TEST_CASE("orientation::agreeing keeps the larger, consistently oriented part of
   for (char d : direct) n_direct += d;
   for (int i : keep) kept_direct += direct[static_cast<size_t>(i)];
   MESSAGE(keep.size() << " kept of " << src.size() << ", " << kept_direct << " of the " << n_direct << " direct ones");
-  CHECK(kept_direct >= 0.9 * n_direct);                     // the direct part stays
-  CHECK(keep.size() - kept_direct <= 0.1 * keep.size());   // little of the mirrored part does
+  CHECK(kept_direct >= 0.9 * n_direct);                   // the direct part stays
+  CHECK(keep.size() - kept_direct <= 0.1 * keep.size());  // little of the mirrored part does
 }
 
 TEST_CASE("orientation::votes refuses mismatched or out-of-range input") {
@@ -124,16 +124,17 @@ TEST_CASE("orientation::votes refuses mismatched or out-of-range input") {
 TEST_CASE("zoomout node: orientation agreeing starts from the majority part and still recovers the procedural pair") {
   // A dense but poor start (the votes compare small triangles): the 15 features' matches placed by
   // trilateration, about half of them far from their true image.
-  const std::string graph = testing::kSmallPairGraph +
-                            "  refine:   {type: refine, in: {correspondences: match.correspondences, source: geo_src.geodesics, "
-                            "target: geo_tgt.geodesics}, params: {spacing: 0.06}}\n"
-                            "  lap_src:  {type: laplacian, in: {mesh: src.mesh}, params: {eigenpairs: 30}}\n"
-                            "  lap_tgt:  {type: laplacian, in: {mesh: tgt.mesh}, params: {eigenpairs: 30}}\n"
-                            "  zoomout:  {type: zoomout, in: {hypotheses: refine.hypotheses, source: lap_src.basis, "
-                            "target: lap_tgt.basis}, params: {k_end: 30, step: 2, orientation: agreeing, regions: 0, "
-                            "descriptor_start: false, flipped_starts: false, direction: either}}\n"
-                            "  zo_error: {type: error, in: {correspondences: zoomout.correspondences, geodesics: geo_tgt.geodesics}, "
-                            "params: {truth: identity}}\n";
+  const std::string graph =
+      testing::kSmallPairGraph +
+      "  refine:   {type: refine, in: {correspondences: match.correspondences, source: geo_src.geodesics, "
+      "target: geo_tgt.geodesics}, params: {spacing: 0.06}}\n"
+      "  lap_src:  {type: laplacian, in: {mesh: src.mesh}, params: {eigenpairs: 30}}\n"
+      "  lap_tgt:  {type: laplacian, in: {mesh: tgt.mesh}, params: {eigenpairs: 30}}\n"
+      "  zoomout:  {type: zoomout, in: {hypotheses: refine.hypotheses, source: lap_src.basis, "
+      "target: lap_tgt.basis}, params: {k_end: 30, step: 2, orientation: agreeing, regions: 0, "
+      "descriptor_start: false, flipped_starts: false, direction: either}}\n"
+      "  zo_error: {type: error, in: {correspondences: zoomout.correspondences, geodesics: geo_tgt.geodesics}, "
+      "params: {truth: identity}}\n";
   auto run = testing::run_snippet(graph);
   REQUIRE_MESSAGE(run.result.ok, run.result.error);
   const auto& metrics = zoomout_metrics(run);

@@ -83,18 +83,21 @@ TEST_CASE("every node type the cache keeps reads back what it computed, to the b
   CHECK(m1->components == m2->components);
   CHECK(m1->boundary_loops == m2->boundary_loops);
 
-  const auto d1 = first.output<Descriptor>(g, "desc_src", "descriptor"), d2 = second.output<Descriptor>(g, "desc_src", "descriptor");
+  const auto d1 = first.output<Descriptor>(g, "desc_src", "descriptor"),
+             d2 = second.output<Descriptor>(g, "desc_src", "descriptor");
   CHECK(d1->radii == d2->radii);
   CHECK(d1->spacing == d2->spacing);
   CHECK(d1->area == d2->area);
   CHECK(d1->scores == d2->scores);
   CHECK(d2->geodesics == second.output<Geodesics>(g, "geo_src", "geodesics"));
 
-  const auto f1 = first.output<Features>(g, "feat_tgt", "features"), f2 = second.output<Features>(g, "feat_tgt", "features");
+  const auto f1 = first.output<Features>(g, "feat_tgt", "features"),
+             f2 = second.output<Features>(g, "feat_tgt", "features");
   CHECK(f1->vertices == f2->vertices);
   CHECK(f1->scores == f2->scores);
 
-  const auto a1 = first.output<Affinity>(g, "affinity", "affinity"), a2 = second.output<Affinity>(g, "affinity", "affinity");
+  const auto a1 = first.output<Affinity>(g, "affinity", "affinity"),
+             a2 = second.output<Affinity>(g, "affinity", "affinity");
   REQUIRE(a1->candidates.size() == a2->candidates.size());
   for (size_t k = 0; k < a1->candidates.size(); ++k) {
     CHECK(a1->candidates[k].source == a2->candidates[k].source);
@@ -113,8 +116,10 @@ TEST_CASE("every node type the cache keeps reads back what it computed, to the b
   CHECK(s1->iterations == s2->iterations);
   CHECK(s1->residual == s2->residual);
 
-  for (const auto& node_port : {std::pair{"match", "correspondences"}, {"refine", "correspondences"},
-                                 {"zoomout", "correspondences"}, {"zoomout", "dense_map"}}) {
+  for (const auto& node_port : {std::pair{"match", "correspondences"},
+                                {"refine", "correspondences"},
+                                {"zoomout", "correspondences"},
+                                {"zoomout", "dense_map"}}) {
     // Named, not a structured binding: clang 14 cannot capture one (CAPTURE is a lambda).
     const char* node = node_port.first;
     const char* port = node_port.second;

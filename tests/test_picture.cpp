@@ -153,7 +153,7 @@ TEST_CASE("camera: a rotation that keeps up up and looks across the thinnest hor
   const Eigen::Matrix3d r = render::camera_rotation(points, Vec3(0, 0, 1), 0, 0);
   CHECK((r * r.transpose() - Eigen::Matrix3d::Identity()).norm() < 1e-12);
   CHECK(r.determinant() == doctest::Approx(1));
-  CHECK((r * Vec3(0, 0, 1) - Vec3(0, 1, 0)).norm() < 1e-12);     // up is up in the picture
+  CHECK((r * Vec3(0, 0, 1) - Vec3(0, 1, 0)).norm() < 1e-12);       // up is up in the picture
   CHECK(std::abs((r * Vec3(0, 1, 0)).z()) == doctest::Approx(1));  // the viewer looks along y
   // A tilt of 30 degrees looks down: up leans towards the viewer.
   const Eigen::Matrix3d tilted = render::camera_rotation(points, Vec3(0, 0, 1), 0, 30);
@@ -222,7 +222,8 @@ TEST_CASE("picture nodes: a bad file name or ring is refused naming the node") {
                     doctest::Contains("nodes.picture.params.file: picture file name \"matches.jpg\" must end in .png"));
   auto bad_ring = run_snippet(kPipeline, {"heatmap.ring=4"}, 0, dir);
   CHECK_FALSE(bad_ring.result.ok);
-  CHECK(bad_ring.result.error.find("node 'heatmap' (picture_descriptor): ring 4 asked of descriptors with 3 and 3 rings") == 0);
+  CHECK(bad_ring.result.error.find(
+            "node 'heatmap' (picture_descriptor): ring 4 asked of descriptors with 3 and 3 rings") == 0);
   CHECK_THROWS_WITH(run_snippet(kPipeline, {"picture.width=10"}), doctest::Contains("width"));
   // Also where nothing would be drawn (no run folder), so a sweep reports it too: at load.
   CHECK_THROWS_WITH(run_snippet(kPipeline, {"heatmap.file=heat"}),

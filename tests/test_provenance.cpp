@@ -19,8 +19,8 @@
 namespace {
 
 namespace fs = std::filesystem;
-using isoring::testing::Ran;
 using isoring::testing::isoring_run;
+using isoring::testing::Ran;
 using isoring::testing::read_text;
 using isoring::testing::sweep_rows;
 
@@ -40,7 +40,8 @@ TEST_CASE("run and sweep folders record provenance: build, command line, threads
   // A relative path as typed; the record makes it absolute.
   const fs::path cwd = fs::current_path();
   fs::current_path(dir);
-  const Ran r = isoring_run({"run", graph.string(), "truth_sym=vts:a.vts,a.vts", "--threads", "1", "--out", run.string(), "-q"}, dir);
+  const Ran r = isoring_run(
+      {"run", graph.string(), "truth_sym=vts:a.vts,a.vts", "--threads", "1", "--out", run.string(), "-q"}, dir);
   fs::current_path(cwd);
   CAPTURE(r.said);
   REQUIRE(r.code == 0);
@@ -81,11 +82,14 @@ TEST_CASE("compare prints two runs' metrics side by side with the differences, a
   const fs::path graph = dir / "pair.yaml", a = dir / "a", b = dir / "b";
   std::ofstream(graph) << isoring::testing::kSmallPairGraph;
   REQUIRE(isoring_run({"run", graph.string(), "affinity.sd1=0.1", "--out", a.string(), "-q"}, dir).code == 0);
-  REQUIRE(isoring_run({"run", graph.string(), "affinity.sd1=0.4", "radius=0.06", "--out", b.string(), "-q"}, dir).code == 0);
+  REQUIRE(
+      isoring_run({"run", graph.string(), "affinity.sd1=0.4", "radius=0.06", "--out", b.string(), "-q"}, dir).code ==
+      0);
   const Ran r = isoring_run({"compare", a.string(), b.string()}, dir);
   CAPTURE(r.said);
   REQUIRE(r.code == 0);
-  const auto ma = nlohmann::json::parse(read_text(a / "metrics.json")), mb = nlohmann::json::parse(read_text(b / "metrics.json"));
+  const auto ma = nlohmann::json::parse(read_text(a / "metrics.json")),
+             mb = nlohmann::json::parse(read_text(b / "metrics.json"));
   const double ea = ma["best_error"].get<double>(), eb = mb["best_error"].get<double>();
   const std::regex row("  best_error +" + fmt::format("{:.6g}", ea) + " +" + fmt::format("{:.6g}", eb) + " +" +
                        std::regex_replace(fmt::format("{:+.6g}", eb - ea), std::regex(R"([+.])"), R"(\$&)") + "\n");
@@ -97,7 +101,9 @@ TEST_CASE("compare prints two runs' metrics side by side with the differences, a
 
   const fs::path s1 = dir / "s1", s2 = dir / "s2";
   REQUIRE(isoring_run({"sweep", graph.string(), "affinity.sd1=[0.1, 0.4]", "--out", s1.string(), "-q"}, dir).code == 0);
-  REQUIRE(isoring_run({"sweep", graph.string(), "affinity.sd1=[0.1, 0.4]", "radius=0.06", "--out", s2.string(), "-q"}, dir).code == 0);
+  REQUIRE(
+      isoring_run({"sweep", graph.string(), "affinity.sd1=[0.1, 0.4]", "radius=0.06", "--out", s2.string(), "-q"}, dir)
+          .code == 0);
   const Ran s = isoring_run({"compare", s1.string(), s2.string(), "--metric", "mean_error"}, dir);
   CAPTURE(s.said);
   CHECK(s.code == 0);
@@ -109,7 +115,8 @@ TEST_CASE("compare prints two runs' metrics side by side with the differences, a
   const Ran mixed = isoring_run({"compare", a.string(), s1.string()}, dir);
   CHECK(mixed.code == 1);
   CHECK(mixed.said.find("is a run folder and " + s1.string() + " a sweep folder") != std::string::npos);
-  CHECK(isoring_run({"compare", a.string(), (dir / "nothing").string()}, dir).said.find("neither a run folder") != std::string::npos);
+  CHECK(isoring_run({"compare", a.string(), (dir / "nothing").string()}, dir).said.find("neither a run folder") !=
+        std::string::npos);
 }
 
 TEST_CASE("the sweep report aggregates each setting over the pairs, crosses two axes and plots a chosen metric") {
@@ -120,18 +127,21 @@ TEST_CASE("the sweep report aggregates each setting over the pairs, crosses two 
   const std::string pairs_arg = "pairs={file: " + pairs.string() +
                                 ", source: \"builtin:{a}\", target: \"builtin:{b}\", truth: identity, truth_sym: \"\"}";
   const Ran r = isoring_run({"sweep", graph.string(), "radius=[0.05, 0.06]", "affinity.sd1=[0.1, 0.3]", pairs_arg,
-                             "--metric", "mean_error", "--out", out.string(), "-q"}, dir);
+                             "--metric", "mean_error", "--out", out.string(), "-q"},
+                            dir);
   CAPTURE(r.said);
   REQUIRE(r.code == 0);
   // By hand: the mean, median and worst of mean_error over the three pairs of each setting.
   std::map<std::pair<std::string, std::string>, std::vector<double>> by_setting;
   for (const auto& row : sweep_rows(out))
-    by_setting[{row["values"]["radius"], row["values"]["affinity.sd1"]}].push_back(row["metrics"]["mean_error"].get<double>());
+    by_setting[{row["values"]["radius"], row["values"]["affinity.sd1"]}].push_back(
+        row["metrics"]["mean_error"].get<double>());
   REQUIRE(by_setting.size() == 4);
   std::istringstream csv(read_text(out / "settings.csv"));
   std::string line;
   std::getline(csv, line);
-  CHECK(line == "radius,affinity.sd1,points,failed,mean_mean_error,median_mean_error,worst_mean_error,at_or_under_0.10");
+  CHECK(line ==
+        "radius,affinity.sd1,points,failed,mean_mean_error,median_mean_error,worst_mean_error,at_or_under_0.10");
   int lines = 0;
   for (; std::getline(csv, line); ++lines) {
     std::vector<std::string> cells;
@@ -156,7 +166,8 @@ TEST_CASE("the sweep report aggregates each setting over the pairs, crosses two 
 
   // --cross names two axes of the sweep, checked before anything runs.
   const Ran bad = isoring_run({"sweep", graph.string(), "radius=[0.05, 0.06]", "--cross", "radius,radus", "--out",
-                               (dir / "bad").string(), "-q"}, dir);
+                               (dir / "bad").string(), "-q"},
+                              dir);
   CHECK(bad.code == 1);
   CHECK(bad.said.find("--cross radius,radus: give two different axes of the sweep") != std::string::npos);
   CHECK_FALSE(fs::exists(dir / "bad"));

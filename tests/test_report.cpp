@@ -22,7 +22,6 @@ namespace fs = std::filesystem;
 
 namespace {
 
-
 int count(const std::string& text, const std::string& what) {
   int n = 0;
   for (size_t at = text.find(what); at != std::string::npos; at = text.find(what, at + 1)) ++n;
@@ -38,8 +37,8 @@ fs::path paper_run(const std::string& user) {
   const fs::path dir = [&] {
     const fs::path d = testing::fresh_dir("report-run-" + user) / "run";
     const fs::path graph = testing::source_dir() / "graphs" / "paper.yaml";
-    const int code = testing::wait_exit(testing::spawn({ISORING_BINARY, "run", graph.string(), "--out", d.string(), "-q"},
-                                                       d.parent_path() / "output.txt"));
+    const int code = testing::wait_exit(testing::spawn(
+        {ISORING_BINARY, "run", graph.string(), "--out", d.string(), "-q"}, d.parent_path() / "output.txt"));
     REQUIRE_MESSAGE(code == 0, read_text(d.parent_path() / "output.txt"));
     return d;
   }();
@@ -105,7 +104,8 @@ TEST_CASE("svg plot: round ticks, escaped labels, non-finite points left out") {
 
 TEST_CASE("isoring run graphs/paper.yaml leaves matches.png and a self-contained report.html") {
   const fs::path dir = paper_run("files");
-  for (std::string f : {"matches.png", "descriptor.png", "matches.view.json", "report.html", "metrics.json", "correspondences.csv"})
+  for (std::string f :
+       {"matches.png", "descriptor.png", "matches.view.json", "report.html", "metrics.json", "correspondences.csv"})
     CHECK_MESSAGE(fs::exists(dir / f), f);
   const std::string html = read_text(dir / "report.html");
   CHECK(count(html, "src=\"data:image/png;base64,") == 2);
@@ -139,14 +139,16 @@ TEST_CASE("headless Chromium renders the run and sweep reports without errors") 
   // A page whose image cannot decode and whose script throws: the check must report both.
   std::ofstream(dir / "broken.html") << html_page("broken", "<img alt=\"bad\" src=\"data:image/png;base64,AAAA\">",
                                                   "undefined_function();");
-  const std::vector<std::pair<std::string, fs::path>> pages = {
-      {"run", paper_run("chromium") / "report.html"}, {"sweep", sweep_run("chromium") / "report.html"}, {"broken", dir / "broken.html"}};
+  const std::vector<std::pair<std::string, fs::path>> pages = {{"run", paper_run("chromium") / "report.html"},
+                                                               {"sweep", sweep_run("chromium") / "report.html"},
+                                                               {"broken", dir / "broken.html"}};
   std::vector<pid_t> children;
   for (const auto& [name, page] : pages)
-    children.push_back(testing::spawn({"/usr/bin/timeout", "120", chromium.string(), "--headless=new", "--no-sandbox",
-                                       "--disable-gpu", "--user-data-dir=" + (dir / ("profile-" + name)).string(),
-                                       "--virtual-time-budget=5000", "--dump-dom", "file://" + fs::absolute(page).string()},
-                                      dir / (name + ".dom")));
+    children.push_back(
+        testing::spawn({"/usr/bin/timeout", "120", chromium.string(), "--headless=new", "--no-sandbox", "--disable-gpu",
+                        "--user-data-dir=" + (dir / ("profile-" + name)).string(), "--virtual-time-budget=5000",
+                        "--dump-dom", "file://" + fs::absolute(page).string()},
+                       dir / (name + ".dom")));
   for (pid_t c : children) CHECK(testing::wait_exit(c) == 0);
   auto body = [&](const std::string& name) {
     std::smatch m;

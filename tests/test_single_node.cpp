@@ -100,7 +100,8 @@ TEST_CASE("single node: bad params, missing or mistyped inputs and broken contra
                        std::invalid_argument);
   decimate.input<Mesh>("mesh", procedural("creature")).param("vertices", "2");
   // The type's contract, as `isoring validate` would say it.
-  CHECK_THROWS_WITH_AS(decimate.run(), doctest::Contains("vertices: param vertices = 2 is below 4"), std::invalid_argument);
+  CHECK_THROWS_WITH_AS(decimate.run(), doctest::Contains("vertices: param vertices = 2 is below 4"),
+                       std::invalid_argument);
   REQUIRE(decimate.param("vertices", "500").run().ok);
   CHECK(decimate.output<Mesh>("mesh")->surface.n_vertices() <= 500);
 }

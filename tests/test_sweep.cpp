@@ -44,7 +44,6 @@ sweep:
   affinity.sd1: [0.05, 0.1, 0.2]
 )";
 
-
 SweepSummary sweep(const SweepPlan& plan, const fs::path& dir, SweepOptions options = {}) {
   options.out_dir = dir;
   return run_sweep(plan, options);
@@ -113,7 +112,8 @@ TEST_CASE("sweep plan: the command line adds, replaces and pins axes") {
   CHECK(plan.points.size() == 6);
   CHECK(plan.points[0].graph.vars.at("radius") == "0.06");
   // nodes.X.params.P names the same axis as X.P.
-  SweepPlan replaced = plan_sweep_text(kSweepGraph, "sweep.yaml", {"nodes.affinity.params.sd1={linspace: [0.1, 0.3, 5]}"});
+  SweepPlan replaced =
+      plan_sweep_text(kSweepGraph, "sweep.yaml", {"nodes.affinity.params.sd1={linspace: [0.1, 0.3, 5]}"});
   CHECK(replaced.points.size() == 10);
   // One axis may set several keys together, such as both halves of the graph.
   SweepPlan both = plan_sweep_text(kSweepGraph, "sweep.yaml", {"desc_src.rings,desc_tgt.rings=[1, 5]"});
@@ -151,9 +151,7 @@ TEST_CASE("sweep plan: a bad axis is refused where it is written") {
 TEST_CASE("sweep plan: a pairs file sets the four vars per line, with the TOSCA layout by default") {
   fs::path dir = isoring::testing::fresh_dir("sweep-pairs");
   fs::create_directories(dir);
-  {
-    std::ofstream(dir / "pairs.txt") << "cat0\tcat1\n# a comment\n\ncat0 cat2\n";
-  }
+  { std::ofstream(dir / "pairs.txt") << "cat0\tcat1\n# a comment\n\ncat0 cat2\n"; }
   std::string graph = std::string(kSweepGraph).substr(0, std::string(kSweepGraph).find("sweep:"));
   graph.replace(graph.find("  reach: 0.08\n"), 14, "  reach: 0.08\n  truth: identity\n  truth_sym: \"\"\n");
   SweepPlan plan = plan_sweep_text(graph, "sweep.yaml", {"pairs=" + (dir / "pairs.txt").string()});
@@ -166,16 +164,16 @@ TEST_CASE("sweep plan: a pairs file sets the four vars per line, with the TOSCA 
   CHECK(vars.at("truth_sym").find("cat2.sym.vts") != std::string::npos);
 
   SweepPlan templated = plan_sweep_text(
-      graph + "sweep:\n  pairs: {file: " + (dir / "pairs.txt").string() + ", source: \"{dir}/{a}.ply\"}\n", "sweep.yaml", {});
+      graph + "sweep:\n  pairs: {file: " + (dir / "pairs.txt").string() + ", source: \"{dir}/{a}.ply\"}\n",
+      "sweep.yaml", {});
   CHECK(templated.points[0].graph.vars.at("source") == (dir / "cat0.ply").string());
 
-  {
-    std::ofstream(dir / "bad.txt") << "cat0 cat1 cat2\n";
-  }
+  { std::ofstream(dir / "bad.txt") << "cat0 cat1 cat2\n"; }
   std::string e = plan_error(graph, {"pairs=" + (dir / "bad.txt").string()});
   CHECK(e.find("bad.txt:1:1: error") != std::string::npos);
   CHECK(e.find("two mesh names") != std::string::npos);
-  CHECK(plan_error(graph, {"pairs=" + (dir / "none.txt").string()}).find("cannot read the pairs file") != std::string::npos);
+  CHECK(plan_error(graph, {"pairs=" + (dir / "none.txt").string()}).find("cannot read the pairs file") !=
+        std::string::npos);
 }
 
 TEST_CASE("node keys change exactly where a param that matters changes") {
@@ -206,7 +204,8 @@ TEST_CASE("node keys change exactly where a param that matters changes") {
 
 TEST_CASE("a sweep computes each distinct node once and matches a run without the cache") {
   SweepPlan plan = plan_sweep_text(kSweepGraph, "sweep.yaml", {});
-  const fs::path cached_dir = isoring::testing::fresh_dir("sweep-cached"), uncached_dir = isoring::testing::fresh_dir("sweep-uncached");
+  const fs::path cached_dir = isoring::testing::fresh_dir("sweep-cached"),
+                 uncached_dir = isoring::testing::fresh_dir("sweep-uncached");
   SweepSummary cached = sweep(plan, cached_dir);
   CHECK(cached.ok == 6);
   // load 2 + geodesic 2 (the reach is fixed) + descriptor 4 + nms 4 + 6 each of affinity, spectral, match, error.
@@ -344,7 +343,8 @@ TEST_CASE("the disk cache keeps Laplace-Beltrami bases too, read back exactly") 
   const int lap = g.index_of("lap");
   CHECK(first.nodes[lap].reused.empty());
   CHECK(second.nodes[lap].reused == "disk");
-  const auto a = first.output<isoring::LaplaceBasis>(g, "lap", "basis"), b = second.output<isoring::LaplaceBasis>(g, "lap", "basis");
+  const auto a = first.output<isoring::LaplaceBasis>(g, "lap", "basis"),
+             b = second.output<isoring::LaplaceBasis>(g, "lap", "basis");
   REQUIRE(a);
   REQUIRE(b);
   CHECK(a->eigenvalues == b->eigenvalues);

@@ -21,8 +21,8 @@
 namespace {
 
 namespace fs = std::filesystem;
-using isoring::testing::Ran;
 using isoring::testing::isoring_run;
+using isoring::testing::Ran;
 using isoring::testing::read_text;
 using isoring::testing::sweep_rows;
 
@@ -84,7 +84,8 @@ TEST_CASE("a resume after the graph file or an input file changed is refused, --
   r = isoring_run({"sweep", graph.string(), "--resume", out.string(), "-q"}, dir);
   CAPTURE(r.said);
   CHECK(r.code == 1);
-  CHECK(r.said.find("the graph file " + graph.string() + " changed since the sweep in " + out.string()) != std::string::npos);
+  CHECK(r.said.find("the graph file " + graph.string() + " changed since the sweep in " + out.string()) !=
+        std::string::npos);
   CHECK(r.said.find((out / "graph.yaml").string()) != std::string::npos);
   CHECK(sweep_rows(out).size() == 4);  // a refused resume leaves the folder as it was
 
@@ -161,17 +162,20 @@ sweep:
   affinity.sd1: {linspace: [0.05, 0.5, 40]}
 )";
   // stderr is a file here, as under nohup or a job scheduler.
-  const Ran r = isoring_run({"sweep", graph.string(), "--out", out.string(), "--threads", "1", "--progress-every", "0.05"}, dir);
+  const Ran r =
+      isoring_run({"sweep", graph.string(), "--out", out.string(), "--threads", "1", "--progress-every", "0.05"}, dir);
   CAPTURE(r.said);
   REQUIRE(r.code == 0);
-  const std::regex line(R"(isoring: sweep: (\d+)/80 points done(, [0-9.e+]+ points/s(, about \d+ (s|min) left)?|, \d+ s so far)\n)");
+  const std::regex line(
+      R"(isoring: sweep: (\d+)/80 points done(, [0-9.e+]+ points/s(, about \d+ (s|min) left)?|, \d+ s so far)\n)");
   int lines = 0;
   for (auto it = std::sregex_iterator(r.said.begin(), r.said.end(), line); it != std::sregex_iterator(); ++it) ++lines;
   CHECK(lines >= 2);
   CHECK(r.said.find("isoring: sweep: 80/80 points done") != std::string::npos);
   CHECK(r.said.find('\r') == std::string::npos);
   // -q: none.
-  const Ran quiet = isoring_run({"sweep", graph.string(), "--out", (dir / "quiet").string(), "--progress-every", "0.05", "-q"}, dir);
+  const Ran quiet =
+      isoring_run({"sweep", graph.string(), "--out", (dir / "quiet").string(), "--progress-every", "0.05", "-q"}, dir);
   CHECK(quiet.said.find("points done") == std::string::npos);
 
   const std::string log = read_text(out / "sweep.log");
@@ -204,7 +208,8 @@ TEST_CASE("--point-folders gives each point a folder with the files its exports 
     REQUIRE(isoring_run(args, dir).code == 0);
     CHECK(read_text(folder / "correspondences.csv") == read_text(alone / "correspondences.csv"));
   }
-  CHECK(read_text(out / "points" / "0000" / "correspondences.csv") != read_text(out / "points" / "0001" / "correspondences.csv"));
+  CHECK(read_text(out / "points" / "0000" / "correspondences.csv") !=
+        read_text(out / "points" / "0001" / "correspondences.csv"));
   // Without the option, points write no files.
   r = isoring_run({"sweep", graph.string(), "--out", (dir / "plain").string(), "-q"}, dir);
   CHECK(r.code == 0);
@@ -215,7 +220,8 @@ TEST_CASE("the disk cache is bounded by --cache-max-mib, and `isoring cache` sho
   const fs::path dir = isoring::testing::fresh_dir("trust-cache");
   const fs::path graph = dir / "pair.yaml", cache = dir / "cache";
   std::ofstream(graph) << isoring::testing::kSmallPairGraph;
-  REQUIRE(isoring_run({"run", graph.string(), "--cache", cache.string(), "--out", (dir / "run1").string(), "-q"}, dir).code == 0);
+  REQUIRE(isoring_run({"run", graph.string(), "--cache", cache.string(), "--out", (dir / "run1").string(), "-q"}, dir)
+              .code == 0);
   std::vector<fs::path> entries;
   fs::path largest;
   for (const auto& f : fs::directory_iterator(cache)) {
@@ -245,7 +251,9 @@ TEST_CASE("the disk cache is bounded by --cache-max-mib, and `isoring cache` sho
 
   // Bounded while it runs: what stays fits in the bound.
   REQUIRE(isoring_run({"run", graph.string(), "--cache", cache.string(), "--cache-max-mib", room_for_one, "--out",
-                       (dir / "run2").string(), "-q"}, dir).code == 0);
+                       (dir / "run2").string(), "-q"},
+                      dir)
+              .code == 0);
   std::uintmax_t kept = 0;
   int n_kept = 0;
   for (const auto& f : fs::directory_iterator(cache))
@@ -256,14 +264,19 @@ TEST_CASE("the disk cache is bounded by --cache-max-mib, and `isoring cache` sho
 
   // --cache-all keeps the affinity matrix too, and a run from the full cache computes nothing it kept.
   REQUIRE(isoring_run({"cache", cache.string(), "--clear"}, dir).code == 0);
-  REQUIRE(isoring_run({"run", graph.string(), "--cache", cache.string(), "--cache-all", "--out", (dir / "run3").string(),
-                       "-q"}, dir).code == 0);
+  REQUIRE(isoring_run(
+              {"run", graph.string(), "--cache", cache.string(), "--cache-all", "--out", (dir / "run3").string(), "-q"},
+              dir)
+              .code == 0);
   CHECK(isoring_run({"cache", cache.string()}, dir).said.find(": 10 entries, ") != std::string::npos);
-  REQUIRE(isoring_run({"run", graph.string(), "--cache", cache.string(), "--cache-all", "--out", (dir / "run4").string(),
-                       "-q"}, dir).code == 0);
+  REQUIRE(isoring_run(
+              {"run", graph.string(), "--cache", cache.string(), "--cache-all", "--out", (dir / "run4").string(), "-q"},
+              dir)
+              .code == 0);
   const std::string log = read_text(dir / "run4" / "run.log");
   size_t from_disk = 0;
-  for (size_t at = log.find("from the disk cache"); at != std::string::npos; at = log.find("from the disk cache", at + 1))
+  for (size_t at = log.find("from the disk cache"); at != std::string::npos;
+       at = log.find("from the disk cache", at + 1))
     ++from_disk;
   CHECK(from_disk == 10);
   auto metrics = [&](const char* run) { return nlohmann::json::parse(read_text(dir / run / "metrics.json")); };
@@ -274,9 +287,11 @@ TEST_CASE("the disk cache is bounded by --cache-max-mib, and `isoring cache` sho
 TEST_CASE("a sweep stopped, its graph edited, then resumed: the resume is refused and the kept rows stay") {
   const fs::path dir = isoring::testing::fresh_dir("trust-stop-edit");
   const fs::path graph = dir / "sweep.yaml", out = dir / "out";
-  const std::string text = isoring::testing::kSmallPairGraph + "\nsweep:\n  affinity.sd1: {linspace: [0.05, 0.5, 600]}\n";
+  const std::string text =
+      isoring::testing::kSmallPairGraph + "\nsweep:\n  affinity.sd1: {linspace: [0.05, 0.5, 600]}\n";
   std::ofstream(graph) << text;
-  const pid_t pid = isoring::testing::spawn({ISORING_BINARY, "sweep", graph.string(), "--out", out.string(), "--threads", "1", "-q"});
+  const pid_t pid =
+      isoring::testing::spawn({ISORING_BINARY, "sweep", graph.string(), "--out", out.string(), "--threads", "1", "-q"});
   // Stopped once a few rows are in.
   const auto deadline = std::chrono::steady_clock::now() + std::chrono::seconds(120);
   while (sweep_rows(out).size() < 3 && std::chrono::steady_clock::now() < deadline) {

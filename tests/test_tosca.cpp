@@ -19,8 +19,7 @@ namespace {
 
 // Whether ../shared/data is there; says so when it is not.
 bool have_data() {
-  if (!testing::shared_data().empty())
-    return true;
+  if (!testing::shared_data().empty()) return true;
   MESSAGE("skipped: ../shared/data is not beside the repository");
   return false;
 }
@@ -38,18 +37,16 @@ nlohmann::json run_pair(const std::string& a, const std::string& b) {
   auto graph = engine::load_graph_file((testing::source_dir() / "graphs" / "paper.yaml").string(), overrides);
   const auto result = engine::execute(graph);
   CHECK_MESSAGE(result.ok, a << " -> " << b << ": " << result.error);
-  if (!result.ok)
-    return nlohmann::json::object();
+  if (!result.ok) return nlohmann::json::object();
   MESSAGE(a << " -> " << b << ": best_error " << result.metrics["best_error"].get<double>() << ", "
             << result.metrics["n_matches"].get<int>() << " matches");
   return result.metrics;
 }
 
-} // namespace
+}  // namespace
 
 TEST_CASE("tosca5k: the paper graph meets the target on a pair of each of the four classes") {
-  if (!have_data())
-    return;
+  if (!have_data()) return;
   // cat1 -> cat10 is the weakest of the held-out sample (docs/results.md); michael11 -> michael17 needs
   // the orientation starts of the zoomout node. A plain pair, not a structured binding: clang 14 (the
   // sanitizer build) cannot capture bindings in the lambdas the CHECK macros expand to.
@@ -63,8 +60,7 @@ TEST_CASE("tosca5k: the paper graph meets the target on a pair of each of the fo
 }
 
 TEST_CASE("tosca5k david1 -> david6: a map with flipped arms and direct legs is mended into the direct map") {
-  if (!have_data())
-    return;
+  if (!have_data()) return;
   // From the input maps alone (zoomout.regions=0, no mirror twins or descriptor start) ZoomOut keeps the
   // legs and head direct and the arms flipped: best_error 0.214 (docs/results.md). Regions of the map
   // and the mirror twins give starts that are consistent throughout.

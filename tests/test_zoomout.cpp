@@ -26,7 +26,8 @@ namespace {
 
 // The fraction of queries whose image is within `tolerance` (Euclidean, over sqrt(area)) of vertex q
 // itself: the truth for a mesh matched to itself or to a same-connectivity copy.
-double hit_rate(const Surface& target, const std::vector<int>& queries, const std::vector<int>& images, double tolerance) {
+double hit_rate(const Surface& target, const std::vector<int>& queries, const std::vector<int>& images,
+                double tolerance) {
   int hits = 0;
   for (size_t i = 0; i < queries.size(); ++i)
     hits += (target.positions[images[i]] - target.positions[queries[i]]).norm() <= tolerance * std::sqrt(target.area);
@@ -69,7 +70,8 @@ struct TwoStarts {
 std::string zoomout_nodes(const std::string& start) {
   return "  lap_src:  {type: laplacian, in: {mesh: src.mesh}, params: {eigenpairs: 30}}\n"
          "  lap_tgt:  {type: laplacian, in: {mesh: tgt.mesh}, params: {eigenpairs: 30}}\n"
-         "  zoomout:  {type: zoomout, in: {hypotheses: " + start +
+         "  zoomout:  {type: zoomout, in: {hypotheses: " +
+         start +
          ", source: lap_src.basis, target: lap_tgt.basis}, params: {k_end: 30, step: 2}}\n"
          "  zo_error: {type: error, in: {correspondences: zoomout.correspondences, geodesics: geo_tgt.geodesics}, "
          "params: {truth: identity}}\n";
@@ -257,13 +259,15 @@ TEST_CASE("zoomout::refine: of two starting maps, the run from the better one wi
   const TwoStarts t(pair, 5);
   zoomout::Options o;
   o.k_end = 30;
-  const auto r = zoomout::refine(pair.ba.vectors, pair.bb.vectors, {t.noise, t.near}, t.samples, t.candidates, t.queries, o);
+  const auto r =
+      zoomout::refine(pair.ba.vectors, pair.bb.vectors, {t.noise, t.near}, t.samples, t.candidates, t.queries, o);
   CHECK(r.winning_hypothesis == 1);
   CHECK(r.start_residuals.size() == static_cast<size_t>(2 * o.starts));
   CHECK(hit_rate(pair.b, t.queries, r.targets, 0.05) >= 0.95);
 }
 
-TEST_CASE("zoomout::refine: the runs go in parallel, yet the result is the same at any thread count, a stop ends them") {
+TEST_CASE(
+    "zoomout::refine: the runs go in parallel, yet the result is the same at any thread count, a stop ends them") {
   if (skipped_without_spectra()) return;
   const BentPair pair;
   const TwoStarts t(pair, 11);
@@ -271,7 +275,9 @@ TEST_CASE("zoomout::refine: the runs go in parallel, yet the result is the same 
   const auto &queries = t.queries, &samples = t.samples, &candidates = t.candidates;
   zoomout::Options o;
   o.k_end = 30;
-  auto run = [&] { return zoomout::refine(pair.ba.vectors, pair.bb.vectors, {noise, near, noise}, samples, candidates, queries, o); };
+  auto run = [&] {
+    return zoomout::refine(pair.ba.vectors, pair.bb.vectors, {noise, near, noise}, samples, candidates, queries, o);
+  };
   const auto all = run();
   zoomout::Result one;
   tbb::task_arena(1).execute([&] { one = run(); });
@@ -289,8 +295,9 @@ TEST_CASE("zoomout::refine: the runs go in parallel, yet the result is the same 
   auto stop = [&] {
     if (++calls == 5) throw std::runtime_error("stopped");
   };
-  CHECK_THROWS_WITH_AS(zoomout::refine(pair.ba.vectors, pair.bb.vectors, {noise, near}, samples, candidates, queries, o, stop),
-                       "stopped", std::runtime_error);
+  CHECK_THROWS_WITH_AS(
+      zoomout::refine(pair.ba.vectors, pair.bb.vectors, {noise, near}, samples, candidates, queries, o, stop),
+      "stopped", std::runtime_error);
 }
 
 TEST_CASE("zoomout::refine validates its input") {
@@ -310,7 +317,8 @@ TEST_CASE("zoomout::refine validates its input") {
   o.k_end = 10;
   CHECK_THROWS_AS(zoomout::refine(phi, phi, {{pairs.begin(), pairs.begin() + 3}}, all, all, all, o),
                   std::invalid_argument);  // too few pairs
-  CHECK_THROWS_AS(zoomout::refine(phi, phi, {pairs}, {1, 2, 3}, all, all, o), std::invalid_argument);  // too few samples
+  CHECK_THROWS_AS(zoomout::refine(phi, phi, {pairs}, {1, 2, 3}, all, all, o),
+                  std::invalid_argument);                                                       // too few samples
   CHECK_THROWS_AS(zoomout::refine(phi, phi, {pairs}, all, {}, all, o), std::invalid_argument);  // no candidates
   auto bad = pairs;
   bad[0].target = 50;
@@ -343,9 +351,10 @@ TEST_CASE("laplacian and zoomout nodes: through the engine, zoomout improves the
 
 TEST_CASE("alternatives node: two maps as hypotheses, zoomout placing the first one's vertices") {
   if (skipped_without_spectra()) return;
-  const std::string graph = testing::kSmallPairGraph +
-                            "  shuffled: {type: alternatives, in: {first: match.correspondences, second: match.correspondences}}\n" +
-                            zoomout_nodes("shuffled.hypotheses");
+  const std::string graph =
+      testing::kSmallPairGraph +
+      "  shuffled: {type: alternatives, in: {first: match.correspondences, second: match.correspondences}}\n" +
+      zoomout_nodes("shuffled.hypotheses");
   auto run = testing::run_snippet(graph);
   REQUIRE_MESSAGE(run.result.ok, run.result.error);
   const auto both = run.output<Hypotheses>("shuffled", "hypotheses");
@@ -379,8 +388,9 @@ TEST_CASE("laplacian and zoomout nodes refuse bad params, naming the problem") {
     return run.result.error;
   };
   CHECK(failing({"zoomout.k_end=30"}).find("exceeds the bases' 20 eigenpairs") != std::string::npos);
-  CHECK_THROWS_WITH(testing::run_snippet(base, {"zoomout.k_start=25"}),
-                    doctest::Contains("command line: error: nodes.zoomout.params.k_start: k_start = 25 exceeds k_end = 20"));
+  CHECK_THROWS_WITH(
+      testing::run_snippet(base, {"zoomout.k_start=25"}),
+      doctest::Contains("command line: error: nodes.zoomout.params.k_start: k_start = 25 exceeds k_end = 20"));
   CHECK(failing({"zoomout.k_start=18"}).find("cannot fit a functional map") != std::string::npos);  // 15 features
   CHECK(failing({"lap_src.memory_budget_mib=0.1"}).find("over memory_budget_mib") != std::string::npos);
   try {

@@ -58,7 +58,8 @@ Map parse(const std::string& spec, const Surface& source, int n_target) {
     const std::string path = spec.substr(4);
     std::vector<int> sym = read_index_file(path, n_target);
     if (static_cast<int>(sym.size()) != n_source)
-      throw TruthError(fmt::format("{}: has {} lines, but the source mesh has {} vertices", path, sym.size(), n_source));
+      throw TruthError(
+          fmt::format("{}: has {} lines, but the source mesh has {} vertices", path, sym.size(), n_source));
     map.target_of = std::move(sym);
     map.description = spec;
     return map;

@@ -59,7 +59,8 @@ Errors assemble(size_t n_matches, const TruthPairs& t, const std::vector<double>
 // Through the target's own distances (an all-pairs table or a memo where it has one).
 Errors measured_errors(size_t n_matches, const Target& target, const TruthPairs& t) {
   std::vector<double> d(t.pairs.size());
-  tbb::parallel_for(size_t{0}, t.pairs.size(), [&](size_t i) { d[i] = target.distance(t.pairs[i].source, t.pairs[i].target); });
+  tbb::parallel_for(size_t{0}, t.pairs.size(),
+                    [&](size_t i) { d[i] = target.distance(t.pairs[i].source, t.pairs[i].target); });
   return assemble(n_matches, t, d, 0);
 }
 
@@ -71,14 +72,18 @@ std::pair<Errors, Errors> bounded_errors(size_t n_matches, const Target& target,
   const geodesic::DistanceOracle& oracle = *target.oracle;
   const auto landmarks = pair_distances::make_landmarks(oracle, target.surface->positions, kLandmarks);
   pair_distances::Options bounds_only{exact_within, false}, measured{exact_within, true};
-  auto mean = [](double sum, const TruthPairs& t) { return t.pairs.empty() ? 0.0 : sum / static_cast<double>(t.pairs.size()); };
+  auto mean = [](double sum, const TruthPairs& t) {
+    return t.pairs.empty() ? 0.0 : sum / static_cast<double>(t.pairs.size());
+  };
   bool measure_direct = true, measure_flipped = flipped != nullptr;
   pair_distances::Result bd, bf;
   if (flipped) {
     bd = pair_distances::measure(oracle, landmarks, direct.pairs, bounds_only, poll);
     bf = pair_distances::measure(oracle, landmarks, flipped->pairs, bounds_only, poll);
-    if (mean(bd.upper_sum, direct) < mean(bf.lower_sum, *flipped)) measure_flipped = false;
-    else if (mean(bf.upper_sum, *flipped) < mean(bd.lower_sum, direct)) measure_direct = false;
+    if (mean(bd.upper_sum, direct) < mean(bf.lower_sum, *flipped))
+      measure_flipped = false;
+    else if (mean(bf.upper_sum, *flipped) < mean(bd.lower_sum, direct))
+      measure_direct = false;
   }
   if (measure_direct) bd = pair_distances::measure(oracle, landmarks, direct.pairs, measured, poll);
   if (measure_flipped) bf = pair_distances::measure(oracle, landmarks, flipped->pairs, measured, poll);
@@ -127,10 +132,11 @@ Result evaluate(const std::vector<VertexPair>& matches, const std::vector<int>& 
   Result r;
   r.scale = std::sqrt(target.area);
   const double exact_within = options.exact_within * r.scale;
-  const TruthPairs direct_pairs = truth_pairs(matches, source_file_index, direct, target.vertex_of_file, options.listed_only);
-  const TruthPairs flipped_pairs = flipped.empty() ? TruthPairs{}
-                                                   : truth_pairs(matches, source_file_index, flipped,
-                                                                 target.vertex_of_file, options.listed_only);
+  const TruthPairs direct_pairs =
+      truth_pairs(matches, source_file_index, direct, target.vertex_of_file, options.listed_only);
+  const TruthPairs flipped_pairs =
+      flipped.empty() ? TruthPairs{}
+                      : truth_pairs(matches, source_file_index, flipped, target.vertex_of_file, options.listed_only);
   if (exact_within > 0) {
     std::tie(r.direct, r.flipped) = bounded_errors(matches.size(), target, direct_pairs,
                                                    flipped.empty() ? nullptr : &flipped_pairs, exact_within, poll);

@@ -47,7 +47,7 @@ struct Errors {
 struct Result {
   double scale = 1;  // sqrt(target area)
   Errors direct;
-  Errors flipped;    // empty without flipped ground truth
+  Errors flipped;  // empty without flipped ground truth
   bool best_is_flipped = false;
   std::vector<double> best;  // the better truth's errors over scale; NaN where none
   int with_truth = 0;        // matches whose source vertex has ground truth

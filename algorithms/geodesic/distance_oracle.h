@@ -80,7 +80,8 @@ void ball_from_field(const Surface& s, const Field& d, double radius, std::vecto
 
 // One ball per vertex, in parallel; rows come out in vertex order whatever the thread count.
 // `poll` (may be empty) runs between blocks; it throws to interrupt a long computation.
-Balls compute_balls(const DistanceOracle& oracle, int n_vertices, double radius, const std::function<void()>& poll = {});
+Balls compute_balls(const DistanceOracle& oracle, int n_vertices, double radius,
+                    const std::function<void()>& poll = {});
 // The same for the given centres only (row r around centres[r]).
 Balls compute_balls(const DistanceOracle& oracle, int n_vertices, std::vector<int> centres, double radius,
                     const std::function<void()>& poll = {});

@@ -91,9 +91,12 @@ float to_float(double d, double max_distance) {
 
 std::string_view method_name(Method m) {
   switch (m) {
-    case Method::fmm: return "fmm";
-    case Method::dijkstra: return "dijkstra";
-    case Method::exact: return "exact";
+    case Method::fmm:
+      return "fmm";
+    case Method::dijkstra:
+      return "dijkstra";
+    case Method::exact:
+      return "exact";
   }
   return "unknown";
 }
@@ -103,9 +106,14 @@ Propagator::Propagator(const Surface& surface, Method method) : Propagator(surfa
 Propagator::Propagator(const Surface& surface, Method method, const Options& options)
     : surface_(surface), method_(method) {
   switch (method) {
-    case Method::dijkstra: build_edges(); break;
-    case Method::fmm: build_fmm(options); break;
-    case Method::exact: throw std::invalid_argument("geodesic::Propagator does not handle Method::exact");
+    case Method::dijkstra:
+      build_edges();
+      break;
+    case Method::fmm:
+      build_fmm(options);
+      break;
+    case Method::exact:
+      throw std::invalid_argument("geodesic::Propagator does not handle Method::exact");
   }
 }
 

@@ -38,13 +38,13 @@ class Propagator {
   // What the constructor found at the obtuse corners (fmm only).
   struct UnfoldStats {
     int obtuse_corners = 0;
-    int split = 0;     // split by a vertex in the acute section (both virtual angles <= 90 degrees)
-    int sector = 0;    // split by a vertex of the sector CA..CB only (one virtual angle obtuse)
-    int unsplit = 0;   // no vertex found: the corner gets edge updates only
+    int split = 0;    // split by a vertex in the acute section (both virtual angles <= 90 degrees)
+    int sector = 0;   // split by a vertex of the sector CA..CB only (one virtual angle obtuse)
+    int unsplit = 0;  // no vertex found: the corner gets edge updates only
   };
 
-  // The surface must outlive the propagator. Method::exact is not handled here (see make_exact_oracle in distance_oracle.h)
-  // and throws std::invalid_argument.
+  // The surface must outlive the propagator. Method::exact is not handled here (see make_exact_oracle in
+  // distance_oracle.h) and throws std::invalid_argument.
   Propagator(const Surface& surface, Method method);
   Propagator(const Surface& surface, Method method, const Options& options);
 

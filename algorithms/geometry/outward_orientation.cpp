@@ -13,7 +13,8 @@ double signed_volume6(const std::vector<Vec3>& positions, const std::vector<Face
                       const Vec3& origin) {
   double v = 0;
   for (int f : which) {
-    const Vec3 a = positions[faces[f][0]] - origin, b = positions[faces[f][1]] - origin, c = positions[faces[f][2]] - origin;
+    const Vec3 a = positions[faces[f][0]] - origin, b = positions[faces[f][1]] - origin,
+               c = positions[faces[f][2]] - origin;
     v += a.dot(b.cross(c));
   }
   return v;

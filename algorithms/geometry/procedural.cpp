@@ -21,9 +21,8 @@ struct Bump {
 // Limbs, a head, a tail and a hump: different sizes, no mirror symmetry, so every feature is
 // distinguishable and left-right is well defined.
 constexpr Bump kBumps[] = {
-    {0.07, 0.3, 0.45, 0.10}, {0.30, 1.9, 0.30, 0.13}, {0.34, 4.1, 0.22, 0.09},
-    {0.62, 2.6, 0.38, 0.11}, {0.70, 5.2, 0.18, 0.15}, {0.93, 3.6, 0.50, 0.08},
-    {0.50, 0.9, 0.12, 0.20},
+    {0.07, 0.3, 0.45, 0.10}, {0.30, 1.9, 0.30, 0.13}, {0.34, 4.1, 0.22, 0.09}, {0.62, 2.6, 0.38, 0.11},
+    {0.70, 5.2, 0.18, 0.15}, {0.93, 3.6, 0.50, 0.08}, {0.50, 0.9, 0.12, 0.20},
 };
 
 double radius_at(double s, double theta, bool symmetric) {
@@ -105,8 +104,8 @@ std::vector<int> mirror_partner(const CreatureOptions& o) {
 }
 
 std::vector<std::string> builtin_names() {
-  return {"creature", "creature-bent", "creature-fine", "creature-fine-bent", "creature-symmetric",
-          "creature-symmetric-bent"};
+  return {"creature",           "creature-bent",      "creature-fine",
+          "creature-fine-bent", "creature-symmetric", "creature-symmetric-bent"};
 }
 
 Surface builtin(const std::string& name) {

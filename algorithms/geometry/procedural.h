@@ -12,10 +12,10 @@
 namespace isoring::procedural {
 
 struct CreatureOptions {
-  int segments = 96;    // vertices along the axis
-  int around = 40;      // vertices around the axis
-  double bend = 0.0;    // bending angle over the whole length, radians (0: rest pose)
-  double twist = 0.0;   // twist of the cross sections over the length, radians
+  int segments = 96;   // vertices along the axis
+  int around = 40;     // vertices around the axis
+  double bend = 0.0;   // bending angle over the whole length, radians (0: rest pose)
+  double twist = 0.0;  // twist of the cross sections over the length, radians
   // Every bump mirrored across the plane z = 0 as well: a left-right symmetric creature, whose direct
   // map and mirror image differ only by orientation (the test case for telling them apart).
   bool symmetric = false;

@@ -25,10 +25,10 @@ struct Csr {
 };
 
 struct Surface {
-  std::vector<Vec3> positions;  // #V vertex positions
-  std::vector<Face> faces;      // #F triangles, vertex indices into positions
-  Csr vertex_faces;             // #V rows: the faces incident to each vertex
-  Csr vertex_neighbors;         // #V rows: the vertices sharing an edge with each vertex (sorted)
+  std::vector<Vec3> positions;     // #V vertex positions
+  std::vector<Face> faces;         // #F triangles, vertex indices into positions
+  Csr vertex_faces;                // #V rows: the faces incident to each vertex
+  Csr vertex_neighbors;            // #V rows: the vertices sharing an edge with each vertex (sorted)
   std::vector<double> face_areas;  // #F
   double area = 0.0;               // total surface area
   double mean_edge_length = 0.0;   // over unique edges

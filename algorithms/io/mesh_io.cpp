@@ -35,15 +35,15 @@ std::string printable(const std::string& text, size_t n) {
 
 std::string coordinate_problem(double magnitude) {
   if (!std::isfinite(magnitude)) return "a coordinate that is not finite";
-  return fmt::format("a coordinate of magnitude {:.3g}, beyond the {:.0e} isoring computes with (the distance maps are "
-                     "single precision); scale the mesh down",
-                     magnitude, kMaxCoordinate);
+  return fmt::format(
+      "a coordinate of magnitude {:.3g}, beyond the {:.0e} isoring computes with (the distance maps are "
+      "single precision); scale the mesh down",
+      magnitude, kMaxCoordinate);
 }
 
 namespace {
 
 std::string quoted(const std::string& text, size_t n) { return printable(text, n); }
-
 
 // Collects what OpenMesh's readers parse into plain arrays; no halfedge structure is built, so
 // nothing is split or dropped. Problems are remembered and reported after the read.
@@ -73,8 +73,8 @@ class ArrayImporter : public OpenMesh::IO::BaseImporter {
     }
     for (const auto& h : ids)
       if (h.idx() < 0 || h.idx() >= n) {
-        problem = fmt::format("face {} uses vertex index {}, but the file has {} vertices (valid: 0..{})",
-                              polygons - 1, h.idx(), n, n - 1);
+        problem = fmt::format("face {} uses vertex index {}, but the file has {} vertices (valid: 0..{})", polygons - 1,
+                              h.idx(), n, n - 1);
         return FH();
       }
     for (size_t a = 0; a < ids.size(); ++a)
@@ -155,8 +155,8 @@ struct Counts {
   long long vertices = -1;
   long long faces = -1;
   bool binary = false;
-  long long min_bytes = 0;         // smallest file that could hold the announced elements
-  std::vector<Vec3> positions;     // OBJ: the vertices in double precision, as the file has them
+  long long min_bytes = 0;      // smallest file that could hold the announced elements
+  std::vector<Vec3> positions;  // OBJ: the vertices in double precision, as the file has them
 };
 
 // OBJ has no header: every line is checked here, since OpenMesh's OBJ reader aborts the process on
@@ -207,10 +207,12 @@ void check_obj(const std::string& path, std::istream& in, Counts& c) {
           throw fail(fmt::format("vertex index {} is out of range: {} vertices come before this face", i, vertices));
       }
       ++faces;
-    } else if (key != "vn" && key != "vt" && key != "vp" && key != "g" && key != "o" && key != "s" &&
-               key != "usemtl" && key != "mtllib" && key != "l" && key != "p") {
-      throw fail(fmt::format("\"{}\" is not an OBJ statement this reader takes (v, f, vn, vt, g, o, s, usemtl, "
-                             "mtllib)", quoted(key, 20)));
+    } else if (key != "vn" && key != "vt" && key != "vp" && key != "g" && key != "o" && key != "s" && key != "usemtl" &&
+               key != "mtllib" && key != "l" && key != "p") {
+      throw fail(
+          fmt::format("\"{}\" is not an OBJ statement this reader takes (v, f, vn, vt, g, o, s, usemtl, "
+                      "mtllib)",
+                      quoted(key, 20)));
     }
   }
   c.vertices = vertices;
@@ -271,8 +273,8 @@ RawMesh read_with_openmesh(const std::string& path, const std::string& ext, long
   raw.faces = std::move(importer.faces);
   for (auto& m : messages) raw.warnings.push_back("OpenMesh: " + m);
   if (counts.vertices >= 0 && static_cast<long long>(raw.positions.size()) != counts.vertices)
-    throw MeshError(path, fmt::format("the header announces {} vertices, but {} were read (truncated?)", counts.vertices,
-                                      raw.positions.size()));
+    throw MeshError(path, fmt::format("the header announces {} vertices, but {} were read (truncated?)",
+                                      counts.vertices, raw.positions.size()));
   if (counts.faces >= 0 && importer.polygons != counts.faces)
     throw MeshError(path, fmt::format("the header announces {} faces, but {} were read (truncated?)", counts.faces,
                                       importer.polygons));
@@ -347,9 +349,10 @@ RawMesh read_mesh(const std::string& path, const LoadOptions& options) {
   // In double precision a shape far from the origin keeps about 16 - log10(offset / size) digits.
   const double extent = (high - low).norm();
   if (extent > 0 && largest / extent > 1e8)
-    raw.warnings.push_back(fmt::format("the mesh lies {:.3g} from the origin, {:.2g} times its size: its shape keeps "
-                                       "only about {:.0f} significant digits; translate it towards the origin",
-                                       largest, largest / extent, std::max(0.0, 16 - std::log10(largest / extent))));
+    raw.warnings.push_back(
+        fmt::format("the mesh lies {:.3g} from the origin, {:.2g} times its size: its shape keeps "
+                    "only about {:.0f} significant digits; translate it towards the origin",
+                    largest, largest / extent, std::max(0.0, 16 - std::log10(largest / extent))));
 
   // Degenerate (zero-area) faces: a few are tolerated, a mesh of nothing else is not.
   double total = 0.0;
@@ -384,8 +387,10 @@ Topology analyze(const Surface& s) {
   for (const Face& f : s.faces)
     for (int v : f) used[v] = true;
   for (int v = 0; v < nv; ++v) {
-    if (!used[v]) ++t.isolated_vertices;
-    else if (find(v) == v) ++t.components;
+    if (!used[v])
+      ++t.isolated_vertices;
+    else if (find(v) == v)
+      ++t.components;
   }
 
   // Edge uses: count faces per undirected edge and how they traverse it.

@@ -53,9 +53,9 @@ struct Topology {
   int components = 0;
   int boundary_loops = 0;
   int boundary_edges = 0;
-  int nonmanifold_edges = 0;     // edges with more than two faces
-  int inconsistent_edges = 0;    // interior edges whose two faces disagree on orientation
-  int isolated_vertices = 0;     // vertices in no face
+  int nonmanifold_edges = 0;   // edges with more than two faces
+  int inconsistent_edges = 0;  // interior edges whose two faces disagree on orientation
+  int isolated_vertices = 0;   // vertices in no face
 };
 
 Topology analyze(const Surface& surface);

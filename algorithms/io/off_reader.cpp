@@ -28,8 +28,8 @@ void split(std::string_view line, std::vector<std::string_view>& out) {
 }
 
 struct Line {
-  long long number = 0;  // 1-based, in the file
-  std::string_view text; // without the comment
+  long long number = 0;   // 1-based, in the file
+  std::string_view text;  // without the comment
 };
 
 // Every line with content: '#' comments dropped, blank lines skipped. Words are split when a line is
@@ -95,10 +95,11 @@ OffKeyword read_off_keyword(const std::string& path, const std::string& text) {
   if (!lines.empty()) split(lines[0].text, words);
   const auto k = words.empty() ? std::nullopt : keyword_of(words[0]);
   if (!k)
-    throw MeshError(path, fmt::format("not an OFF file: the first line is \"{}\", expected \"OFF\" or a variant "
-                                      "(NOFF, COFF, CNOFF, STOFF, 4OFF, nOFF, ...)",
-                                      printable(std::string(lines.empty() ? prefix.substr(0, prefix.find('\n'))
-                                                                          : lines[0].text), 40)));
+    throw MeshError(
+        path,
+        fmt::format("not an OFF file: the first line is \"{}\", expected \"OFF\" or a variant "
+                    "(NOFF, COFF, CNOFF, STOFF, 4OFF, nOFF, ...)",
+                    printable(std::string(lines.empty() ? prefix.substr(0, prefix.find('\n')) : lines[0].text), 40)));
   OffKeyword out = *k;
   out.binary = words.size() > 1 && words[1] == "BINARY";
   return out;
@@ -126,24 +127,27 @@ RawMesh read_ascii_off(const std::string& path, const std::string& text, long lo
   const Line& counts_line = lines[next - 1];
   if (header.size() < needed)
     throw MeshError(path, "the OFF header has no vertex and face counts (the file ends early)");
-  if (header.size() > needed + 1)
-    throw at(counts_line, "the OFF counts line should be \"VERTICES FACES EDGES\"");
+  if (header.size() > needed + 1) throw at(counts_line, "the OFF counts line should be \"VERTICES FACES EDGES\"");
   if (k.dimension_line) {
     long long d = 0;
-    if (!parse_index(header[0], d) || d < 1) throw at(counts_line, fmt::format("{} needs a dimension, got \"{}\"", name, printable(std::string(header[0]), 20)));
+    if (!parse_index(header[0], d) || d < 1)
+      throw at(counts_line,
+               fmt::format("{} needs a dimension, got \"{}\"", name, printable(std::string(header[0]), 20)));
     if (d != 3)
-      throw at(counts_line, fmt::format("a {}-dimensional {} file is not a surface in 3D space; only dimension 3 is read",
-                                        d, name));
+      throw at(counts_line,
+               fmt::format("a {}-dimensional {} file is not a surface in 3D space; only dimension 3 is read", d, name));
     header.erase(header.begin());
   }
   double nv = 0, nf = 0;
   if (!parse_double(header[0], nv) || !parse_double(header[1], nf))
     throw at(counts_line, "the OFF counts line should be \"VERTICES FACES EDGES\"");
   if (nv < 0 || nf < 0 || nv != std::floor(nv) || nf != std::floor(nf))
-    throw MeshError(path, fmt::format("the OFF header's counts ({} vertices, {} faces) are not whole non-negative numbers",
-                                      printable(std::string(header[0]), 20), printable(std::string(header[1]), 20)));
+    throw MeshError(path,
+                    fmt::format("the OFF header's counts ({} vertices, {} faces) are not whole non-negative numbers",
+                                printable(std::string(header[0]), 20), printable(std::string(header[1]), 20)));
   // Clamped before the conversion (a count beyond long long is undefined behaviour, found by fuzzing).
-  const long long vertices = static_cast<long long>(std::min(nv, 1e15)), faces = static_cast<long long>(std::min(nf, 1e15));
+  const long long vertices = static_cast<long long>(std::min(nv, 1e15)),
+                  faces = static_cast<long long>(std::min(nf, 1e15));
   if (vertices > max_elements || faces > max_elements)
     throw MeshError(path, fmt::format("the header announces {} vertices and {} faces, more than the limit of {}",
                                       vertices, faces, max_elements));
@@ -161,8 +165,9 @@ RawMesh read_ascii_off(const std::string& path, const std::string& text, long lo
   raw.positions.reserve(static_cast<size_t>(vertices));
   // x y z [w] [normal] [colour] [texcoords]: what is fixed by the header; the colour takes the rest.
   const int fixed = 3 + (k.homogeneous ? 1 : 0) + (k.normals ? 3 : 0) + (k.texcoords ? 2 : 0);
-  const std::string layout = fmt::format("x y z{}{}{}{}", k.homogeneous ? " w" : "", k.normals ? " nx ny nz" : "",
-                                         k.colours ? " and a colour (1, 3 or 4 numbers)" : "", k.texcoords ? " s t" : "");
+  const std::string layout =
+      fmt::format("x y z{}{}{}{}", k.homogeneous ? " w" : "", k.normals ? " nx ny nz" : "",
+                  k.colours ? " and a colour (1, 3 or 4 numbers)" : "", k.texcoords ? " s t" : "");
   long long extra_numbers = 0;
   for (long long i = 0; i < vertices; ++i) {
     const Line& l = lines[static_cast<size_t>(next + i)];
@@ -176,7 +181,8 @@ RawMesh read_ascii_off(const std::string& path, const std::string& text, long lo
     }
     const int n = static_cast<int>(words.size());
     const int colour = n - fixed;
-    const bool fits = k.colours ? (colour == 1 || colour == 3 || colour == 4) : (colour == 0 || (name == "OFF" && colour > 0));
+    const bool fits =
+        k.colours ? (colour == 1 || colour == 3 || colour == 4) : (colour == 0 || (name == "OFF" && colour > 0));
     if (n < 3 || !fits)
       throw at(l, fmt::format("vertex {} has {} numbers, but each {} vertex is {}", i, n, name, layout));
     if (name == "OFF") extra_numbers += colour;
@@ -185,7 +191,8 @@ RawMesh read_ascii_off(const std::string& path, const std::string& text, long lo
         throw at(l, fmt::format("vertex {} has a coordinate that is not finite (\"{}\")", i,
                                 printable(std::string(words[static_cast<size_t>(c)]), 20)));
     for (int c = 0; c < 3 + (k.homogeneous ? 1 : 0); ++c)
-      if (std::abs(x[c]) > kMaxCoordinate) throw at(l, fmt::format("vertex {} has {}", i, coordinate_problem(std::abs(x[c]))));
+      if (std::abs(x[c]) > kMaxCoordinate)
+        throw at(l, fmt::format("vertex {} has {}", i, coordinate_problem(std::abs(x[c]))));
     if (k.homogeneous) {
       if (x[3] == 0) throw at(l, fmt::format("vertex {} has w = 0 (a point at infinity)", i));
       for (int c = 0; c < 3; ++c) x[c] /= x[3];
@@ -193,9 +200,10 @@ RawMesh read_ascii_off(const std::string& path, const std::string& text, long lo
     raw.positions.emplace_back(x[0], x[1], x[2]);
   }
   if (extra_numbers > 0)
-    raw.warnings.push_back(fmt::format("{} numbers after the vertices' x y z were ignored (the header \"OFF\" announces "
-                                       "no normals, colours or texture coordinates)",
-                                       extra_numbers));
+    raw.warnings.push_back(
+        fmt::format("{} numbers after the vertices' x y z were ignored (the header \"OFF\" announces "
+                    "no normals, colours or texture coordinates)",
+                    extra_numbers));
 
   raw.faces.reserve(static_cast<size_t>(faces));
   std::vector<int> ids, sorted;

@@ -20,19 +20,27 @@ enum class Type { int8, uint8, int16, uint16, int32, uint32, float32, float64 };
 
 const std::map<std::string, Type>& type_names() {
   static const std::map<std::string, Type> names{
-      {"char", Type::int8},     {"uchar", Type::uint8},    {"int8", Type::int8},       {"uint8", Type::uint8},
-      {"short", Type::int16},   {"ushort", Type::uint16},  {"int16", Type::int16},     {"uint16", Type::uint16},
-      {"int", Type::int32},     {"uint", Type::uint32},    {"int32", Type::int32},     {"uint32", Type::uint32},
+      {"char", Type::int8},     {"uchar", Type::uint8},     {"int8", Type::int8},      {"uint8", Type::uint8},
+      {"short", Type::int16},   {"ushort", Type::uint16},   {"int16", Type::int16},    {"uint16", Type::uint16},
+      {"int", Type::int32},     {"uint", Type::uint32},     {"int32", Type::int32},    {"uint32", Type::uint32},
       {"float", Type::float32}, {"float32", Type::float32}, {"double", Type::float64}, {"float64", Type::float64}};
   return names;
 }
 
 int size_of(Type t) {
   switch (t) {
-    case Type::int8: case Type::uint8: return 1;
-    case Type::int16: case Type::uint16: return 2;
-    case Type::int32: case Type::uint32: case Type::float32: return 4;
-    case Type::float64: return 8;
+    case Type::int8:
+    case Type::uint8:
+      return 1;
+    case Type::int16:
+    case Type::uint16:
+      return 2;
+    case Type::int32:
+    case Type::uint32:
+    case Type::float32:
+      return 4;
+    case Type::float64:
+      return 8;
   }
   return 1;
 }
@@ -40,7 +48,7 @@ int size_of(Type t) {
 struct Property {
   std::string name;
   bool list = false;
-  Type count = Type::uint8;  // lists
+  Type count = Type::uint8;   // lists
   Type item = Type::float32;  // the value, or a list's items
 };
 
@@ -59,14 +67,43 @@ double decode(const char* p, Type t, bool swap) {
   std::memcpy(b, p, static_cast<size_t>(n));
   if (swap) std::reverse(b, b + n);
   switch (t) {
-    case Type::int8: { std::int8_t v; std::memcpy(&v, b, 1); return v; }
-    case Type::uint8: return b[0];
-    case Type::int16: { std::int16_t v; std::memcpy(&v, b, 2); return v; }
-    case Type::uint16: { std::uint16_t v; std::memcpy(&v, b, 2); return v; }
-    case Type::int32: { std::int32_t v; std::memcpy(&v, b, 4); return v; }
-    case Type::uint32: { std::uint32_t v; std::memcpy(&v, b, 4); return v; }
-    case Type::float32: { float v; std::memcpy(&v, b, 4); return v; }
-    case Type::float64: { double v; std::memcpy(&v, b, 8); return v; }
+    case Type::int8: {
+      std::int8_t v;
+      std::memcpy(&v, b, 1);
+      return v;
+    }
+    case Type::uint8:
+      return b[0];
+    case Type::int16: {
+      std::int16_t v;
+      std::memcpy(&v, b, 2);
+      return v;
+    }
+    case Type::uint16: {
+      std::uint16_t v;
+      std::memcpy(&v, b, 2);
+      return v;
+    }
+    case Type::int32: {
+      std::int32_t v;
+      std::memcpy(&v, b, 4);
+      return v;
+    }
+    case Type::uint32: {
+      std::uint32_t v;
+      std::memcpy(&v, b, 4);
+      return v;
+    }
+    case Type::float32: {
+      float v;
+      std::memcpy(&v, b, 4);
+      return v;
+    }
+    case Type::float64: {
+      double v;
+      std::memcpy(&v, b, 8);
+      return v;
+    }
   }
   return 0;
 }
@@ -83,7 +120,8 @@ class Data {
       const int n = size_of(t);
       if (bytes_.size() - at_ < static_cast<size_t>(n))
         throw MeshError(path_, fmt::format("the file is truncated: it ends inside {}", where));
-      const double v = decode(bytes_.data() + at_, t, (format_ == Format::big) == (std::endian::native == std::endian::little));
+      const double v =
+          decode(bytes_.data() + at_, t, (format_ == Format::big) == (std::endian::native == std::endian::little));
       at_ += static_cast<size_t>(n);
       return v;
     }
@@ -141,8 +179,9 @@ RawMesh read_ply(const std::string& path, const std::string& bytes, long long ma
     const std::string& word = words[0];
     if (word == "comment" || word == "obj_info") continue;
     if (word == "format") {
-      if (words.size() != 3 || (words[1] != "ascii" && words[1] != "binary_little_endian" &&
-                                words[1] != "binary_big_endian") || words[2] != "1.0")
+      if (words.size() != 3 ||
+          (words[1] != "ascii" && words[1] != "binary_little_endian" && words[1] != "binary_big_endian") ||
+          words[2] != "1.0")
         throw header_error(line_no, "expected \"format ascii|binary_little_endian|binary_big_endian 1.0\"");
       format = words[1] == "ascii" ? Format::ascii : words[1] == "binary_little_endian" ? Format::little : Format::big;
       saw_format = true;
@@ -160,8 +199,9 @@ RawMesh read_ply(const std::string& path, const std::string& bytes, long long ma
       const bool list = words.size() > 1 && words[1] == "list";
       if (list ? (words.size() != 5 || !types.count(words[2]) || !types.count(words[3]))
                : (words.size() != 3 || !types.count(words[1])))
-        throw header_error(line_no, "expected \"property TYPE NAME\" or \"property list COUNT_TYPE ITEM_TYPE NAME\" "
-                                    "with PLY types (char, uchar, short, ushort, int, uint, float, double, ...)");
+        throw header_error(line_no,
+                           "expected \"property TYPE NAME\" or \"property list COUNT_TYPE ITEM_TYPE NAME\" "
+                           "with PLY types (char, uchar, short, ushort, int, uint, float, double, ...)");
       Property p;
       p.list = list;
       p.name = words.back();
@@ -170,7 +210,8 @@ RawMesh read_ply(const std::string& path, const std::string& bytes, long long ma
         p.item = types.at(words[3]);
         if (p.count == Type::float32 || p.count == Type::float64)
           throw header_error(line_no, "a list's count must be an integer type");
-        if (elements.back().name == "vertex") throw header_error(line_no, "a list property on vertices is not supported");
+        if (elements.back().name == "vertex")
+          throw header_error(line_no, "a list property on vertices is not supported");
       } else {
         p.item = types.at(words[1]);
       }
@@ -184,13 +225,15 @@ RawMesh read_ply(const std::string& path, const std::string& bytes, long long ma
   }
   if (saw_end && !saw_format) throw MeshError(path, "the PLY header has no format line");
   if (!saw_end) throw MeshError(path, "the PLY header has no end_header line (truncated or not a PLY file)");
-  const auto vertex_element = std::find_if(elements.begin(), elements.end(), [](const Element& e) { return e.name == "vertex"; });
+  const auto vertex_element =
+      std::find_if(elements.begin(), elements.end(), [](const Element& e) { return e.name == "vertex"; });
   if (vertex_element == elements.end()) throw MeshError(path, "the PLY header declares no vertex element");
   const long long n_vertices = vertex_element->count;
   int xyz[3] = {-1, -1, -1};
   for (size_t k = 0; k < vertex_element->properties.size(); ++k)
     for (int c = 0; c < 3; ++c)
-      if (vertex_element->properties[k].name == std::string(1, static_cast<char>('x' + c))) xyz[c] = static_cast<int>(k);
+      if (vertex_element->properties[k].name == std::string(1, static_cast<char>('x' + c)))
+        xyz[c] = static_cast<int>(k);
   if (n_vertices > 0 && (xyz[0] < 0 || xyz[1] < 0 || xyz[2] < 0))
     throw MeshError(path, "the PLY vertex element has no x, y and z properties");
   long long n_faces = 0;
@@ -199,7 +242,8 @@ RawMesh read_ply(const std::string& path, const std::string& bytes, long long ma
     if (e.name == "face") {
       n_faces = e.count;
       for (size_t k = 0; k < e.properties.size(); ++k)
-        if (e.properties[k].list && (e.properties[k].name == "vertex_indices" || e.properties[k].name == "vertex_index"))
+        if (e.properties[k].list &&
+            (e.properties[k].name == "vertex_indices" || e.properties[k].name == "vertex_index"))
           indices = static_cast<int>(k);
       if (n_faces > 0 && indices < 0) throw MeshError(path, "the PLY face element has no vertex_indices list");
     }
@@ -215,9 +259,10 @@ RawMesh read_ply(const std::string& path, const std::string& bytes, long long ma
     least += e.count * per;
   }
   if (least > static_cast<long long>(bytes.size() - start))
-    throw MeshError(path, fmt::format("the header announces {} vertices and {} faces, but the file has only {} bytes of "
-                                      "data (truncated, or the counts are wrong)",
-                                      n_vertices, n_faces, bytes.size() - start));
+    throw MeshError(path,
+                    fmt::format("the header announces {} vertices and {} faces, but the file has only {} bytes of "
+                                "data (truncated, or the counts are wrong)",
+                                n_vertices, n_faces, bytes.size() - start));
 
   RawMesh raw;
   raw.positions.reserve(static_cast<size_t>(n_vertices));
@@ -248,8 +293,9 @@ RawMesh read_ply(const std::string& path, const std::string& bytes, long long ma
           const double v = data.next(prop.item, where);
           if (!face_list) continue;
           if (v < 0 || v >= static_cast<double>(n_vertices) || v != std::floor(v))
-            throw MeshError(path, fmt::format("face {} uses vertex index {}, but the file has {} vertices (valid: 0..{})",
-                                              i, v, n_vertices, n_vertices - 1));
+            throw MeshError(
+                path, fmt::format("face {} uses vertex index {}, but the file has {} vertices (valid: 0..{})", i, v,
+                                  n_vertices, n_vertices - 1));
           ids[static_cast<size_t>(j)] = static_cast<int>(v);
         }
         if (!face_list) continue;

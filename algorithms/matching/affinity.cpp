@@ -59,8 +59,8 @@ std::vector<std::pair<int, int>> candidate_pairs(const Eigen::MatrixXd& w, int k
 
 }  // namespace
 
-Result build(const Eigen::MatrixXd& ss, const Eigen::MatrixXd& ts, const Eigen::MatrixXd& sd,
-             const Eigen::MatrixXd& td, const Options& o) {
+Result build(const Eigen::MatrixXd& ss, const Eigen::MatrixXd& ts, const Eigen::MatrixXd& sd, const Eigen::MatrixXd& td,
+             const Options& o) {
   const int ns = static_cast<int>(ss.rows()), nt = static_cast<int>(ts.rows());
   Eigen::MatrixXd w(ns, nt);
   for (int i = 0; i < ns; ++i)

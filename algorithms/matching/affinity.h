@@ -19,12 +19,12 @@ enum class Tolerance {
 
 struct Options {
   Order order = Order::both;
-  double sd1 = 0.1;             // tolerance on ring scores (they lie in [0, ~2])
-  double sd2 = 0.05;            // see Tolerance; a length in mesh units for absolute
+  double sd1 = 0.1;   // tolerance on ring scores (they lie in [0, ~2])
+  double sd2 = 0.05;  // see Tolerance; a length in mesh units for absolute
   Tolerance tolerance = Tolerance::absolute;
-  double sd2_floor = 0.0;       // distortion mode: the smallest sigma, mesh units
+  double sd2_floor = 0.0;          // distortion mode: the smallest sigma, mesh units
   int candidates_per_feature = 0;  // 0: all pairs (the thesis); k: the k most alike per source and per target feature
-  double cutoff = 1e-3;         // second-order terms below this are left out, keeping the matrix sparse
+  double cutoff = 1e-3;            // second-order terms below this are left out, keeping the matrix sparse
   bool literal_conflicts = false;  // true: the thesis's formula also for pairs sharing a feature; false: 0 there
 };
 

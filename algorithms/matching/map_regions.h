@@ -15,9 +15,9 @@
 namespace isoring::map_regions {
 
 struct Options {
-  int count = 6;          // seeds, spread apart by farthest-point sampling in the embedding
-  double fraction = 0.35; // share of the matches in each region (the nearest to its seed)
-  int dimensions = 20;    // non-constant eigenfunctions in the embedding
+  int count = 6;           // seeds, spread apart by farthest-point sampling in the embedding
+  double fraction = 0.35;  // share of the matches in each region (the nearest to its seed)
+  int dimensions = 20;     // non-constant eigenfunctions in the embedding
 };
 
 // The commute-time embedding of `vertices`: one row each, from `vectors` (#V x k, orthonormal under the
@@ -33,4 +33,4 @@ Eigen::MatrixXd embedding(const Eigen::MatrixXd& vectors, const Eigen::VectorXd&
 // columns give no regions; points that are not finite are refused (std::invalid_argument).
 std::vector<std::vector<int>> regions(const Eigen::MatrixXd& points, const Options& options);
 
-} // namespace isoring::map_regions
+}  // namespace isoring::map_regions

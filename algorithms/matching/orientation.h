@@ -13,8 +13,8 @@
 namespace isoring::orientation {
 
 struct Options {
-  int neighbours = 6;         // nearest other matches (by source position) whose triangles vote
-  double min_sine = 0.2;      // triangles with a corner angle's sine below this, on either side, abstain
+  int neighbours = 6;     // nearest other matches (by source position) whose triangles vote
+  double min_sine = 0.2;  // triangles with a corner angle's sine below this, on either side, abstain
 };
 
 // Area-weighted vertex normals (unit; zero for vertices in no face), oriented by the face order.

@@ -116,8 +116,7 @@ std::vector<std::vector<int>> candidate_groups(const Eigen::MatrixXd& e, const O
   return out;
 }
 
-Placement place(const std::vector<double>& dq, const std::vector<std::vector<double>>& tf, const Options& o,
-                int skip) {
+Placement place(const std::vector<double>& dq, const std::vector<std::vector<double>>& tf, const Options& o, int skip) {
   const int k = static_cast<int>(tf.size());
   const int n = k ? static_cast<int>(tf[0].size()) : 0;
   std::vector<double> inv_sigma2(k, 0.0);
@@ -142,9 +141,9 @@ Placement place(const std::vector<double>& dq, const std::vector<std::vector<dou
   return best;
 }
 
-Result run(const geodesic::DistanceOracle& source, const geodesic::DistanceOracle& target, std::vector<VertexPair> anchors,
-           const std::vector<int>& queries, const Options& o, const std::function<void()>& poll,
-           const std::vector<std::vector<int>>& given_groups) {
+Result run(const geodesic::DistanceOracle& source, const geodesic::DistanceOracle& target,
+           std::vector<VertexPair> anchors, const std::vector<int>& queries, const Options& o,
+           const std::function<void()>& poll, const std::vector<std::vector<int>>& given_groups) {
   Result result;
   std::vector<int> sv, tv;
   for (const auto& a : anchors) {

@@ -68,8 +68,8 @@ struct Result {
 // per anchor and side, and one per re-placed image).
 // `anchors`: source vertex, its target vertex. `groups` (indices into anchors), when not empty, are the
 // hypotheses instead of candidate_groups().
-Result run(const geodesic::DistanceOracle& source, const geodesic::DistanceOracle& target, std::vector<VertexPair> anchors,
-           const std::vector<int>& queries, const Options& options, const std::function<void()>& poll = {},
-           const std::vector<std::vector<int>>& groups = {});
+Result run(const geodesic::DistanceOracle& source, const geodesic::DistanceOracle& target,
+           std::vector<VertexPair> anchors, const std::vector<int>& queries, const Options& options,
+           const std::function<void()>& poll = {}, const std::vector<std::vector<int>>& groups = {});
 
 }  // namespace isoring::trilateration

@@ -82,25 +82,28 @@ std::vector<int> nearest_rows(const Eigen::MatrixXd& points, const Eigen::Matrix
   // Its own task group: when this runs inside one of refine's parallel runs and another run throws (a
   // stop), the cancellation would otherwise skip blocks here and leave -1 in `nearest`.
   tbb::task_group_context own(tbb::task_group_context::isolated);
-  tbb::parallel_for(Eigen::Index{0}, blocks, [&](Eigen::Index b) {
-    const Eigen::Index first = b * kBlock, rows = std::min(kBlock, points.rows() - first);
-    // |p - s|^2 = |s|^2 - 2 p.s + |p|^2; the last term does not change the argmin. Sites x points, so
-    // that each point's products are one contiguous column for the scan.
-    const Eigen::MatrixXd dots = sites * points.middleRows(first, rows).transpose();
-    for (Eigen::Index r = 0; r < rows; ++r) {
-      const double* col = dots.col(r).data();
-      Eigen::Index best = 0;
-      double best_value = std::numeric_limits<double>::infinity();
-      for (Eigen::Index j = 0; j < sites.rows(); ++j) {
-        const double value = site_norms[j] - 2.0 * col[j];
-        if (value < best_value) {
-          best_value = value;
-          best = j;
+  tbb::parallel_for(
+      Eigen::Index{0}, blocks,
+      [&](Eigen::Index b) {
+        const Eigen::Index first = b * kBlock, rows = std::min(kBlock, points.rows() - first);
+        // |p - s|^2 = |s|^2 - 2 p.s + |p|^2; the last term does not change the argmin. Sites x points, so
+        // that each point's products are one contiguous column for the scan.
+        const Eigen::MatrixXd dots = sites * points.middleRows(first, rows).transpose();
+        for (Eigen::Index r = 0; r < rows; ++r) {
+          const double* col = dots.col(r).data();
+          Eigen::Index best = 0;
+          double best_value = std::numeric_limits<double>::infinity();
+          for (Eigen::Index j = 0; j < sites.rows(); ++j) {
+            const double value = site_norms[j] - 2.0 * col[j];
+            if (value < best_value) {
+              best_value = value;
+              best = j;
+            }
+          }
+          nearest[static_cast<size_t>(first + r)] = static_cast<int>(best);
         }
-      }
-      nearest[static_cast<size_t>(first + r)] = static_cast<int>(best);
-    }
-  }, own);
+      },
+      own);
   return nearest;
 }
 
@@ -108,15 +111,17 @@ Nearest nearest_both_ways(const Eigen::MatrixXd& points, const Eigen::MatrixXd& 
   return {nearest_rows(points, sites), nearest_rows(sites, points)};
 }
 
-Result refine(const Eigen::MatrixXd& phi_s, const Eigen::MatrixXd& phi_t, const std::vector<std::vector<VertexPair>>& hypotheses,
-              const std::vector<int>& samples, const std::vector<int>& candidates, const std::vector<int>& queries,
-              const Options& options, const std::function<void()>& stop, const std::vector<int>& starts) {
+Result refine(const Eigen::MatrixXd& phi_s, const Eigen::MatrixXd& phi_t,
+              const std::vector<std::vector<VertexPair>>& hypotheses, const std::vector<int>& samples,
+              const std::vector<int>& candidates, const std::vector<int>& queries, const Options& options,
+              const std::function<void()>& stop, const std::vector<int>& starts) {
   schedule(options.k_start, options);  // checks the sizes
   if (options.starts < 1) throw std::invalid_argument("zoomout: at least one start");
   if (!starts.empty() && starts.size() != hypotheses.size())
     throw std::invalid_argument("zoomout: one number of starts per hypothesis is needed");
   for (int n : starts)
-    if (n < 1 || n > options.starts) throw std::invalid_argument("zoomout: a hypothesis's starts must be in [1, starts]");
+    if (n < 1 || n > options.starts)
+      throw std::invalid_argument("zoomout: a hypothesis's starts must be in [1, starts]");
   if (phi_s.cols() < options.k_end || phi_t.cols() < options.k_end)
     throw std::invalid_argument("zoomout: the bases have fewer than k_end = " + std::to_string(options.k_end) +
                                 " functions");
@@ -213,8 +218,8 @@ Result refine(const Eigen::MatrixXd& phi_s, const Eigen::MatrixXd& phi_t, const 
   if (result.map.size() == 0) throw std::runtime_error("zoomout: no run gave a finite residual (a basis with NaN?)");
   if (!queries.empty())
     result.targets = kd_tree::Index(phi_t.leftCols(k)).nearest(rows_of(phi_s, queries, k) * result.map);
-  result.orthogonality =
-      (result.map.transpose() * result.map - Eigen::MatrixXd::Identity(k, k)).norm() / std::sqrt(static_cast<double>(k));
+  result.orthogonality = (result.map.transpose() * result.map - Eigen::MatrixXd::Identity(k, k)).norm() /
+                         std::sqrt(static_cast<double>(k));
   return result;
 }
 

@@ -21,11 +21,11 @@
 namespace isoring::zoomout {
 
 struct Options {
-  int k_start = 4;          // basis size of the first functional map, fitted to the given pairs
-  int k_end = 60;           // basis size of the last
-  int step = 5;             // basis functions added per iteration
-  int starts = 3;           // runs, with first basis sizes k_start, k_start + 2, ... (at most k_end)
-  bool orthogonal = true;   // project each C onto the orthogonal matrices
+  int k_start = 4;         // basis size of the first functional map, fitted to the given pairs
+  int k_end = 60;          // basis size of the last
+  int step = 5;            // basis functions added per iteration
+  int starts = 3;          // runs, with first basis sizes k_start, k_start + 2, ... (at most k_end)
+  bool orthogonal = true;  // project each C onto the orthogonal matrices
   // Also fit C to the map back: each candidate paired with its nearest sample, so that a map folding
   // many samples onto one part of the target is pulled back by the parts it misses.
   bool bijective = false;
@@ -35,18 +35,18 @@ struct Options {
 };
 
 struct Result {
-  std::vector<int> targets;  // one per query
-  Eigen::MatrixXd map;       // the winning run's last C (k_end x k_end)
-  int iterations = 0;        // over all runs
+  std::vector<int> targets;    // one per query
+  Eigen::MatrixXd map;         // the winning run's last C (k_end x k_end)
+  int iterations = 0;          // over all runs
   int winning_start = 0;       // the winning run's first basis size
   int winning_hypothesis = 0;  // and the map it started from
   // Mean || PhiS(s) C - PhiT(t(s)) || over the samples in the final basis, one per run and the winner's.
   std::vector<double> start_residuals;
   double residual = 0;
-  std::vector<int> start_hypothesis;   // per run, the hypothesis it started from
+  std::vector<int> start_hypothesis;                   // per run, the hypothesis it started from
   std::vector<std::vector<int>> start_sample_targets;  // per run, its final map of the samples
-  bool admissible_found = true;        // false: no run was admissible, the best of all won
-  std::vector<int> sample_targets;     // the winner's final map of the samples (target vertex ids)
+  bool admissible_found = true;                        // false: no run was admissible, the best of all won
+  std::vector<int> sample_targets;                     // the winner's final map of the samples (target vertex ids)
   // || C^T C - I ||_F / sqrt(k_end) of the winner: near 0 for an area-preserving map.
   double orthogonality = 0;
 };
@@ -65,9 +65,10 @@ int first_basis_size(const Options& options, int start);
 // `starts`, when not empty, gives each hypothesis its own number of runs (1 to options.starts), in place
 // of options.starts for all.
 // Throws std::invalid_argument on bad sizes or indices.
-Result refine(const Eigen::MatrixXd& phi_s, const Eigen::MatrixXd& phi_t, const std::vector<std::vector<VertexPair>>& hypotheses,
-              const std::vector<int>& samples, const std::vector<int>& candidates, const std::vector<int>& queries,
-              const Options& options, const std::function<void()>& stop = {}, const std::vector<int>& starts = {});
+Result refine(const Eigen::MatrixXd& phi_s, const Eigen::MatrixXd& phi_t,
+              const std::vector<std::vector<VertexPair>>& hypotheses, const std::vector<int>& samples,
+              const std::vector<int>& candidates, const std::vector<int>& queries, const Options& options,
+              const std::function<void()>& stop = {}, const std::vector<int>& starts = {});
 
 // For each row of `points`, the index of the nearest row of `sites` (Euclidean; ties: the lower index).
 std::vector<int> nearest_rows(const Eigen::MatrixXd& points, const Eigen::MatrixXd& sites);

@@ -72,12 +72,18 @@ int add_region_starts(std::vector<Start>& starts, const std::vector<VertexPair>&
 
 const char* part_note(Part part) {
   switch (part) {
-    case Part::whole: return "";
-    case Part::agreeing: return " (its agreeing part)";
-    case Part::region: return " (a region of it)";
-    case Part::descriptors: return " (the descriptors' functional map)";
-    case Part::flipped: return " (composed with the source's symmetry)";
-    case Part::twice_flipped: return " (a mirrored run composed with the source's symmetry)";
+    case Part::whole:
+      return "";
+    case Part::agreeing:
+      return " (its agreeing part)";
+    case Part::region:
+      return " (a region of it)";
+    case Part::descriptors:
+      return " (the descriptors' functional map)";
+    case Part::flipped:
+      return " (composed with the source's symmetry)";
+    case Part::twice_flipped:
+      return " (a mirrored run composed with the source's symmetry)";
   }
   return "";
 }
@@ -134,10 +140,9 @@ Runs runs_of(const std::vector<Start>& starts, const zoomout::Options& refinemen
 }
 
 std::vector<std::vector<VertexPair>> second_round(const zoomout::Result& first_round, const std::vector<int>& samples,
-                                                     const Surface& source, const Surface& target,
-                                                     Direction direction, double margin,
-                                                     const std::vector<int>& mirror,
-                                                     const std::vector<int>& target_mirror) {
+                                                  const Surface& source, const Surface& target, Direction direction,
+                                                  double margin, const std::vector<int>& mirror,
+                                                  const std::vector<int>& target_mirror) {
   const double want = direction == Direction::direct ? 1.0 : -1.0;
   const auto& r = first_round;
   std::vector<size_t> wrong_side;

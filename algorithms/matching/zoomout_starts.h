@@ -35,7 +35,7 @@ struct Start {
   std::vector<VertexPair> pairs;
   int origin = 0;  // the given map it came from (-1: none, the descriptors' map)
   Part part = Part::whole;
-  int runs = 0;    // first basis sizes tried from it (0: zoomout::Options::starts)
+  int runs = 0;  // first basis sizes tried from it (0: zoomout::Options::starts)
 };
 
 struct Options {
@@ -56,9 +56,9 @@ struct Agreement {
 
 struct Result {
   std::vector<Start> starts;
-  bool voted = false;                // the orientation votes were taken: one Agreement per given map
+  bool voted = false;  // the orientation votes were taken: one Agreement per given map
   std::vector<Agreement> agreement;
-  int regions = 0;                   // region starts made (the others repeat the first map or are too small)
+  int regions = 0;  // region starts made (the others repeat the first map or are too small)
 };
 
 // The starts from the given maps (the first preferred, each of at least refinement.k_start pairs),
@@ -93,10 +93,9 @@ Runs runs_of(const std::vector<Start>& starts, const zoomout::Options& refinemen
 // image; each gives two twins, composed with the source's symmetry (`mirror`) and with the target's
 // (`target_mirror`): where one shape's symmetry is poorly found, the other's may not be.
 std::vector<std::vector<VertexPair>> second_round(const zoomout::Result& first_round, const std::vector<int>& samples,
-                                                     const Surface& source, const Surface& target,
-                                                     Direction direction, double margin,
-                                                     const std::vector<int>& mirror,
-                                                     const std::vector<int>& target_mirror);
+                                                  const Surface& source, const Surface& target, Direction direction,
+                                                  double margin, const std::vector<int>& mirror,
+                                                  const std::vector<int>& target_mirror);
 
 // The second round's refinement: `first_round`'s from a larger first basis. The first few
 // eigenfunctions are even under the symmetry, so a fit in them is the same for a map and its mirror

@@ -86,7 +86,8 @@ Image downsample(const Image& image, int factor) {
         for (int dy = 0; dy < factor; ++dy)
           for (int dx = 0; dx < factor; ++dx)
             sum += image.rgba[4 * ((static_cast<size_t>(y) * factor + dy) * image.width + x * factor + dx) + c];
-        out.rgba[4 * (static_cast<size_t>(y) * out.width + x) + c] = static_cast<std::uint8_t>((sum + factor * factor / 2) / (factor * factor));
+        out.rgba[4 * (static_cast<size_t>(y) * out.width + x) + c] =
+            static_cast<std::uint8_t>((sum + factor * factor / 2) / (factor * factor));
       }
   return out;
 }

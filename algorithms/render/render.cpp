@@ -45,10 +45,10 @@ const UnitSphere& unit_sphere() {
   static const UnitSphere sphere = [] {
     const float t = static_cast<float>((1 + std::sqrt(5.0)) / 2);
     UnitSphere s;
-    s.points = {{-1, t, 0}, {1, t, 0}, {-1, -t, 0}, {1, -t, 0}, {0, -1, t}, {0, 1, t},
-                {0, -1, -t}, {0, 1, -t}, {t, 0, -1}, {t, 0, 1}, {-t, 0, -1}, {-t, 0, 1}};
-    s.indices = {0, 11, 5, 0, 5, 1, 0, 1, 7, 0, 7, 10, 0, 10, 11, 1, 5, 9, 5, 11, 4, 11, 10, 2, 10, 7, 6, 7, 1, 8,
-                 3, 9, 4, 3, 4, 2, 3, 2, 6, 3, 6, 8, 3, 8, 9, 4, 9, 5, 2, 4, 11, 6, 2, 10, 8, 6, 7, 9, 8, 1};
+    s.points = {{-1, t, 0},  {1, t, 0},  {-1, -t, 0}, {1, -t, 0}, {0, -1, t},  {0, 1, t},
+                {0, -1, -t}, {0, 1, -t}, {t, 0, -1},  {t, 0, 1},  {-t, 0, -1}, {-t, 0, 1}};
+    s.indices = {0, 11, 5, 0, 5, 1, 0, 1, 7, 0, 7, 10, 0, 10, 11, 1, 5, 9, 5, 11, 4,  11, 10, 2,  10, 7, 6, 7, 1, 8,
+                 3, 9,  4, 3, 4, 2, 3, 2, 6, 3, 6, 8,  3, 8,  9,  4, 9, 5, 2, 4,  11, 6,  2,  10, 8,  6, 7, 9, 8, 1};
     for (auto& p : s.points) p.normalize();
     for (int level = 0; level < 2; ++level) {
       std::vector<unsigned> next;
@@ -181,8 +181,10 @@ Image render(const Scene& scene, const RenderOptions& options) {
     throw std::runtime_error(fmt::format("a {}x{} picture ({}x supersampled) is larger than the renderer's {}x{}",
                                          width, height, options.supersample, kMaxSide, kMaxSide));
   const double aspect = static_cast<double>(w) / h;
-  if (half.x() / half.y() < aspect) half.x() = half.y() * aspect;
-  else half.y() = half.x() / aspect;
+  if (half.x() / half.y() < aspect)
+    half.x() = half.y() * aspect;
+  else
+    half.y() = half.x() / aspect;
 
   // One context for the process, made current by one render at a time: creating a context (and
   // compiling its shaders) took about a third of a picture's time. It is never destroyed.

@@ -42,11 +42,11 @@ struct Scene {
 
 struct RenderOptions {
   int width = 1600;
-  int height = 800;        // 0: from the scene's aspect ratio (between a quarter and twice the width)
+  int height = 800;  // 0: from the scene's aspect ratio (between a quarter and twice the width)
   // With height 0: a scene fitted taller than this is drawn this tall and proportionally narrower, so
   // that standing shapes side by side do not cost three times the pixels of lying ones (0: no limit).
   int max_height = 0;
-  int supersample = 2;     // rendered this many times larger, then averaged down
+  int supersample = 2;      // rendered this many times larger, then averaged down
   double line_width = 1.5;  // pixels of the final image
 };
 

@@ -18,7 +18,8 @@ namespace isoring::functional_map {
 Eigen::MatrixXd wave_kernel_signature(const Eigen::VectorXd& eigenvalues, const Eigen::MatrixXd& vectors, int count,
                                       double variance) {
   if (count < 1) throw std::invalid_argument("wave kernel signature: at least one energy");
-  if (eigenvalues.size() != vectors.cols()) throw std::invalid_argument("wave kernel signature: eigenvalues and vectors differ in count");
+  if (eigenvalues.size() != vectors.cols())
+    throw std::invalid_argument("wave kernel signature: eigenvalues and vectors differ in count");
   std::vector<int> used;  // the non-constant eigenfunctions
   for (Eigen::Index i = 0; i < eigenvalues.size(); ++i)
     if (eigenvalues[i] > 1e-9) used.push_back(static_cast<int>(i));
@@ -39,7 +40,8 @@ Eigen::MatrixXd wave_kernel_signature(const Eigen::VectorXd& eigenvalues, const 
     weights.col(j) /= total;
   }
   Eigen::MatrixXd squares(vectors.rows(), static_cast<Eigen::Index>(used.size()));
-  for (size_t i = 0; i < used.size(); ++i) squares.col(static_cast<Eigen::Index>(i)) = vectors.col(used[i]).array().square();
+  for (size_t i = 0; i < used.size(); ++i)
+    squares.col(static_cast<Eigen::Index>(i)) = vectors.col(used[i]).array().square();
   return squares * weights;
 }
 
@@ -51,7 +53,8 @@ Eigen::VectorXd unit_area_mass(const Surface& surface) {
   return mass;
 }
 
-Eigen::MatrixXd multiplication_operator(const Eigen::MatrixXd& phi, const Eigen::VectorXd& mass, const Eigen::VectorXd& f) {
+Eigen::MatrixXd multiplication_operator(const Eigen::MatrixXd& phi, const Eigen::VectorXd& mass,
+                                        const Eigen::VectorXd& f) {
   return phi.transpose() * (mass.cwiseProduct(f).asDiagonal() * phi);
 }
 
@@ -60,7 +63,8 @@ Eigen::MatrixXd orientation_operator(const Surface& surface, const Eigen::Matrix
   // `mean`), and the derivative of each basis function along the field (rows of `along`); then
   // O = mean^T along, one product over all faces.
   const Eigen::Index k = phi.cols();
-  Eigen::MatrixXd mean = Eigen::MatrixXd::Zero(surface.n_faces(), k), along = Eigen::MatrixXd::Zero(surface.n_faces(), k);
+  Eigen::MatrixXd mean = Eigen::MatrixXd::Zero(surface.n_faces(), k),
+                  along = Eigen::MatrixXd::Zero(surface.n_faces(), k);
   for (int fi = 0; fi < surface.n_faces(); ++fi) {
     const Face& face = surface.faces[fi];
     const Vec3 p[3] = {surface.positions[face[0]], surface.positions[face[1]], surface.positions[face[2]]};
@@ -136,9 +140,11 @@ Result solve(const Shape& source, const Shape& target, const Options& o) {
 }
 
 Result solve(const Prepared& s, const Prepared& t, const Options& o) {
-  if (s.phi.cols() != o.k || t.phi.cols() != o.k || s.multiplication.size() != static_cast<size_t>(o.operator_descriptors) ||
-      t.multiplication.size() != s.multiplication.size() || (o.orientation > 0 && (s.orientation.size() != s.multiplication.size() ||
-                                                                               t.orientation.size() != s.multiplication.size())))
+  if (s.phi.cols() != o.k || t.phi.cols() != o.k ||
+      s.multiplication.size() != static_cast<size_t>(o.operator_descriptors) ||
+      t.multiplication.size() != s.multiplication.size() ||
+      (o.orientation > 0 &&
+       (s.orientation.size() != s.multiplication.size() || t.orientation.size() != s.multiplication.size())))
     throw std::invalid_argument("functional map: the shapes were prepared with other options");
   const Eigen::Index k = o.k, kk = k * k;
   const Eigen::MatrixXd id = Eigen::MatrixXd::Identity(k, k);
@@ -202,9 +208,11 @@ std::vector<int> pointwise(const Eigen::MatrixXd& c, const Eigen::MatrixXd& phi_
     Eigen::BDCSVD<Eigen::MatrixXd> svd(c, Eigen::ComputeFullU | Eigen::ComputeFullV);
     map = svd.matrixU() * svd.matrixV().transpose();
   }
-  Eigen::MatrixXd moved(static_cast<Eigen::Index>(samples.size()), k), sites(static_cast<Eigen::Index>(candidates.size()), k);
+  Eigen::MatrixXd moved(static_cast<Eigen::Index>(samples.size()), k),
+      sites(static_cast<Eigen::Index>(candidates.size()), k);
   for (size_t i = 0; i < samples.size(); ++i) moved.row(static_cast<Eigen::Index>(i)) = phi_s.row(samples[i]).head(k);
-  for (size_t i = 0; i < candidates.size(); ++i) sites.row(static_cast<Eigen::Index>(i)) = phi_t.row(candidates[i]).head(k);
+  for (size_t i = 0; i < candidates.size(); ++i)
+    sites.row(static_cast<Eigen::Index>(i)) = phi_t.row(candidates[i]).head(k);
   const std::vector<int> nearest = kd_tree::Index(sites).nearest(moved * map);
   std::vector<int> out;
   out.reserve(samples.size());

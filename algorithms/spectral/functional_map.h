@@ -33,19 +33,20 @@ Eigen::VectorXd unit_area_mass(const Surface& surface);
 
 // Reduced operators (k x k) on the first k basis functions:
 // multiplication by f: Phi^T M diag(f) Phi;
-Eigen::MatrixXd multiplication_operator(const Eigen::MatrixXd& phi, const Eigen::VectorXd& mass, const Eigen::VectorXd& f);
+Eigen::MatrixXd multiplication_operator(const Eigen::MatrixXd& phi, const Eigen::VectorXd& mass,
+                                        const Eigen::VectorXd& f);
 // g -> <n x grad f, grad g> per face, carried to the vertices by area: Phi^T K Phi. The face normals
 // follow the face order, so the surface must be consistently oriented.
 Eigen::MatrixXd orientation_operator(const Surface& surface, const Eigen::MatrixXd& phi, const Eigen::VectorXd& f);
 
 struct Options {
-  int k = 40;                   // basis functions of the map
-  int descriptors = 60;         // wave kernel energies fitted
+  int k = 40;                     // basis functions of the map
+  int descriptors = 60;           // wave kernel energies fitted
   int operator_descriptors = 10;  // of those, evenly chosen, the ones whose operators enter the energy
-  double laplacian = 1e-2;      // weight of the commutativity with the Laplacians (eigenvalues over the largest)
-  double commutativity = 1e-1;  // weight of the descriptors' multiplication operators
-  double orientation = 1.0;     // weight of the orientation operators (0: an orientation-blind map)
-  int sign = 1;                 // +1 direct, -1 mirrored
+  double laplacian = 1e-2;        // weight of the commutativity with the Laplacians (eigenvalues over the largest)
+  double commutativity = 1e-1;    // weight of the descriptors' multiplication operators
+  double orientation = 1.0;       // weight of the orientation operators (0: an orientation-blind map)
+  int sign = 1;                   // +1 direct, -1 mirrored
 };
 
 struct Shape {
@@ -55,7 +56,7 @@ struct Shape {
 };
 
 struct Result {
-  Eigen::MatrixXd map;  // C, k x k
+  Eigen::MatrixXd map;              // C, k x k
   double descriptor_residual = 0;   // ||C B - A|| / ||A||
   double orientation_residual = 0;  // sum_f ||O_S C - sign C O_T|| / sum_f ||O_S||
 };
@@ -64,11 +65,11 @@ struct Result {
 // itself need not pay twice): its first k functions, mass, normalised descriptors and their
 // coefficients, and the reduced operators of the chosen descriptors.
 struct Prepared {
-  Eigen::VectorXd eigenvalues;     // the first k
-  Eigen::MatrixXd phi;             // #V x k
-  Eigen::VectorXd mass;            // unit-area lumped mass
-  Eigen::MatrixXd descriptors;     // #V x descriptors, unit norm under the mass
-  Eigen::MatrixXd coefficients;    // k x descriptors
+  Eigen::VectorXd eigenvalues;                  // the first k
+  Eigen::MatrixXd phi;                          // #V x k
+  Eigen::VectorXd mass;                         // unit-area lumped mass
+  Eigen::MatrixXd descriptors;                  // #V x descriptors, unit norm under the mass
+  Eigen::MatrixXd coefficients;                 // k x descriptors
   std::vector<Eigen::MatrixXd> multiplication;  // per chosen descriptor, k x k
   std::vector<Eigen::MatrixXd> orientation;     // per chosen descriptor, k x k (empty when its weight is 0)
 };

@@ -102,8 +102,9 @@ Basis smallest_eigenpairs(const Surface& surface, int k, double tolerance, const
       active.push_back(v);
     }
   const int n = static_cast<int>(active.size());
-  if (k >= n) throw std::runtime_error("laplace: " + std::to_string(k) + " eigenpairs asked of a mesh with " +
-                                       std::to_string(n) + " vertices in faces");
+  if (k >= n)
+    throw std::runtime_error("laplace: " + std::to_string(k) + " eigenpairs asked of a mesh with " + std::to_string(n) +
+                             " vertices in faces");
   std::vector<Eigen::Triplet<double>> triplets;
   for (int c = 0; c < op.stiffness.outerSize(); ++c)
     for (Eigen::SparseMatrix<double>::InnerIterator it(op.stiffness, c); it; ++it)

@@ -101,8 +101,10 @@ int cache_command(const std::string& dir, bool clear, double max_mib) {
   if (!std::filesystem::is_directory(dir, ec)) throw std::runtime_error(dir + ": no such cache folder");
   const DiskCache cache(dir);
   int removed = 0;
-  if (clear) removed = cache.clear();
-  else if (max_mib >= 0) removed = cache.prune(static_cast<std::uintmax_t>(max_mib * 1024 * 1024));
+  if (clear)
+    removed = cache.clear();
+  else if (max_mib >= 0)
+    removed = cache.prune(static_cast<std::uintmax_t>(max_mib * 1024 * 1024));
   const DiskCache::Usage u = cache.usage();
   std::cout << fmt::format("{}: {} entr{}, {:.1f} MiB{}\n", dir, u.entries, u.entries == 1 ? "y" : "ies",
                            u.bytes / (1024.0 * 1024.0), removed ? fmt::format(" ({} removed)", removed) : "");
@@ -126,7 +128,8 @@ void refuse_axes(const std::string& file, const std::vector<std::string>& overri
     if (eq == std::string::npos || eq + 1 >= o.size() || (o[eq + 1] != '[' && o[eq + 1] != '{')) continue;
     throw GraphError(SourceLocation{"command line", 0, 0}, o.substr(0, eq),
                      fmt::format("{} is a list or range of values, and `run` runs one; `isoring sweep {} '{}'` runs "
-                                 "one point per value", o.substr(eq + 1), file, o));
+                                 "one point per value",
+                                 o.substr(eq + 1), file, o));
   }
 }
 
@@ -147,8 +150,10 @@ int run_graph(const std::string& file, const std::vector<std::string>& overrides
   options.stop = &g_stop;
   log.info("isoring: running {} ({} nodes) into {}", file, graph.nodes.size(), options.run_dir.string());
   if (has_sweep_block(file))
-    log.info("isoring: {} has a sweep: block, which run ignores (it runs the vars' defaults); `isoring sweep {}` runs "
-             "its points", file, file);
+    log.info(
+        "isoring: {} has a sweep: block, which run ignores (it runs the vars' defaults); `isoring sweep {}` runs "
+        "its points",
+        file, file);
   g_stoppable = true;
   RunResult result = execute(graph, options);
   g_stoppable = false;
@@ -157,8 +162,7 @@ int run_graph(const std::string& file, const std::vector<std::string>& overrides
     std::cerr << "isoring: finished nodes are kept in " << options.run_dir.string() << "\n";
     return 1;
   }
-  std::cout << fmt::format("{}: ok in {:.3f} s, results in {}\n", graph.name, result.seconds,
-                           options.run_dir.string());
+  std::cout << fmt::format("{}: ok in {:.3f} s, results in {}\n", graph.name, result.seconds, options.run_dir.string());
   print_metrics(result.metrics);
   return 0;
 }
@@ -203,8 +207,9 @@ struct MpiWorld {  // no MPI in this build: a sweep is always one process
 std::string rank_lines(const SweepSummary& s) {
   std::string text;
   for (const auto& r : s.ranks)
-    text += fmt::format("isoring:   rank {} ({}): {} points in {} batch{}, {:.1f} s busy, {} node computations\n", r.rank,
-                        r.host.empty() ? "never ready" : r.host, r.points, r.batches, r.batches == 1 ? "" : "es", r.seconds, r.computed);
+    text += fmt::format("isoring:   rank {} ({}): {} points in {} batch{}, {:.1f} s busy, {} node computations\n",
+                        r.rank, r.host.empty() ? "never ready" : r.host, r.points, r.batches,
+                        r.batches == 1 ? "" : "es", r.seconds, r.computed);
   const int extra = s.computed - s.one_process_computations;
   text += fmt::format("isoring:   {} node computations over {} ranks against {} in one process ({:+d}, {:+.1f}%)\n",
                       s.computed, s.ranks.size(), s.one_process_computations, extra,
@@ -217,7 +222,8 @@ void print_points(const SweepPlan& plan) {
   std::cout << fmt::format("{}: {} point{}\n", plan.file, plan.points.size(), plan.points.size() == 1 ? "" : "s");
   for (const auto& p : plan.points) {
     std::string overrides;
-    for (const auto& o : p.overrides) overrides += " " + (o.find_first_of(" \t\"'$") == std::string::npos ? o : "'" + o + "'");
+    for (const auto& o : p.overrides)
+      overrides += " " + (o.find_first_of(" \t\"'$") == std::string::npos ? o : "'" + o + "'");
     std::cout << fmt::format("  {:>4}  {}\n        isoring run {}{}\n", p.index, p.id.empty() ? "(no axes)" : p.id,
                              plan.file, overrides);
   }
@@ -253,8 +259,8 @@ int run_sweep_command(const std::string& file, SweepArgs args, const std::string
     for (const auto& a : plan.axes) names.push_back(a.name);
     for (const auto& axis : {report.cross_rows, report.cross_columns})
       if (std::find(names.begin(), names.end(), axis) == names.end() || report.cross_rows == report.cross_columns)
-        throw std::runtime_error(fmt::format("--cross {}: give two different axes of the sweep as A,B ({}){}", args.cross,
-                                             fmt::join(names, ", "), did_you_mean(axis, names)));
+        throw std::runtime_error(fmt::format("--cross {}: give two different axes of the sweep as A,B ({}){}",
+                                             args.cross, fmt::join(names, ", "), did_you_mean(axis, names)));
   }
   if (args.dry_run) {
     print_points(plan);
@@ -264,8 +270,9 @@ int run_sweep_command(const std::string& file, SweepArgs args, const std::string
   Log log(args.verbose);
   SweepOptions options = sweep_options(args, cache.get(), &log);
   options.out_dir = options.resume ? std::filesystem::path(args.resume_dir)
-                    : args.out_dir.empty() ? default_run_dir("sweep-" + (plan.points.empty() ? "" : plan.points[0].graph.name))
-                                           : std::filesystem::path(args.out_dir);
+                    : args.out_dir.empty()
+                        ? default_run_dir("sweep-" + (plan.points.empty() ? "" : plan.points[0].graph.name))
+                        : std::filesystem::path(args.out_dir);
   options.command_line = command_line;
   options.arguments = args.arguments;
   options.report = report;
@@ -278,25 +285,28 @@ int run_sweep_command(const std::string& file, SweepArgs args, const std::string
                              options.out_dir.string(), ranks > 1 ? fmt::format(" on {} MPI ranks", ranks) : "");
   g_stoppable = true;
 #if ISORING_HAVE_MPI
-  SweepSummary s = ranks > 1 ? isoring::cli::run_sweep_on_ranks(*world, plan, options, args.rank_timeout)
-                             : run_sweep(plan, options);
+  SweepSummary s =
+      ranks > 1 ? isoring::cli::run_sweep_on_ranks(*world, plan, options, args.rank_timeout) : run_sweep(plan, options);
 #else
   SweepSummary s = run_sweep(plan, options);
 #endif
   g_stoppable = false;
   const std::string retried = s.retried ? fmt::format(" ({} failed before, run again)", s.retried) : "";
-  std::cout << fmt::format("{}: {} points: {} ok, {} failed{}, {} finished before, {} unfinished in {:.2f} s "
-                           "({} node computations, {} shared); results in {}\n",
-                           file, s.points, s.ok, s.failed, retried, s.resumed, s.unfinished, s.seconds, s.computed,
-                           s.reused, (options.out_dir / "results.csv").string());
+  std::cout << fmt::format(
+      "{}: {} points: {} ok, {} failed{}, {} finished before, {} unfinished in {:.2f} s "
+      "({} node computations, {} shared); results in {}\n",
+      file, s.points, s.ok, s.failed, retried, s.resumed, s.unfinished, s.seconds, s.computed, s.reused,
+      (options.out_dir / "results.csv").string());
   if (!s.ranks.empty() && !args.quiet) std::cerr << rank_lines(s);
   if (!s.first_error.empty()) std::cerr << "isoring: first failure: " << s.first_error << "\n";
   if (s.unfinished > 0)
     std::cerr << fmt::format("isoring: stopped; finish it with: isoring sweep {} --resume {}\n", file,
                              options.out_dir.string());
   else if (s.failed > 0)
-    std::cerr << fmt::format("isoring: {} point{} failed; once the cause is fixed, `isoring sweep {} --resume {}` runs "
-                             "them again\n", s.failed, s.failed == 1 ? "" : "s", file, options.out_dir.string());
+    std::cerr << fmt::format(
+        "isoring: {} point{} failed; once the cause is fixed, `isoring sweep {} --resume {}` runs "
+        "them again\n",
+        s.failed, s.failed == 1 ? "" : "s", file, options.out_dir.string());
   return s.failed == 0 && s.unfinished == 0 ? 0 : 1;
 }
 
@@ -329,20 +339,24 @@ int main(int argc, char** argv) {
   run->add_option("--cache", cache_dir,
                   "keep node outputs (meshes decimated, geodesics, descriptors, features, bases, scores, maps, "
                   "errors) in this folder and reuse them");
-  const char* cache_max_help = "bound the --cache folder: past this many MiB the least recently used entries are "
-                               "removed (0: no bound)";
+  const char* cache_max_help =
+      "bound the --cache folder: past this many MiB the least recently used entries are "
+      "removed (0: no bound)";
   run->add_option("--cache-max-mib", g_cache_max_mib, cache_max_help)->check(CLI::NonNegativeNumber);
-  const char* cache_all_help = "also keep the affinity matrices in the --cache folder, which are bigger on disk than "
-                               "they are slow to compute";
+  const char* cache_all_help =
+      "also keep the affinity matrices in the --cache folder, which are bigger on disk than "
+      "they are slow to compute";
   run->add_flag("--cache-all", g_cache_all, cache_all_help);
   double memory_budget = 0;
-  const char* budget_help = "refuse, before allocating, any node's big allocation (a mesh, geodesics, a basis, an "
-                            "affinity matrix) that would take the process past this many MiB (0: no limit)";
+  const char* budget_help =
+      "refuse, before allocating, any node's big allocation (a mesh, geodesics, a basis, an "
+      "affinity matrix) that would take the process past this many MiB (0: no limit)";
   run->add_option("--memory-budget", memory_budget, budget_help)->check(CLI::NonNegativeNumber);
 
   SweepArgs sweep_args;
-  auto* sweep = app.add_subcommand("sweep", "Run a graph over the cartesian product of its sweep block and the "
-                                            "command line's axes; one row per point in results.csv");
+  auto* sweep = app.add_subcommand("sweep",
+                                   "Run a graph over the cartesian product of its sweep block and the "
+                                   "command line's axes; one row per point in results.csv");
   sweep->add_option("graph", graph_file, "the graph file (YAML)")->required();
   sweep->add_option("arguments", sweep_args.arguments,
                     "NAME=VALUE pins a value; NAME=[a,b,...] or NAME={linspace: [a,b,n]} adds an axis; pairs=FILE "
@@ -354,10 +368,12 @@ int main(int argc, char** argv) {
                     "when the graph file or an input file changed since it started");
   sweep->add_flag("--force", sweep_args.force, "discard the results the folder holds and start the sweep again");
   sweep->add_flag("--dry-run", sweep_args.dry_run, "check the sweep and list its points, running nothing");
-  sweep->add_option("--progress-every", sweep_args.progress_every,
-                    "seconds between progress lines when stderr is not a terminal (default 10; 0: none)")
+  sweep
+      ->add_option("--progress-every", sweep_args.progress_every,
+                   "seconds between progress lines when stderr is not a terminal (default 10; 0: none)")
       ->check(CLI::NonNegativeNumber);
-  sweep->add_option("--threads", sweep_args.threads, "cap the worker threads (0: all cores)")->check(CLI::Range(0, 1024));
+  sweep->add_option("--threads", sweep_args.threads, "cap the worker threads (0: all cores)")
+      ->check(CLI::Range(0, 1024));
   sweep->add_flag("--fail-fast", sweep_args.fail_fast, "stop at the first failing point");
   sweep->add_flag("--no-cache", sweep_args.no_cache, "compute every node for every point");
   sweep->add_flag("--point-folders", sweep_args.point_folders,
@@ -372,9 +388,10 @@ int main(int argc, char** argv) {
   sweep->add_option("--cross", sweep_args.cross,
                     "A,B: the two axes report.html crosses (default the first two other than pairs)");
   sweep->add_flag("--verbose,-v", sweep_args.verbose, "print each computation and why it ran (always in sweep.log)");
-  sweep->add_option("--rank-timeout", sweep_args.rank_timeout,
-                    "under mpirun: seconds a rank may stay silent before it is taken for dead and its points go to "
-                    "the others (default 60)")
+  sweep
+      ->add_option("--rank-timeout", sweep_args.rank_timeout,
+                   "under mpirun: seconds a rank may stay silent before it is taken for dead and its points go to "
+                   "the others (default 60)")
       ->check(CLI::PositiveNumber);
 
   auto* validate = app.add_subcommand("validate", "Check a graph file, and its sweep block, without running it");
@@ -382,17 +399,20 @@ int main(int argc, char** argv) {
   validate->add_option("overrides", overrides, "NAME=VALUE for a var, NODE.PARAM=VALUE for a node param");
 
   bool markdown = false;
-  auto* resolve = app.add_subcommand("resolve", "Print the graph as it would run: every var and override applied, "
-                                                "every param with its value");
+  auto* resolve = app.add_subcommand("resolve",
+                                     "Print the graph as it would run: every var and override applied, "
+                                     "every param with its value");
   resolve->add_option("graph", graph_file, "the graph file (YAML)")->required();
   resolve->add_option("overrides", overrides, "NAME=VALUE for a var, NODE.PARAM=VALUE for a node param");
 
   std::string compare_a, compare_b, compare_metric;
-  auto* compare = app.add_subcommand("compare", "Print two run folders' or two sweep folders' metrics side by side, "
-                                                "with the differences");
+  auto* compare = app.add_subcommand("compare",
+                                     "Print two run folders' or two sweep folders' metrics side by side, "
+                                     "with the differences");
   compare->add_option("a", compare_a, "a run or sweep folder")->required();
   compare->add_option("b", compare_b, "another of the same kind")->required();
-  compare->add_option("--metric", compare_metric, "for sweeps: the metric compared point by point (default best_error)");
+  compare->add_option("--metric", compare_metric,
+                      "for sweeps: the metric compared point by point (default best_error)");
 
   std::string cache_folder;
   bool cache_clear = false;
@@ -421,8 +441,8 @@ int main(int argc, char** argv) {
 
   std::string target_path, truth_spec;
   int bench_rings = 3;
-  auto* bench_desc =
-      app.add_subcommand("bench-descriptor", "How well the descriptor repeats across a pair: whole vs partial triangles");
+  auto* bench_desc = app.add_subcommand("bench-descriptor",
+                                        "How well the descriptor repeats across a pair: whole vs partial triangles");
   bench_desc->add_option("source", mesh_path, "source mesh file")->required();
   bench_desc->add_option("target", target_path, "target mesh file")->required();
   bench_desc->add_option("truth", truth_spec, "ground truth: identity, sym:FILE or vts:A.vts,B.vts")->required();
@@ -460,8 +480,9 @@ int main(int argc, char** argv) {
     const char* why = "only `isoring sweep` spreads over MPI processes, and each of them would run the whole command";
 #else
     const bool refused = true;
-    const char* why = "this isoring was built without MPI (ISORING_WITH_MPI, libopenmpi-dev), so each process would "
-                      "run the whole command";
+    const char* why =
+        "this isoring was built without MPI (ISORING_WITH_MPI, libopenmpi-dev), so each process would "
+        "run the whole command";
 #endif
     if (refused) {
 #if ISORING_HAVE_MPI
@@ -475,7 +496,7 @@ int main(int argc, char** argv) {
   }
   // `--out ""` (an unset shell variable) would silently mean runs/ in the working folder.
   for (const auto& [command, option] : {std::pair{run, "--out"}, std::pair{run, "--cache"}, std::pair{sweep, "--out"},
-                                  std::pair{sweep, "--resume"}, std::pair{sweep, "--cache"}})
+                                        std::pair{sweep, "--resume"}, std::pair{sweep, "--cache"}})
     if (*command && command->count(option) > 0 && command->get_option(option)->as<std::string>().empty()) {
       std::cerr << fmt::format("isoring: error: {} {} is empty; give a folder (or leave the option out)\n",
                                command->get_name(), option);
@@ -503,7 +524,8 @@ int main(int argc, char** argv) {
       return run_sweep_command(graph_file, sweep_args, join_command_line(argc, argv), world);
 #endif
     }
-    if (*bench_desc) return isoring::cli::bench_descriptor(mesh_path, target_path, truth_spec, bench_radius, bench_rings);
+    if (*bench_desc)
+      return isoring::cli::bench_descriptor(mesh_path, target_path, truth_spec, bench_radius, bench_rings);
     if (*bench) return isoring::cli::bench_geodesic(mesh_path, sources, bench_radius);
     if (*validate) {
       Graph graph = load_graph_file(graph_file, overrides);
@@ -511,8 +533,9 @@ int main(int argc, char** argv) {
       std::string sweep_note;
       if (has_sweep_block(graph_file)) {
         const SweepPlan plan = plan_sweep(graph_file, overrides);
-        sweep_note = fmt::format("; its sweep has {} point{} over {} ax{}", plan.points.size(),
-                                 plan.points.size() == 1 ? "" : "s", plan.axes.size(), plan.axes.size() == 1 ? "is" : "es");
+        sweep_note =
+            fmt::format("; its sweep has {} point{} over {} ax{}", plan.points.size(),
+                        plan.points.size() == 1 ? "" : "s", plan.axes.size(), plan.axes.size() == 1 ? "is" : "es");
       }
       std::cout << fmt::format("{}: ok, {} nodes{}\n", graph_file, graph.nodes.size(), sweep_note);
       return 0;

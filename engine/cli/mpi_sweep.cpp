@@ -51,15 +51,15 @@ using Clock = std::chrono::steady_clock;
 
 // Message tags. Every message is a JSON text (possibly empty).
 enum Tag : int {
-  kSetup = 1,      // 0 -> w: {"ok", "error", "arguments", "out_dir", "fingerprint"}
-  kReady,          // w -> 0: {"host", "error"}
-  kAsk,            // w -> 0: the rank wants a batch
-  kBatch,          // 0 -> w: {"group", "points"}; no points: nothing left, leave
-  kRow,            // w -> 0: a finished point's row
-  kBatchDone,      // w -> 0: {"computed", "reused", "seconds"}
-  kStop,           // 0 -> w: stop now (a signal, --fail-fast)
-  kBye,            // w -> 0: leaving
-  kHeartbeat,      // both ways, once a second
+  kSetup = 1,  // 0 -> w: {"ok", "error", "arguments", "out_dir", "fingerprint"}
+  kReady,      // w -> 0: {"host", "error"}
+  kAsk,        // w -> 0: the rank wants a batch
+  kBatch,      // 0 -> w: {"group", "points"}; no points: nothing left, leave
+  kRow,        // w -> 0: a finished point's row
+  kBatchDone,  // w -> 0: {"computed", "reused", "seconds"}
+  kStop,       // 0 -> w: stop now (a signal, --fail-fast)
+  kBye,        // w -> 0: leaving
+  kHeartbeat,  // both ways, once a second
 };
 
 constexpr auto kHeartbeatEvery = std::chrono::seconds(1);
@@ -142,7 +142,9 @@ std::optional<Message> poll() {
   return m;
 }
 
-nlohmann::json parse(const Message& m) { return m.text.empty() ? nlohmann::json::object() : nlohmann::json::parse(m.text); }
+nlohmann::json parse(const Message& m) {
+  return m.text.empty() ? nlohmann::json::object() : nlohmann::json::parse(m.text);
+}
 
 // Runs batches on a thread of its own while the caller's thread does the messaging.
 class BatchThread {
@@ -229,9 +231,10 @@ SweepSummary run_sweep_on_ranks(MpiWorld& world, const SweepPlan& plan, const Sw
   const std::vector<int> todo = folder.todo();
   summary.one_process_computations = distinct_computations(plan, todo, options);
   std::vector<SweepBatch> planned = plan_batches(plan, todo, options, size);
-  log.info("sweep: {} points ({} finished before, {} failed before and run again) over {} ranks in {} batches; one "
-           "process would make {} node computations", plan.points.size(), summary.resumed, summary.retried, size,
-           planned.size(), summary.one_process_computations);
+  log.info(
+      "sweep: {} points ({} finished before, {} failed before and run again) over {} ranks in {} batches; one "
+      "process would make {} node computations",
+      plan.points.size(), summary.resumed, summary.retried, size, planned.size(), summary.one_process_computations);
   BatchDispatcher dispatcher(std::move(planned), size);
   const nlohmann::json setup{{"ok", true},
                              {"arguments", options.arguments},
@@ -261,11 +264,14 @@ SweepSummary run_sweep_on_ranks(MpiWorld& world, const SweepPlan& plan, const Sw
           continue;
         }
         const auto start = Clock::now();
-        const BatchStats stats = run_points(plan, batch->points, options, log, halt, [&](nlohmann::json row) {
-          folder.add_row(std::move(row));
-          std::lock_guard lock(share_mutex);
-          ++summary.ranks[0].points;
-        }, &kept);
+        const BatchStats stats = run_points(
+            plan, batch->points, options, log, halt,
+            [&](nlohmann::json row) {
+              folder.add_row(std::move(row));
+              std::lock_guard lock(share_mutex);
+              ++summary.ranks[0].points;
+            },
+            &kept);
         std::lock_guard lock(share_mutex);
         RankShare& share = summary.ranks[0];
         ++share.batches;
@@ -315,8 +321,8 @@ SweepSummary run_sweep_on_ranks(MpiWorld& world, const SweepPlan& plan, const Sw
   };
 
   auto next_heartbeat = Clock::now();
-  auto next_progress = Clock::now() + std::chrono::duration_cast<Clock::duration>(
-                                          std::chrono::duration<double>(options.progress_every));
+  auto next_progress =
+      Clock::now() + std::chrono::duration_cast<Clock::duration>(std::chrono::duration<double>(options.progress_every));
   std::optional<Clock::time_point> stopping_since;
   const auto timeout = std::chrono::duration_cast<Clock::duration>(std::chrono::duration<double>(rank_timeout));
   while (true) {
@@ -349,7 +355,9 @@ SweepSummary run_sweep_on_ranks(MpiWorld& world, const SweepPlan& plan, const Sw
             }
             break;
           }
-          case kAsk: hand_out(r); break;
+          case kAsk:
+            hand_out(r);
+            break;
           case kRow: {
             nlohmann::json row = parse(*m);
             peer.rows_of_batch.insert(row["point"].get<int>());
@@ -370,7 +378,8 @@ SweepSummary run_sweep_on_ranks(MpiWorld& world, const SweepPlan& plan, const Sw
             end_batch(r, true);
             peer.state = Peer::State::gone;
             break;
-          default: break;  // heartbeats
+          default:
+            break;  // heartbeats
         }
       } catch (const std::exception& e) {
         log.line(fmt::format("sweep: a garbled message from rank {}: {}", r, e.what()));
@@ -384,9 +393,10 @@ SweepSummary run_sweep_on_ranks(MpiWorld& world, const SweepPlan& plan, const Sw
       next_heartbeat = now + kHeartbeatEvery;
       for (int r = 1; r < size; ++r)
         if (live(r) && now - peers[r].last_heard > timeout) {
-          const std::string what = fmt::format("rank {} ({}) has been silent for {:.0f} s; taking it for dead{}", r,
-                                               summary.ranks[r].host.empty() ? "host unknown" : summary.ranks[r].host,
-                                               rank_timeout, peers[r].batch ? " and handing its points to the others" : "");
+          const std::string what =
+              fmt::format("rank {} ({}) has been silent for {:.0f} s; taking it for dead{}", r,
+                          summary.ranks[r].host.empty() ? "host unknown" : summary.ranks[r].host, rank_timeout,
+                          peers[r].batch ? " and handing its points to the others" : "");
           std::cerr << "isoring: warning: " + what + "\n";
           log.line("sweep: " + what);
           end_batch(r, true);
@@ -397,7 +407,8 @@ SweepSummary run_sweep_on_ranks(MpiWorld& world, const SweepPlan& plan, const Sw
       if (live(r) && peers[r].asking) hand_out(r);
     if (options.progress_every > 0 && now >= next_progress) {
       std::cerr << "isoring: sweep: " + folder.progress() + "\n" << std::flush;
-      next_progress += std::chrono::duration_cast<Clock::duration>(std::chrono::duration<double>(options.progress_every));
+      next_progress +=
+          std::chrono::duration_cast<Clock::duration>(std::chrono::duration<double>(options.progress_every));
     }
     bool others_left = true;
     for (int r = 1; r < size; ++r) others_left = others_left && !live(r);
@@ -405,7 +416,8 @@ SweepSummary run_sweep_on_ranks(MpiWorld& world, const SweepPlan& plan, const Sw
     // A stop waits a while for the ranks' last rows, then gives up on those that do not answer. After a
     // signal not long: mpirun passes SIGINT and SIGTERM on to every rank, and kills them a second later.
     const bool signalled = options.stop && options.stop->load();
-    const Clock::duration grace = signalled ? std::chrono::milliseconds(300) : std::max(timeout, Clock::duration(std::chrono::seconds(10)));
+    const Clock::duration grace =
+        signalled ? std::chrono::milliseconds(300) : std::max(timeout, Clock::duration(std::chrono::seconds(10)));
     if (stopping_since && now - *stopping_since > grace && local_done.load()) break;
     if (quiet_now) std::this_thread::sleep_for(std::chrono::milliseconds(2));
   }
@@ -459,8 +471,10 @@ int serve_sweep(MpiWorld& world, const std::string& file, SweepOptions options, 
     options.arguments = arguments;
     options.out_dir = setup["out_dir"].get<std::string>();
     if (plan_fingerprint(*plan) != setup.value("fingerprint", ""))
-      throw std::runtime_error(fmt::format("planned other points than rank 0 from {} (another graph file or input "
-                                           "files on this host?)", file));
+      throw std::runtime_error(
+          fmt::format("planned other points than rank 0 from {} (another graph file or input "
+                      "files on this host?)",
+                      file));
     if (options.log) options.log->open_file(options.out_dir / fmt::format("sweep.rank-{}.log", rank));
   } catch (const std::exception& e) {
     ready["error"] = e.what();
@@ -492,7 +506,8 @@ int serve_sweep(MpiWorld& world, const std::string& file, SweepOptions options, 
       send_rows();
       try {
         const auto [stats, seconds] = batch.join();
-        out.send(0, kBatchDone, nlohmann::json{{"computed", stats.computed}, {"reused", stats.reused}, {"seconds", seconds}});
+        out.send(0, kBatchDone,
+                 nlohmann::json{{"computed", stats.computed}, {"reused", stats.reused}, {"seconds", seconds}});
       } catch (const std::exception& e) {
         log.line(fmt::format("sweep: rank {}'s batch failed: {}", rank, e.what()));
         std::cerr << fmt::format("isoring: error: rank {}: {}\n", rank, e.what());
@@ -523,10 +538,13 @@ int serve_sweep(MpiWorld& world, const std::string& file, SweepOptions options, 
         if (p < 0 || p >= static_cast<int>(plan->points.size()))
           throw std::runtime_error(fmt::format("rank 0 sent point {}, which the sweep does not have", p));
       batch.start([&, points = std::move(points)] {
-        return run_points(*plan, points, options, log, halt, [&](nlohmann::json row) {
-          std::lock_guard lock(rows_mutex);
-          rows.push_back(std::move(row));
-        }, &kept);
+        return run_points(
+            *plan, points, options, log, halt,
+            [&](nlohmann::json row) {
+              std::lock_guard lock(rows_mutex);
+              rows.push_back(std::move(row));
+            },
+            &kept);
       });
     }
     send_rows();

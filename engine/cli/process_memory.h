@@ -18,4 +18,4 @@ void keep_freed_memory();
 // it is.
 void use_huge_pages(char** argv);
 
-} // namespace isoring::cli
+}  // namespace isoring::cli
