@@ -138,6 +138,10 @@ SweepFolder::SweepFolder(const SweepPlan& plan, const SweepOptions& options, Swe
       before = nlohmann::json::parse(std::ifstream(identity_path));
     } catch (const nlohmann::json::exception&) {
     }
+    // A sweep.json that is no JSON object (cut short, edited) cannot say which sweep the folder holds.
+    if (!before.is_object())
+      throw std::runtime_error(identity_path.string() + " is not a sweep's record (no JSON object), so --resume " +
+                               "cannot tell which sweep " + dir.string() + " holds; --force starts it again");
     nlohmann::json same = before;
     for (const char* key : {"arguments", "graph_sha256", "inputs"}) same.erase(key);
     if (same != identity)

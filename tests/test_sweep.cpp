@@ -294,6 +294,13 @@ TEST_CASE("a stopped sweep keeps its rows and resumes where it stopped") {
   // Resuming with other axes would mix two sweeps in one folder.
   SweepPlan other = plan_sweep_text(kSweepGraph, "sweep.yaml", {"radius=[0.05, 0.06]"});
   CHECK_THROWS_WITH_AS(sweep(other, stopped, resume), doctest::Contains("holds another sweep"), std::runtime_error);
+  // A sweep.json cut short or edited into no object is named, not a JSON library's type error.
+  for (const char* broken : {"", "[1, 2]", "\"text\"", "{\"file\": "}) {
+    CAPTURE(broken);
+    std::ofstream(stopped / "sweep.json") << broken;
+    CHECK_THROWS_WITH_AS(sweep(plan, stopped, resume), doctest::Contains("sweep.json is not a sweep's record"),
+                         std::runtime_error);
+  }
 }
 
 TEST_CASE("the disk cache keeps geodesics between runs and shrugs off a corrupt entry") {
