@@ -19,6 +19,15 @@ namespace isoring::engine {
 
 namespace {
 
+// A near name to suggest, else the ports there are: a port renamed between versions is far from its
+// new name ("correspondences" -> "hypotheses"), and the list is what the user needs then.
+std::string port_hint(const std::string& port, const std::vector<std::string>& names, const char* what) {
+  std::string hint = did_you_mean(port, names);
+  if (hint.empty())
+    hint = fmt::format("; its {} are {}", what, names.empty() ? "none" : fmt::format("{}", fmt::join(names, ", ")));
+  return hint;
+}
+
 const char* kCommandLine = "command line";
 
 // YAML's own message for a tab in the indentation ("end of map not found") does not say tab.
@@ -355,7 +364,8 @@ GraphNode Loader::read_node(const YAML::Node& key, const YAML::Node& body) {
       std::string port = scalar(p->first, path + ".in", "an input port name");
       if (!type->input(port))
         fail(p->first, path + ".in." + port,
-             fmt::format("node type {} has no input port \"{}\"{}", type_name, port, did_you_mean(port, port_names)));
+             fmt::format("node type {} has no input port \"{}\"{}", type_name, port,
+                         port_hint(port, port_names, "inputs")));
       std::string ref = scalar(p->second, path + ".in." + port, "a reference NODE.PORT");
       inputs.push_back({port, ref, at(p->second)});
     }
@@ -395,7 +405,7 @@ void Loader::bind_inputs(Graph& graph) const {
         for (const auto& o : ptype->outputs) names.push_back(o.name);
         fail(p->where, key_path,
              fmt::format("node \"{}\" ({}) has no output port \"{}\"{}", producer_id, ptype->name, producer_port,
-                         did_you_mean(producer_port, names)));
+                         port_hint(producer_port, names, "outputs")));
       }
       if (out->type != spec.type)
         fail(p->where, key_path,

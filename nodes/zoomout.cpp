@@ -6,6 +6,7 @@
 #include "algorithms/spectral/functional_map.h"
 #include "algorithms/spectral/intrinsic_symmetry.h"
 #include "algorithms/geometry/kd_tree.h"
+#include "algorithms/matching/map_coverage.h"
 #include "algorithms/matching/orientation.h"
 #include "algorithms/geometry/sampling.h"
 #include "engine/context.h"
@@ -113,7 +114,8 @@ NodeType zoomout_node_type() {
       {"map_residual", "the same fit as zoomout_residual, readable without ground truth"},
       {"map_orientation", "the dense map's orientation vote: +1 direct, -1 mirrored"},
       {"orientation_trusted", "1 when both meshes' faces turn consistently, so left is told from right"},
-      {"direction_met", "1 when a run met the direction asked for; 0: the best of all won"}};
+      {"direction_met", "1 when a run met the direction asked for; 0: the best of all won"},
+      {"map_coverage", "share of the target's area the dense map reaches (a fold onto one part leaves another bare)"}};
   t.check = [](const ContractView& view) -> std::optional<ContractProblem> {
     const auto& p = view.params();
     if (p.integer("k_start") > p.integer("k_end"))
@@ -336,6 +338,7 @@ NodeType zoomout_node_type() {
     ctx.metric("map_orientation", orientation_vote);
     ctx.metric("orientation_trusted", static_cast<int>(trusted));
     ctx.metric("direction_met", static_cast<int>(r.admissible_found));
+    ctx.metric("map_coverage", map_coverage::area_share(r.targets, ts));
     ctx.out(kDenseMap, std::move(dense));
     ctx.out(kCorrespondences, std::move(out));
   };
