@@ -145,6 +145,14 @@ nodes:
   error:    {type: error, in: {correspondences: match.correspondences, geodesics: geo_tgt.geodesics}, params: {truth: identity}}
 )";
 
+// Nodes to append to kSmallPairGraph ahead of a zoomout node: the matches trilaterated by refine (a
+// dense but poor start) and both meshes' 30-function bases.
+inline const std::string kRefineAndBases =
+    "  refine:   {type: refine, in: {correspondences: match.correspondences, source: geo_src.geodesics, "
+    "target: geo_tgt.geodesics}, params: {spacing: 0.06}}\n"
+    "  lap_src:  {type: laplacian, in: {mesh: src.mesh}, params: {eigenpairs: 30}}\n"
+    "  lap_tgt:  {type: laplacian, in: {mesh: tgt.mesh}, params: {eigenpairs: 30}}\n";
+
 // The small pair graph with its meshes and ground truth as vars, as graphs/paper.yaml has them (for
 // pairs files and input checks).
 inline std::string small_pair_graph_with_vars() {

@@ -120,11 +120,7 @@ TEST_CASE("map_regions refuses bad input") {
 
 TEST_CASE("zoomout node: each region of the first map is one more run, from k_start") {
   const std::string graph =
-      testing::kSmallPairGraph +
-      "  refine:   {type: refine, in: {correspondences: match.correspondences, source: geo_src.geodesics, "
-      "target: geo_tgt.geodesics}, params: {spacing: 0.06}}\n"
-      "  lap_src:  {type: laplacian, in: {mesh: src.mesh}, params: {eigenpairs: 30}}\n"
-      "  lap_tgt:  {type: laplacian, in: {mesh: tgt.mesh}, params: {eigenpairs: 30}}\n"
+      testing::kSmallPairGraph + testing::kRefineAndBases +
       "  zoomout:  {type: zoomout, in: {hypotheses: refine.hypotheses, source: lap_src.basis, "
       "target: lap_tgt.basis}, params: {k_end: 30, step: 2, orientation: any, regions: 3, descriptor_start: false, "
       "flipped_starts: false, direction: either}}\n"

@@ -125,11 +125,7 @@ TEST_CASE("zoomout node: orientation agreeing starts from the majority part and 
   // A dense but poor start (the votes compare small triangles): the 15 features' matches placed by
   // trilateration, about half of them far from their true image.
   const std::string graph =
-      testing::kSmallPairGraph +
-      "  refine:   {type: refine, in: {correspondences: match.correspondences, source: geo_src.geodesics, "
-      "target: geo_tgt.geodesics}, params: {spacing: 0.06}}\n"
-      "  lap_src:  {type: laplacian, in: {mesh: src.mesh}, params: {eigenpairs: 30}}\n"
-      "  lap_tgt:  {type: laplacian, in: {mesh: tgt.mesh}, params: {eigenpairs: 30}}\n"
+      testing::kSmallPairGraph + testing::kRefineAndBases +
       "  zoomout:  {type: zoomout, in: {hypotheses: refine.hypotheses, source: lap_src.basis, "
       "target: lap_tgt.basis}, params: {k_end: 30, step: 2, orientation: agreeing, regions: 0, "
       "descriptor_start: false, flipped_starts: false, direction: either}}\n"
