@@ -187,7 +187,7 @@ std::vector<int> SweepFolder::todo() const {
 void SweepFolder::add_row(nlohmann::json row) {
   const bool ok = row["status"] == "ok";
   std::lock_guard lock(mutex_);
-  jsonl_ << dump_json(row) << "\n" << std::flush;
+  jsonl_ << dump_json(row) + "\n" << std::flush;  // one write per row, so a reader sees few torn tails
   if (ok) {
     ++summary_.ok;
   } else {

@@ -9,6 +9,7 @@
 #include <fcntl.h>
 #include <filesystem>
 #include <fstream>
+#include <iterator>
 #include <spawn.h>
 #include <sstream>
 #include <string>
@@ -76,11 +77,14 @@ inline Ran isoring_run(std::vector<std::string> args, const std::filesystem::pat
 }
 
 // A sweep folder's rows as results.jsonl holds them.
+// The whole rows of a sweep's results.jsonl. A sweep that is still running may be mid-append, so a last
+// line without its newline is not a row yet; any other line that does not parse fails the test.
 inline std::vector<nlohmann::json> sweep_rows(const std::filesystem::path& sweep) {
   std::vector<nlohmann::json> rows;
   std::ifstream in(sweep / "results.jsonl");
-  for (std::string line; std::getline(in, line);)
-    if (!line.empty()) rows.push_back(nlohmann::json::parse(line));
+  const std::string text((std::istreambuf_iterator<char>(in)), std::istreambuf_iterator<char>());
+  for (size_t at = 0, end; (end = text.find('\n', at)) != std::string::npos; at = end + 1)
+    if (end > at) rows.push_back(nlohmann::json::parse(text.substr(at, end - at)));
   return rows;
 }
 
