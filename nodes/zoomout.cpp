@@ -16,6 +16,9 @@
 #include "nodes/types.h"
 
 #include <fmt/ranges.h>
+#include <oneapi/tbb/parallel_invoke.h>
+
+#include <optional>
 
 namespace isoring::nodes {
 
@@ -222,43 +225,57 @@ NodeType zoomout_node_type() {
     }
     // Each shape prepared once (descriptors and their operators), for both functional maps.
     functional_map::Prepared source_prepared, target_prepared;
-    if (want_fmaps) {
-      source_prepared = functional_map::prepare(shape_of(*bs), fo);
-      if (p.boolean("descriptor_start") || p.boolean("flipped_starts"))
-        target_prepared = functional_map::prepare(shape_of(*bt), fo);
-    }
-    if (p.boolean("descriptor_start")) {
-      functional_map::Options d = fo;
-      d.sign = direction == Direction::mirrored ? -1 : 1;
-      const auto fm = functional_map::solve(source_prepared, target_prepared, d);
-      ctx.info(fmt::format("descriptors' functional map: descriptor residual {:.3f}, orientation residual {:.3f}",
-                           fm.descriptor_residual, fm.orientation_residual));
-      starts.push_back(zoomout_starts::descriptor_start(fm.map, bs->vectors, bt->vectors, samples, candidates));
-    }
+    if (want_fmaps)
+      tbb::parallel_invoke([&] { source_prepared = functional_map::prepare(shape_of(*bs), fo); },
+                           [&] { target_prepared = functional_map::prepare(shape_of(*bt), fo); });
+    // The descriptors' functional map and the two symmetries are independent solves (a dense Cholesky
+    // factor each, one thread apiece): they run side by side.
+    std::optional<functional_map::Result> fm;
+    std::optional<zoomout_starts::Start> descriptors;
     // The source's symmetry, over every vertex: each input map as given gets a twin with its sources
     // replaced by their mirror images, (sym(s), t), which reverses the twin's orientation.
     // The target's symmetry too, for the second round: where one shape's symmetry is poorly found,
     // the other's may not be.
+    std::optional<intrinsic_symmetry::Result> found, found_t;
+    const bool want_symmetry = p.boolean("flipped_starts") && trusted;
+    tbb::parallel_invoke(
+        [&] {
+          if (!p.boolean("descriptor_start")) return;
+          functional_map::Options d = fo;
+          d.sign = direction == Direction::mirrored ? -1 : 1;
+          fm = functional_map::solve(source_prepared, target_prepared, d);
+          descriptors = zoomout_starts::descriptor_start(fm->map, bs->vectors, bt->vectors, samples, candidates);
+        },
+        [&] {
+          // Needed at the input maps' sources (their twins) and at the samples and candidates (the second round).
+          if (want_symmetry)
+            found = intrinsic_symmetry::find(ss, source_prepared, bs->vectors, samples,
+                                             zoomout_starts::whole_sources(starts), fo);
+        },
+        [&] {
+          if (want_symmetry) found_t = intrinsic_symmetry::find(ts, target_prepared, bt->vectors, candidates, {}, fo);
+        });
+    if (descriptors) {
+      ctx.info(fmt::format("descriptors' functional map: descriptor residual {:.3f}, orientation residual {:.3f}",
+                           fm->descriptor_residual, fm->orientation_residual));
+      starts.push_back(std::move(*descriptors));
+    }
     std::vector<int> sym, target_sym;
-    if (p.boolean("flipped_starts") && trusted) {
-      // Needed at the input maps' sources (their twins) and at the samples and candidates (the second round).
-      const auto found = intrinsic_symmetry::find(ss, source_prepared, bs->vectors, samples,
-                                                  zoomout_starts::whole_sources(starts), fo);
-      const auto found_t = intrinsic_symmetry::find(ts, target_prepared, bt->vectors, candidates, {}, fo);
+    if (want_symmetry) {
       ctx.info(fmt::format("left-right symmetries: orientation vote {:+.2f} on the source, {:+.2f} on the target",
-                           found.vote, found_t.vote));
-      sym = found.partner;
-      target_sym = found_t.partner;
+                           found->vote, found_t->vote));
+      sym = std::move(found->partner);
+      target_sym = std::move(found_t->partner);
       zoomout_starts::add_mirror_twins(starts, sym);
     }
     // A run counts for the direction when its orientation vote is clearly on that side: a map that is
     // direct on one part and mirrored on another votes near 0.
     const double want = direction == Direction::direct ? 1.0 : -1.0;
     const double margin = p.real("min_vote");
+    // The samples' neighbours and both meshes' normals, found once for every run's vote.
+    const orientation::Voter votes(ss, ts, samples);
     if (direction != Direction::either)
-      o.admissible = [&, want, margin](const std::vector<int>& t) {
-        return want * orientation::mean_vote(ss, ts, samples, t) > margin;
-      };
+      o.admissible = [&, want, margin](const std::vector<int>& t) { return want * votes.mean_vote(t) > margin; };
 
     const auto runs = zoomout_starts::runs_of(starts, o);
     // Every source vertex is a query: the dense map; the first hypothesis's sources are the sparse one.
@@ -272,7 +289,7 @@ NodeType zoomout_node_type() {
     // Second round: the best-fitting runs that ended on the other side are refined maps of the mirror
     // image; composed with the symmetry, they start direct runs far closer than any input map.
     if (!sym.empty() && direction != Direction::either) {
-      const auto twins = zoomout_starts::second_round(r, samples, ss, ts, direction, margin, sym, target_sym);
+      const auto twins = zoomout_starts::second_round(r, samples, votes, direction, margin, sym, target_sym);
       if (!twins.empty()) {
         const zoomout::Options o2 = zoomout_starts::second_round_options(o);
         auto r2 =
@@ -316,7 +333,7 @@ NodeType zoomout_node_type() {
     dense->target = c->target;
     dense->matches.reserve(every.size());
     for (int v : every) dense->matches.push_back({v, r.targets[static_cast<size_t>(v)], 1.0});
-    const double orientation_vote = orientation::mean_vote(ss, ts, samples, r.sample_targets);
+    const double orientation_vote = votes.mean_vote(r.sample_targets);
     ctx.info(fmt::format(
         "{} runs, {} iterations up to {} functions over {} samples and {} target vertices; the run from "
         "hypothesis {}{} and {} functions won (residual {:.3f}, orientation vote {:+.2f}); {} of {} matches moved",

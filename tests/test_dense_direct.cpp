@@ -138,6 +138,40 @@ TEST_CASE("functional_map: the wave kernel signature ignores rigid motion and is
   CHECK(functional_map::unit_area_mass(a).sum() == doctest::Approx(1.0));
 }
 
+TEST_CASE("functional_map::orientation_operator: the face-by-face integral of phi_i times the derivative of phi_j") {
+  // The reference: per face, the area-weighted corner mean of phi_i times the derivative of phi_j along
+  // n x grad f, summed over the faces, one entry at a time.
+  const Surface s = procedural::creature({16, 8, 0.0, 0.0});
+  std::mt19937 rng(7);
+  std::uniform_real_distribution<double> u(-1, 1);
+  Eigen::MatrixXd phi(s.n_vertices(), 5);
+  Eigen::VectorXd f(s.n_vertices());
+  for (int v = 0; v < s.n_vertices(); ++v) {
+    for (int j = 0; j < phi.cols(); ++j) phi(v, j) = u(rng);
+    f[v] = u(rng);
+  }
+  Eigen::MatrixXd expected = Eigen::MatrixXd::Zero(phi.cols(), phi.cols());
+  for (const Face& face : s.faces) {
+    const Vec3 a = s.positions[face[0]], b = s.positions[face[1]], c = s.positions[face[2]];
+    const Vec3 n = (b - a).cross(c - a);
+    const double area = 0.5 * n.norm();
+    const Vec3 unit = n.normalized();
+    const Vec3 p[3] = {a, b, c};
+    Vec3 grad[3];
+    for (int k = 0; k < 3; ++k) grad[k] = unit.cross(p[(k + 2) % 3] - p[(k + 1) % 3]) / (2 * area);
+    const Vec3 field = unit.cross(f[face[0]] * grad[0] + f[face[1]] * grad[1] + f[face[2]] * grad[2]);
+    for (Eigen::Index i = 0; i < phi.cols(); ++i)
+      for (Eigen::Index j = 0; j < phi.cols(); ++j) {
+        const double mean = (phi(face[0], i) + phi(face[1], i) + phi(face[2], i)) / 3.0;
+        const double derivative =
+            field.dot(phi(face[0], j) * grad[0] + phi(face[1], j) * grad[1] + phi(face[2], j) * grad[2]);
+        expected(i, j) += area * mean * derivative;
+      }
+  }
+  const Eigen::MatrixXd got = functional_map::orientation_operator(s, phi, f);
+  CHECK((got - expected).norm() <= 1e-12 * expected.norm());
+}
+
 TEST_CASE(
     "functional_map::solve: the direct map of a symmetric creature onto its bent copy is the identity, the "
     "mirrored one its left-right symmetry") {

@@ -87,6 +87,28 @@ TEST_CASE("orientation::votes: +1 for the identity, also onto a moved copy, -1 f
   CHECK(orientation::agreeing(flipped).size() == src.size());  // all on one side: nothing to drop
 }
 
+TEST_CASE("orientation::Voter: one voter scores many maps of its vertices as votes() does each") {
+  const Surface s = primitives::icosphere(1.0, 2);
+  std::vector<int> src;
+  for (int v = 0; v < s.n_vertices(); v += 3) src.push_back(v);
+  const std::vector<int> mirror = mirror_of(s);
+  std::vector<int> mirrored, mixed;
+  for (int v : src) {
+    mirrored.push_back(mirror[v]);
+    mixed.push_back(s.positions[v].x() > 0 ? v : mirror[v]);
+  }
+  const orientation::Voter voter(s, s, src);
+  for (const auto& map : {src, mirrored, mixed, src}) {  // the identity twice: a vote leaves nothing behind
+    CHECK(voter.votes(map) == orientation::votes(s, s, src, map));
+    CHECK(voter.mean_vote(map) == orientation::mean_vote(s, s, src, map));
+  }
+  CHECK(voter.mean_vote(src) == 1.0);
+  CHECK(voter.mean_vote(mirrored) == -1.0);
+  CHECK(std::abs(voter.mean_vote(mixed)) < 0.5);
+  CHECK_THROWS_AS(voter.votes({0, 1}), std::invalid_argument);
+  CHECK_THROWS_AS(orientation::Voter(s, s, {0, 999}), std::invalid_argument);
+}
+
 TEST_CASE("orientation::agreeing keeps the larger, consistently oriented part of a mixed map") {
   const Surface s = primitives::icosphere(1.0, 3);
   const std::vector<int> mirror = mirror_of(s);

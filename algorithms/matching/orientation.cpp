@@ -23,44 +23,60 @@ std::vector<Vec3> vertex_normals(const Surface& surface) {
   return normals;
 }
 
-std::vector<double> votes(const Surface& source, const Surface& target, const std::vector<int>& source_vertices,
-                          const std::vector<int>& target_vertices, const Options& options) {
-  if (source_vertices.size() != target_vertices.size())
-    throw std::invalid_argument("orientation: as many target vertices as source vertices are needed");
-  for (int v : source_vertices)
+Voter::Voter(const Surface& source, const Surface& target, std::vector<int> source_vertices, const Options& options)
+    : source_(&source),
+      target_(&target),
+      source_vertices_(std::move(source_vertices)),
+      options_(options),
+      source_normals_(vertex_normals(source)),
+      target_normals_(vertex_normals(target)) {
+  for (int v : source_vertices_)
     if (v < 0 || v >= source.n_vertices()) throw std::invalid_argument("orientation: source vertex out of range");
-  for (int v : target_vertices)
-    if (v < 0 || v >= target.n_vertices()) throw std::invalid_argument("orientation: target vertex out of range");
   if (options.neighbours < 2) throw std::invalid_argument("orientation: at least 2 neighbours span a triangle");
-  const std::vector<Vec3> ns = vertex_normals(source), nt = vertex_normals(target);
-  const size_t n = source_vertices.size();
-  std::vector<double> out(n, 0.0);
+  // Each match's nearest other matches, by source position: the same for every map of these vertices.
+  const size_t n = source_vertices_.size();
+  const size_t k = n == 0 ? 0 : std::min(n - 1, static_cast<size_t>(options.neighbours));
+  neighbours_.resize(n);
   std::vector<std::pair<double, size_t>> by_distance;
+  for (size_t i = 0; i < n; ++i) {
+    const Vec3& p = source.positions[source_vertices_[i]];
+    by_distance.clear();
+    for (size_t j = 0; j < n; ++j)
+      if (j != i) by_distance.push_back({(source.positions[source_vertices_[j]] - p).squaredNorm(), j});
+    std::partial_sort(by_distance.begin(), by_distance.begin() + static_cast<std::ptrdiff_t>(k), by_distance.end());
+    for (size_t x = 0; x < k; ++x) neighbours_[i].push_back(by_distance[x].second);
+  }
+}
+
+std::vector<double> Voter::votes(const std::vector<int>& target_vertices) const {
+  if (source_vertices_.size() != target_vertices.size())
+    throw std::invalid_argument("orientation: as many target vertices as source vertices are needed");
+  for (int v : target_vertices)
+    if (v < 0 || v >= target_->n_vertices()) throw std::invalid_argument("orientation: target vertex out of range");
+  const Surface& source = *source_;
+  const Surface& target = *target_;
   // Proper triangles only: |a x b| >= min_sine |a| |b|. One standing on edge to the surface (its plane
   // holding the normal, as on a symmetric mesh) has no turning sense to compare; its sign is rounding.
   auto turn = [&](const Vec3& a, const Vec3& b, const Vec3& normal) {
     const Vec3 c = a.cross(b);
     const double d = c.dot(normal), scale = a.norm() * b.norm();
-    if (!(c.norm() >= options.min_sine * scale) || !(std::abs(d) > 1e-3 * scale)) return 0;
+    if (!(c.norm() >= options_.min_sine * scale) || !(std::abs(d) > 1e-3 * scale)) return 0;
     return d > 0 ? 1 : -1;
   };
-  for (size_t i = 0; i < n; ++i) {
-    const Vec3& p = source.positions[source_vertices[i]];
+  std::vector<double> out(source_vertices_.size(), 0.0);
+  for (size_t i = 0; i < out.size(); ++i) {
+    const Vec3& p = source.positions[source_vertices_[i]];
     const Vec3& q = target.positions[target_vertices[i]];
-    by_distance.clear();
-    for (size_t j = 0; j < n; ++j)
-      if (j != i) by_distance.push_back({(source.positions[source_vertices[j]] - p).squaredNorm(), j});
-    const size_t k = std::min(by_distance.size(), static_cast<size_t>(options.neighbours));
-    std::partial_sort(by_distance.begin(), by_distance.begin() + static_cast<std::ptrdiff_t>(k), by_distance.end());
+    const std::vector<size_t>& near = neighbours_[i];
     double sum = 0;
     int count = 0;
-    for (size_t x = 0; x < k; ++x)
-      for (size_t y = x + 1; y < k; ++y) {
-        const size_t a = by_distance[x].second, b = by_distance[y].second;
-        const int s = turn(source.positions[source_vertices[a]] - p, source.positions[source_vertices[b]] - p,
-                           ns[source_vertices[i]]);
+    for (size_t x = 0; x < near.size(); ++x)
+      for (size_t y = x + 1; y < near.size(); ++y) {
+        const size_t a = near[x], b = near[y];
+        const int s = turn(source.positions[source_vertices_[a]] - p, source.positions[source_vertices_[b]] - p,
+                           source_normals_[source_vertices_[i]]);
         const int t = turn(target.positions[target_vertices[a]] - q, target.positions[target_vertices[b]] - q,
-                           nt[target_vertices[i]]);
+                           target_normals_[target_vertices[i]]);
         if (s == 0 || t == 0) continue;
         sum += s * t;
         ++count;
@@ -70,12 +86,25 @@ std::vector<double> votes(const Surface& source, const Surface& target, const st
   return out;
 }
 
-double mean_vote(const Surface& source, const Surface& target, const std::vector<int>& source_vertices,
-                 const std::vector<int>& target_vertices, const Options& options) {
-  const std::vector<double> v = votes(source, target, source_vertices, target_vertices, options);
+double Voter::mean_vote(const std::vector<int>& target_vertices) const {
+  const std::vector<double> v = votes(target_vertices);
   double sum = 0;
   for (double x : v) sum += x;
   return v.empty() ? 0.0 : sum / static_cast<double>(v.size());
+}
+
+std::vector<double> votes(const Surface& source, const Surface& target, const std::vector<int>& source_vertices,
+                          const std::vector<int>& target_vertices, const Options& options) {
+  if (source_vertices.size() != target_vertices.size())
+    throw std::invalid_argument("orientation: as many target vertices as source vertices are needed");
+  return Voter(source, target, source_vertices, options).votes(target_vertices);
+}
+
+double mean_vote(const Surface& source, const Surface& target, const std::vector<int>& source_vertices,
+                 const std::vector<int>& target_vertices, const Options& options) {
+  if (source_vertices.size() != target_vertices.size())
+    throw std::invalid_argument("orientation: as many target vertices as source vertices are needed");
+  return Voter(source, target, source_vertices, options).mean_vote(target_vertices);
 }
 
 std::vector<int> agreeing(const std::vector<double>& votes) {

@@ -20,6 +20,25 @@ struct Options {
 // Area-weighted vertex normals (unit; zero for vertices in no face), oriented by the face order.
 std::vector<Vec3> vertex_normals(const Surface& surface);
 
+// The votes of many maps of the same source vertices: the normals and each match's nearest matches
+// are found once, where each call of votes() finds them again.
+class Voter {
+ public:
+  // The surfaces must outlive the voter.
+  Voter(const Surface& source, const Surface& target, std::vector<int> source_vertices, const Options& options = {});
+  // As votes() and mean_vote() below, for source_vertices[i] -> target_vertices[i].
+  std::vector<double> votes(const std::vector<int>& target_vertices) const;
+  double mean_vote(const std::vector<int>& target_vertices) const;
+
+ private:
+  const Surface* source_;
+  const Surface* target_;
+  std::vector<int> source_vertices_;
+  Options options_;
+  std::vector<Vec3> source_normals_, target_normals_;
+  std::vector<std::vector<size_t>> neighbours_;
+};
+
 // For match i (source[i] -> target[i]), the mean over the pairs (j, k) of its nearest matches of
 // sign(n_s . (p_j - p_i) x (p_k - p_i)) * sign(n_t . (q_j - q_i) x (q_k - q_i)): +1 where the map keeps
 // the orientation around i, -1 where it reverses it, 0 when no pair spans a proper triangle.

@@ -23,15 +23,22 @@ Eigen::MatrixXd rows_of(const Eigen::MatrixXd& m, const std::vector<int>& rows, 
   return out;
 }
 
+using Design = Eigen::ColPivHouseholderQR<Eigen::MatrixXd>;
+
+// C from a factored design matrix and the target rows; the nearest orthogonal matrix (Procrustes: U V^T
+// of the SVD) when asked.
+Eigen::MatrixXd fitted(const Design& design, const Eigen::MatrixXd& target_rows, bool orthogonal) {
+  Eigen::MatrixXd c = design.solve(target_rows);
+  if (!orthogonal) return c;
+  Eigen::BDCSVD<Eigen::MatrixXd> svd(c, Eigen::ComputeFullU | Eigen::ComputeFullV);
+  return svd.matrixU() * svd.matrixV().transpose();
+}
+
 // C fitted to pairs (s_i, t_i) in the first k basis functions: PhiS(s_i) C ~ PhiT(t_i). The source rows
 // are the design matrix, so an even sample of the source keeps it well conditioned whatever the map does.
 Eigen::MatrixXd fit_map(const Eigen::MatrixXd& phi_s, const Eigen::MatrixXd& phi_t, const std::vector<int>& s,
                         const std::vector<int>& t, int k, bool orthogonal) {
-  Eigen::MatrixXd c = rows_of(phi_s, s, k).colPivHouseholderQr().solve(rows_of(phi_t, t, k));
-  if (!orthogonal) return c;
-  // The nearest orthogonal matrix (Procrustes): U V^T of the SVD.
-  Eigen::BDCSVD<Eigen::MatrixXd> svd(c, Eigen::ComputeFullU | Eigen::ComputeFullV);
-  return svd.matrixU() * svd.matrixV().transpose();
+  return fitted(Design(rows_of(phi_s, s, k)), rows_of(phi_t, t, k), orthogonal);
 }
 
 void check_vertices(const std::vector<int>& v, Eigen::Index n, const char* what) {
@@ -166,6 +173,21 @@ Result refine(const Eigen::MatrixXd& phi_s, const Eigen::MatrixXd& phi_t,
       runs.push_back(std::move(run));
     }
   }
+  // Without `bijective` every iteration fits the samples' rows: the same design matrix in every run at a
+  // basis size, so each size's factorization is made once, before the runs share it (read-only).
+  std::vector<int> sizes;
+  if (!options.bijective)
+    for (const Run& run : runs) {
+      const std::vector<int> ks = schedule(run.first, options);
+      sizes.insert(sizes.end(), ks.begin() + 1, ks.end());
+    }
+  std::sort(sizes.begin(), sizes.end());
+  sizes.erase(std::unique(sizes.begin(), sizes.end()), sizes.end());
+  std::vector<Design> designs(sizes.size());
+  tbb::parallel_for(size_t{0}, sizes.size(), [&](size_t i) { designs[i].compute(sample_rows.leftCols(sizes[i])); });
+  auto design_of = [&](int k) -> const Design& {
+    return designs[static_cast<size_t>(std::lower_bound(sizes.begin(), sizes.end(), k) - sizes.begin())];
+  };
   tbb::parallel_for(size_t{0}, runs.size(), [&](size_t r) {
     Run& run = runs[r];
     const std::vector<int> s = sources_of(hypotheses[run.hypothesis]), t = targets_of(hypotheses[run.hypothesis]);
@@ -184,10 +206,11 @@ Result refine(const Eigen::MatrixXd& phi_s, const Eigen::MatrixXd& phi_t,
           from.push_back(samples[both.of_sites[j]]);
           to.push_back(candidates[j]);
         }
+        c = fit_map(phi_s, phi_t, from, to, ks[i], options.orthogonal);
       } else {
         for (int n : nearest_rows(moved, candidate_rows.leftCols(ki))) to.push_back(candidates[n]);
+        c = fitted(design_of(ks[i]), rows_of(phi_t, to, ks[i]), options.orthogonal);
       }
-      c = fit_map(phi_s, phi_t, from, to, ks[i], options.orthogonal);
       ++run.iterations;
     }
     const Eigen::MatrixXd moved = sample_rows * c;

@@ -140,15 +140,14 @@ Runs runs_of(const std::vector<Start>& starts, const zoomout::Options& refinemen
 }
 
 std::vector<std::vector<VertexPair>> second_round(const zoomout::Result& first_round, const std::vector<int>& samples,
-                                                  const Surface& source, const Surface& target, Direction direction,
-                                                  double margin, const std::vector<int>& mirror,
+                                                  const orientation::Voter& votes, Direction direction, double margin,
+                                                  const std::vector<int>& mirror,
                                                   const std::vector<int>& target_mirror) {
   const double want = direction == Direction::direct ? 1.0 : -1.0;
   const auto& r = first_round;
   std::vector<size_t> wrong_side;
   for (size_t i = 0; i < r.start_residuals.size(); ++i)
-    if (want * orientation::mean_vote(source, target, samples, r.start_sample_targets[i]) < -margin)
-      wrong_side.push_back(i);
+    if (want * votes.mean_vote(r.start_sample_targets[i]) < -margin) wrong_side.push_back(i);
   std::sort(wrong_side.begin(), wrong_side.end(),
             [&](size_t a, size_t b) { return r.start_residuals[a] < r.start_residuals[b]; });
   std::vector<std::vector<VertexPair>> twins;

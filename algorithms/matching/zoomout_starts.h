@@ -9,6 +9,7 @@
 #pragma once
 
 #include "algorithms/geometry/surface.h"
+#include "algorithms/matching/orientation.h"
 #include "algorithms/matching/zoomout.h"
 
 #include <Eigen/Core>
@@ -89,12 +90,12 @@ struct Runs {
 Runs runs_of(const std::vector<Start>& starts, const zoomout::Options& refinement);
 
 // The second round's starts: the best-fitting two first-round runs whose final map of the `samples`
-// votes beyond `margin` on the side opposite `direction` (not either) are refined maps of the mirror
-// image; each gives two twins, composed with the source's symmetry (`mirror`) and with the target's
+// votes (`votes`, of the samples) beyond `margin` on the side opposite `direction` (not either) are refined maps of the
+// mirror image; each gives two twins, composed with the source's symmetry (`mirror`) and with the target's
 // (`target_mirror`): where one shape's symmetry is poorly found, the other's may not be.
 std::vector<std::vector<VertexPair>> second_round(const zoomout::Result& first_round, const std::vector<int>& samples,
-                                                  const Surface& source, const Surface& target, Direction direction,
-                                                  double margin, const std::vector<int>& mirror,
+                                                  const orientation::Voter& votes, Direction direction, double margin,
+                                                  const std::vector<int>& mirror,
                                                   const std::vector<int>& target_mirror);
 
 // The second round's refinement: `first_round`'s from a larger first basis. The first few

@@ -59,12 +59,14 @@ Eigen::MatrixXd multiplication_operator(const Eigen::MatrixXd& phi, const Eigen:
 }
 
 Eigen::MatrixXd orientation_operator(const Surface& surface, const Eigen::MatrixXd& phi, const Eigen::VectorXd& f) {
-  // Per face: the mean of each basis function over its corners, weighted by the face's area (rows of
-  // `mean`), and the derivative of each basis function along the field (rows of `along`); then
-  // O = mean^T along, one product over all faces.
+  // O = mean^T along, where per face `mean` is each basis function's mean over the corners weighted by
+  // the face's area, and `along` its derivative along the field. Both are sparse in the vertices
+  // (mean = M phi, along = G phi), so O = phi^T (M^T G phi). M^T G phi is summed face by face into the
+  // columns of its transpose, which are contiguous, from the columns of phi^T.
   const Eigen::Index k = phi.cols();
-  Eigen::MatrixXd mean = Eigen::MatrixXd::Zero(surface.n_faces(), k),
-                  along = Eigen::MatrixXd::Zero(surface.n_faces(), k);
+  const Eigen::MatrixXd phi_t = phi.transpose();
+  Eigen::MatrixXd coupled_t = Eigen::MatrixXd::Zero(k, surface.n_vertices());  // (M^T G phi)^T
+  Eigen::VectorXd along(k);
   for (int fi = 0; fi < surface.n_faces(); ++fi) {
     const Face& face = surface.faces[fi];
     const Vec3 p[3] = {surface.positions[face[0]], surface.positions[face[1]], surface.positions[face[2]]};
@@ -77,23 +79,49 @@ Eigen::MatrixXd orientation_operator(const Surface& surface, const Eigen::Matrix
     for (int c = 0; c < 3; ++c) grad[c] = unit.cross(p[(c + 2) % 3] - p[(c + 1) % 3]) / twice_area;
     const Vec3 grad_f = f[face[0]] * grad[0] + f[face[1]] * grad[1] + f[face[2]] * grad[2];
     const Vec3 field = unit.cross(grad_f);  // the descriptor's gradient turned a quarter: the orientation's mark
-    for (int c = 0; c < 3; ++c) {
-      mean.row(fi) += (twice_area / 6.0) * phi.row(face[c]);
-      along.row(fi) += field.dot(grad[c]) * phi.row(face[c]);
-    }
+    along.setZero();
+    for (int c = 0; c < 3; ++c) along += field.dot(grad[c]) * phi_t.col(face[c]);
+    for (int c = 0; c < 3; ++c) coupled_t.col(face[c]) += (twice_area / 6.0) * along;
   }
-  return mean.transpose() * along;
+  return phi_t * coupled_t.transpose();
 }
 
 namespace {
 
-// n += w kron(a, b), for the column-major vec of a k x k unknown.
-void add_kronecker(Eigen::MatrixXd& n, double w, const Eigen::MatrixXd& a, const Eigen::MatrixXd& b) {
+// One term w kron(a, b) of the normal matrix, for the column-major vec of a k x k unknown.
+struct KroneckerTerm {
+  double w;
+  Eigen::MatrixXd a, b;
+};
+
+// n += the sum of the terms, block by block: each k x k block of the (k^2 x k^2) matrix is summed over
+// the terms in cache and written once, where a pass per term streamed the whole matrix each time.
+void add_kronecker_sum(Eigen::MatrixXd& n, const std::vector<KroneckerTerm>& terms) {
+  if (terms.empty()) return;
+  const Eigen::Index k = terms.front().a.rows();
+  tbb::parallel_for(Eigen::Index{0}, k, [&](Eigen::Index q) {
+    Eigen::MatrixXd block(k, k);
+    for (Eigen::Index p = 0; p < k; ++p) {
+      block.setZero();
+      bool any = false;
+      for (const KroneckerTerm& t : terms) {
+        const double s = t.w * t.a(p, q);
+        if (s == 0) continue;
+        block += s * t.b;
+        any = true;
+      }
+      if (any) n.block(p * k, q * k, k, k) += block;
+    }
+  });
+}
+
+// n += w kron(a, I): each k x k block is a multiple of the identity, so only its diagonal is touched.
+void add_kronecker_identity(Eigen::MatrixXd& n, double w, const Eigen::MatrixXd& a) {
   const Eigen::Index k = a.rows();
   for (Eigen::Index p = 0; p < k; ++p)
     for (Eigen::Index q = 0; q < k; ++q) {
       const double s = w * a(p, q);
-      if (s != 0) n.block(p * k, q * k, k, k) += s * b;
+      if (s != 0) n.block(p * k, q * k, k, k).diagonal().array() += s;
     }
 }
 
@@ -151,10 +179,9 @@ Result solve(const Prepared& s, const Prepared& t, const Options& o) {
   Eigen::MatrixXd normal = Eigen::MatrixXd::Zero(kk, kk);
   Eigen::VectorXd rhs = Eigen::VectorXd::Zero(kk);
 
-  // ||C B - A||^2: C (B B^T) = A B^T.
+  // ||C B - A||^2: C (B B^T) = A B^T (B B^T enters with the operators' right parts below).
   const Eigen::MatrixXd& a = s.coefficients;
   const Eigen::MatrixXd& b = t.coefficients;
-  add_kronecker(normal, 1.0, b * b.transpose(), id);
   const Eigen::MatrixXd ab = a * b.transpose();
   rhs += Eigen::Map<const Eigen::VectorXd>(ab.data(), kk);
 
@@ -166,18 +193,24 @@ Result solve(const Prepared& s, const Prepared& t, const Options& o) {
       normal(i + j * k, i + j * k) += o.laplacian * d * d;
     }
 
-  // ||P C - sign C Q||^2 = vec(C)^T [I x P^T P + Q Q^T x I - sign (Q^T x P^T + Q x P)] vec(C).
+  // ||P C - sign C Q||^2 = vec(C)^T [I x P^T P + Q Q^T x I - sign (Q^T x P^T + Q x P)] vec(C). The
+  // I x . and . x I parts of all operators add up before they enter the matrix.
+  Eigen::MatrixXd left = Eigen::MatrixXd::Zero(k, k), right = b * b.transpose();
+  std::vector<KroneckerTerm> terms;
   auto add_operator = [&](double w, const Eigen::MatrixXd& p, const Eigen::MatrixXd& q, int sign) {
     if (w <= 0) return;
-    add_kronecker(normal, w, id, p.transpose() * p);
-    add_kronecker(normal, w, q * q.transpose(), id);
-    add_kronecker(normal, -w * sign, q.transpose(), p.transpose());
-    add_kronecker(normal, -w * sign, q, p);
+    left += w * (p.transpose() * p);
+    right += w * (q * q.transpose());
+    terms.push_back({-w * sign, q.transpose(), p.transpose()});
+    terms.push_back({-w * sign, q, p});
   };
   for (size_t i = 0; i < s.multiplication.size(); ++i) {
     add_operator(o.commutativity, s.multiplication[i], t.multiplication[i], 1);
     if (o.orientation > 0) add_operator(o.orientation, s.orientation[i], t.orientation[i], o.sign);
   }
+  terms.push_back({1.0, id, left});
+  add_kronecker_sum(normal, terms);
+  add_kronecker_identity(normal, 1.0, right);
   const std::vector<Eigen::MatrixXd> none;
   const std::vector<Eigen::MatrixXd>& orient_s = o.orientation > 0 ? s.orientation : none;
   const std::vector<Eigen::MatrixXd>& orient_t = o.orientation > 0 ? t.orientation : none;
