@@ -72,6 +72,7 @@ RunResult execute(const Graph& graph, const RunOptions& options) {
   const std::vector<std::string> keys = options.cache ? node_keys(graph) : std::vector<std::string>();
   auto run_one = [&](size_t i) {
     const GraphNode& node = graph.nodes[i];
+    const double started = seconds_since(t0);
     std::vector<Value> inputs;
     for (const auto& in : node.inputs) inputs.push_back(result.outputs[in.producer][in.producer_port_index]);
     NodeOutcome outcome = run_node_cached(node, options.cache ? keys[i] : std::string(), std::move(inputs), log,
@@ -79,6 +80,7 @@ RunResult execute(const Graph& graph, const RunOptions& options) {
     std::lock_guard lock(mutex);
     NodeRecord& r = result.nodes[i];
     r.seconds = outcome.seconds;
+    r.started = started;
     r.files = outcome.files;
     if (!outcome.ok) {
       r.status = NodeState::failed;

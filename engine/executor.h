@@ -33,6 +33,7 @@ struct NodeRecord {
   NodeState status = NodeState::pending;
   std::string reused;  // "" when computed here, else where it came from ("disk", "memory")
   double seconds = 0.0;
+  double started = 0.0;  // seconds from the run's start to the node's: with `seconds`, the run's timeline
   std::string error;
   nlohmann::json metrics = nlohmann::json::object();
   std::vector<std::string> files;

@@ -17,6 +17,7 @@ nlohmann::json nodes_json(const std::vector<NodeRecord>& nodes) {
   nlohmann::json out = nlohmann::json::array();
   for (const auto& r : nodes) {
     nlohmann::json j{{"id", r.id}, {"type", r.type}, {"status", to_string(r.status)}, {"seconds", r.seconds}};
+    if (r.status == NodeState::ok || r.status == NodeState::failed) j["started"] = r.started;
     if (!r.reused.empty()) j["reused"] = r.reused;
     if (!r.error.empty()) j["error"] = r.error;
     if (!r.files.empty()) j["files"] = r.files;

@@ -201,6 +201,8 @@ TEST_CASE("the run folder holds the resolved graph, the statuses and the metrics
   auto nodes = nlohmann::json::parse(n);
   CHECK(nodes.size() == 2);
   CHECK(nodes[1]["status"] == "ok");
+  // y starts once x has ended.
+  CHECK(nodes[1]["started"].get<double>() >= nodes[0]["started"].get<double>() + nodes[0]["seconds"].get<double>());
   // No temporary file is left behind.
   for (const auto& entry : std::filesystem::directory_iterator(dir))
     CHECK_MESSAGE(entry.path().filename().string().find(".part-") == std::string::npos, entry.path().string());
