@@ -18,6 +18,7 @@
 #include <fmt/ranges.h>
 #include <oneapi/tbb/parallel_invoke.h>
 
+#include <algorithm>
 #include <optional>
 
 namespace isoring::nodes {
@@ -89,6 +90,9 @@ NodeType zoomout_node_type() {
           "flipped_starts", true,
           "also start from each input map composed with the source's left-right intrinsic symmetry (an "
           "orientation-reversing functional map of the source onto itself), so a mirrored map has a direct twin"),
+      bool_param("refine_symmetry", true,
+                 "refine each symmetry by ZoomOut onto its own shape, from 12 and from 20 functions, keeping the "
+                 "refined map that votes most clearly for a reflection (below -0.3), else the unrefined one"),
       real_param("min_vote", 0.3,
                  "a run counts for the direction when its mean orientation vote (+1 direct, -1 mirrored) is beyond "
                  "this on that side; maps mixing a direct and a mirrored part vote near 0",
@@ -115,9 +119,15 @@ NodeType zoomout_node_type() {
       {"zoomout_runs", "runs tried (starts x first basis sizes)"},
       {"zoomout_orthogonality", "|| C^T C - I ||_F / sqrt(k_end) of the winning map: near 0 when area-preserving"},
       {"map_residual", "the same fit as zoomout_residual, readable without ground truth"},
+      {"map_residual_any",
+       "the best fit of any run, on either side: well below map_residual, the direct map fits far worse than a "
+       "mirrored one"},
       {"map_orientation", "the dense map's orientation vote: +1 direct, -1 mirrored"},
       {"orientation_trusted", "1 when both meshes' faces turn consistently, so left is told from right"},
       {"direction_met", "1 when a run met the direction asked for; 0: the best of all won"},
+      {"source_symmetry_vote",
+       "orientation vote of the source's left-right symmetry (near -1: a clean reflection; near 0: doubtful)"},
+      {"target_symmetry_vote", "the same for the target's"},
       {"map_coverage", "share of the target's area the dense map reaches (a fold onto one part leaves another bare)"}};
   t.check = [](const ContractView& view) -> std::optional<ContractProblem> {
     const auto& p = view.params();
@@ -188,14 +198,17 @@ NodeType zoomout_node_type() {
     if (so.regions > 0)
       ctx.info(fmt::format("regions: {} of the {} asked for are starts (the others repeat one or are too small)",
                            plan.regions, so.regions));
-    const std::vector<int> samples = sampling::poisson_sample(ss, to_absolute(p, "spacing", ss));
-    std::vector<int> candidates;
-    if (p.real("target_spacing") > 0) {
-      candidates = sampling::poisson_sample(ts, to_absolute(p, "target_spacing", ts));
-    } else {
-      for (int v = 0; v < ts.n_vertices(); ++v)
-        if (ts.vertex_faces.size(v) > 0) candidates.push_back(v);
-    }
+    // The vertices a map's iterations fit (an even sample of a source) and those they land on (of a target).
+    auto samples_on = [&](const Surface& s) { return sampling::poisson_sample(s, to_absolute(p, "spacing", s)); };
+    auto candidates_on = [&](const Surface& s) {
+      std::vector<int> out;
+      if (p.real("target_spacing") > 0) return sampling::poisson_sample(s, to_absolute(p, "target_spacing", s));
+      for (int v = 0; v < s.n_vertices(); ++v)
+        if (s.vertex_faces.size(v) > 0) out.push_back(v);
+      return out;
+    };
+    const std::vector<int> samples = samples_on(ss);
+    const std::vector<int> candidates = candidates_on(ts);
     if (static_cast<int>(samples.size()) < o.k_end)
       throw NodeError(
           fmt::format("{} source samples at this spacing cannot fit k_end = {} functions; lower the spacing",
@@ -238,6 +251,17 @@ NodeType zoomout_node_type() {
     // the other's may not be.
     std::optional<intrinsic_symmetry::Result> found, found_t;
     const bool want_symmetry = p.boolean("flipped_starts") && trusted;
+    // Each symmetry refined by ZoomOut onto the shape itself, as the maps are (none when refine_symmetry is off).
+    auto symmetry_refinement = [&](std::vector<int> fitted, std::vector<int> onto) {
+      intrinsic_symmetry::Refinement refinement;
+      if (!p.boolean("refine_symmetry")) return refinement;
+      refinement.samples = std::move(fitted);
+      refinement.candidates = std::move(onto);
+      refinement.k_end = o.k_end;
+      refinement.step = o.step;
+      refinement.stop = [&] { ctx.check_stop(); };
+      return refinement;
+    };
     tbb::parallel_invoke(
         [&] {
           if (!p.boolean("descriptor_start")) return;
@@ -250,10 +274,13 @@ NodeType zoomout_node_type() {
           // Needed at the input maps' sources (their twins) and at the samples and candidates (the second round).
           if (want_symmetry)
             found = intrinsic_symmetry::find(ss, source_prepared, bs->vectors, samples,
-                                             zoomout_starts::whole_sources(starts), fo);
+                                             zoomout_starts::whole_sources(starts), fo,
+                                             symmetry_refinement(samples, candidates_on(ss)));
         },
         [&] {
-          if (want_symmetry) found_t = intrinsic_symmetry::find(ts, target_prepared, bt->vectors, candidates, {}, fo);
+          if (want_symmetry)
+            found_t = intrinsic_symmetry::find(ts, target_prepared, bt->vectors, candidates, {}, fo,
+                                               symmetry_refinement(samples_on(ts), candidates));
         });
     if (descriptors) {
       ctx.info(fmt::format("descriptors' functional map: descriptor residual {:.3f}, orientation residual {:.3f}",
@@ -262,8 +289,15 @@ NodeType zoomout_node_type() {
     }
     std::vector<int> sym, target_sym;
     if (want_symmetry) {
-      ctx.info(fmt::format("left-right symmetries: orientation vote {:+.2f} on the source, {:+.2f} on the target",
-                           found->vote, found_t->vote));
+      auto note = [](const intrinsic_symmetry::Result& f) {
+        return f.refined_from > 0 ? fmt::format("{:+.2f} (refined from {} functions; {:+.2f} before)", f.vote,
+                                                f.refined_from, f.unrefined_vote)
+                                  : fmt::format("{:+.2f}", f.vote);
+      };
+      ctx.info(fmt::format("left-right symmetries: orientation vote {} on the source, {} on the target", note(*found),
+                           note(*found_t)));
+      ctx.metric("source_symmetry_vote", found->vote);
+      ctx.metric("target_symmetry_vote", found_t->vote);
       sym = std::move(found->partner);
       target_sym = std::move(found_t->partner);
       zoomout_starts::add_mirror_twins(starts, sym);
@@ -353,6 +387,7 @@ NodeType zoomout_node_type() {
     // its orientation (+1 direct, -1 mirrored).
     ctx.metric("map_residual", r.residual);
     ctx.metric("map_orientation", orientation_vote);
+    ctx.metric("map_residual_any", *std::min_element(r.start_residuals.begin(), r.start_residuals.end()));
     ctx.metric("orientation_trusted", static_cast<int>(trusted));
     ctx.metric("direction_met", static_cast<int>(r.admissible_found));
     ctx.metric("map_coverage", map_coverage::area_share(r.targets, ts));

@@ -3,6 +3,7 @@
 // creature matched to its bent copy, where only the faces' orientation tells the direct map (the
 // identity) from its mirror.
 #include "algorithms/spectral/functional_map.h"
+#include "algorithms/spectral/intrinsic_symmetry.h"
 #include "algorithms/geometry/kd_tree.h"
 #include "algorithms/spectral/laplace.h"
 #include "algorithms/io/mesh_io.h"
@@ -207,6 +208,53 @@ TEST_CASE(
   fo.k = 50;
   CHECK_THROWS_AS(functional_map::solve({&a, ba.eigenvalues, ba.vectors}, {&b, bb.eigenvalues, bb.vectors}, fo),
                   std::invalid_argument);
+}
+
+TEST_CASE(
+    "intrinsic_symmetry::find: the refined symmetry of a symmetric creature stays its mirror image, and an "
+    "unreflecting refinement is not kept") {
+  if (!laplace::available()) {
+    MESSAGE("skipped: this build has no Spectra, which the Laplace-Beltrami basis needs");
+    return;
+  }
+  procedural::CreatureOptions o{64, 28, 0.0, 0.0};
+  o.symmetric = true;
+  o.bend = 0.4;
+  const Surface s = procedural::creature(o);
+  const std::vector<int> partner = procedural::mirror_partner(o);
+  const auto basis = laplace::smallest_eigenpairs(s, 41);
+  functional_map::Options fo;
+  fo.k = 20;
+  const auto prepared = functional_map::prepare({&s, basis.eigenvalues, basis.vectors}, fo);
+  const double scale = std::sqrt(s.area);
+  const std::vector<int> samples = sampling::poisson_sample(s, 0.04 * scale);
+  std::vector<int> every(s.n_vertices());
+  for (int v = 0; v < s.n_vertices(); ++v) every[v] = v;
+  auto error = [&](const intrinsic_symmetry::Result& r) {
+    double sum = 0;
+    for (int v = 0; v < s.n_vertices(); ++v) sum += (s.positions[r.partner[v]] - s.positions[partner[v]]).norm();
+    return sum / s.n_vertices() / scale;
+  };
+  const auto raw = intrinsic_symmetry::find(s, prepared, basis.vectors, samples, every, fo);
+  intrinsic_symmetry::Refinement refinement;
+  refinement.samples = samples;
+  refinement.candidates = sampling::poisson_sample(s, 0.03 * scale);
+  refinement.k_end = 40;
+  const auto refined = intrinsic_symmetry::find(s, prepared, basis.vectors, samples, every, fo, refinement);
+  MESSAGE("unrefined: " << error(raw) << " of sqrt(area) off, vote " << raw.vote << "; refined from "
+                        << refined.refined_from << ": " << error(refined) << ", vote " << refined.vote);
+  CHECK(raw.refined_from == 0);
+  CHECK(refined.refined_from > 0);
+  CHECK(refined.vote < -0.3);
+  CHECK(refined.unrefined_vote == raw.vote);
+  // Exact before (the mesh is exactly symmetric); the refinement fitted on sampled vertices stays close.
+  CHECK(error(raw) < 1e-9);
+  CHECK(error(refined) < 0.01);
+  // No refinement votes below -1: the unrefined symmetry is kept as it was.
+  refinement.max_vote = -1.01;
+  const auto kept = intrinsic_symmetry::find(s, prepared, basis.vectors, samples, every, fo, refinement);
+  CHECK(kept.refined_from == 0);
+  CHECK(kept.partner == raw.partner);
 }
 
 TEST_CASE("pair_distances::measure: exact up to exact_within, beyond it estimates that are known to be farther") {
