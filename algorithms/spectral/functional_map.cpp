@@ -1,6 +1,7 @@
 #include "algorithms/spectral/functional_map.h"
 
 #include "algorithms/geometry/kd_tree.h"
+#include "algorithms/matching/zoomout.h"
 
 #include <Eigen/Cholesky>
 #include <Eigen/Geometry>
@@ -246,7 +247,11 @@ std::vector<int> pointwise(const Eigen::MatrixXd& c, const Eigen::MatrixXd& phi_
   for (size_t i = 0; i < samples.size(); ++i) moved.row(static_cast<Eigen::Index>(i)) = phi_s.row(samples[i]).head(k);
   for (size_t i = 0; i < candidates.size(); ++i)
     sites.row(static_cast<Eigen::Index>(i)) = phi_t.row(candidates[i]).head(k);
-  const std::vector<int> nearest = kd_tree::Index(sites).nearest(moved * map);
+  // A few queries among many sites (a symmetry read at some vertices of a whole mesh): one product
+  // of the two sets beats building a k-d tree in k dimensions.
+  const bool few = samples.size() * 8 <= candidates.size();
+  const std::vector<int> nearest =
+      few ? zoomout::nearest_rows(moved * map, sites) : kd_tree::Index(sites).nearest(moved * map);
   std::vector<int> out;
   out.reserve(samples.size());
   for (int n : nearest) out.push_back(candidates[static_cast<size_t>(n)]);

@@ -1,6 +1,5 @@
 #include "algorithms/spectral/intrinsic_symmetry.h"
 
-#include "algorithms/geometry/kd_tree.h"
 #include "algorithms/matching/orientation.h"
 #include "algorithms/matching/zoomout.h"
 
@@ -79,7 +78,7 @@ Result find(const Surface& surface, const functional_map::Prepared& shape, const
   if (const auto better = refined(surface, vectors, c, refinement, r)) {
     const Eigen::Index k = better->rows();
     std::tie(r.vote, r.partner) =
-        vote_of(kd_tree::Index(vectors.leftCols(k)).nearest(rows_of(vectors, asked, k) * *better));
+        vote_of(zoomout::nearest_rows(rows_of(vectors, asked, k) * *better, vectors.leftCols(k)));
   }
   return r;
 }
