@@ -350,9 +350,21 @@ NodeType zoomout_node_type() {
     // The dense map: every source vertex's row of PhiS C, nearest among all target vertices' rows.
     // In the first dense_k target functions: nearest-neighbour search in 60 dimensions costs ten times
     // that in 40 on these embeddings.
+    // Each vertex's search starts bounded by the image of its nearest sample, which prunes most of the
+    // tree; the answer is the same exact nearest row whatever the guess.
     const int dense_k = std::min(static_cast<int>(p.integer("dense_k")), o.k_end);
-    r.targets =
-        kd_tree::Index(bt->vectors.leftCols(dense_k)).nearest(bs->vectors.leftCols(o.k_end) * r.map.leftCols(dense_k));
+    std::vector<char> is_sample(static_cast<size_t>(ss.n_vertices()), 0);
+    std::vector<int> sample_slot(static_cast<size_t>(ss.n_vertices()), -1);
+    for (size_t i = 0; i < samples.size(); ++i) {
+      is_sample[static_cast<size_t>(samples[i])] = 1;
+      sample_slot[static_cast<size_t>(samples[i])] = static_cast<int>(i);
+    }
+    std::vector<int> guesses;
+    for (int nearest : sampling::nearest_labelled(ss, is_sample))
+      guesses.push_back(nearest < 0 ? -1
+                                    : r.sample_targets[static_cast<size_t>(sample_slot[static_cast<size_t>(nearest)])]);
+    r.targets = kd_tree::Index(bt->vectors.leftCols(dense_k))
+                    .nearest(bs->vectors.leftCols(o.k_end) * r.map.leftCols(dense_k), guesses);
     auto out = std::make_shared<Correspondences>();
     out->source = c->source;
     out->target = c->target;
