@@ -228,6 +228,12 @@ TEST_CASE("the broken-input corpus: every file loads with its expected area or i
       {"ndim3.off", {octahedron, ""}},
       {"ndim4.off", {0, "a 4-dimensional nOFF file is not a surface in 3D space"}},
       {"noff_binary.off", {0, "binary OFF variants"}},
+      // OFF BINARY as OpenMesh writes it (little-endian): a tetrahedron with edges 1, 1, 1 at one corner.
+      {"openmesh_binary_tet.off", {1.5 + std::sqrt(3.0) / 2, ""}},
+      // Text where the binary counts are: 1,179,602,432 vertices and a negative face count (OpenMesh's
+      // reader hung on it; found by fuzzing).
+      {"binary_counts_from_text.off", {0, "are negative"}},
+      {"binary_huge_face.off", {0, "inside face 0's 2147483647 indices"}},
       {"coff_two_colours.off", {0, "line 3: vertex 0 has 5 numbers, but each COFF vertex is x y z and a colour"}},
       {"face_two_colours.off", {0, "line 6: face 0 has 2 numbers after its 3 indices"}},
       // Comments before the counts, the vertices and the faces; face colours; the counts on the OFF line.

@@ -154,7 +154,6 @@ bool is_number_token(const std::string& t) {
 struct Counts {
   long long vertices = -1;
   long long faces = -1;
-  bool binary = false;
   long long min_bytes = 0;      // smallest file that could hold the announced elements
   std::vector<Vec3> positions;  // OBJ: the vertices in double precision, as the file has them
 };
@@ -224,11 +223,7 @@ void check_obj(const std::string& path, std::istream& in, Counts& c) {
 Counts announced_counts(const std::string& path, const std::string& ext) {
   Counts c;
   std::ifstream in(path, std::ios::binary);
-  if (ext == ".off") {
-    c.binary = true;  // ASCII OFF is read by read_ascii_off, before this
-  } else if (ext == ".obj") {
-    check_obj(path, in, c);
-  }
+  if (ext == ".obj") check_obj(path, in, c);
   return c;
 }
 
@@ -236,7 +231,7 @@ Counts announced_counts(const std::string& path, const std::string& ext) {
 
 namespace {
 
-// OBJ and binary OFF, through OpenMesh's readers after the checks above.
+// OBJ, through OpenMesh's reader after the checks above.
 RawMesh read_with_openmesh(const std::string& path, const std::string& ext, long long size,
                            const LoadOptions& options) {
   Counts counts = announced_counts(path, ext);
@@ -322,8 +317,7 @@ RawMesh read_mesh(const std::string& path, const LoadOptions& options) {
     } else {
       if (keyword.texcoords || keyword.colours || keyword.normals || keyword.homogeneous || keyword.dimension_line)
         throw MeshError(path, "binary OFF variants (NOFF, COFF, ... BINARY) are not read; only \"OFF BINARY\"");
-      text.clear();
-      raw = read_with_openmesh(path, ext, size, options);
+      raw = read_binary_off(path, text, options.max_elements);
     }
   } else if (ext == ".ply") {
     raw = read_ply(path, read_text(path), options.max_elements);

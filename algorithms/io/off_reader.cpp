@@ -4,7 +4,9 @@
 
 #include <algorithm>
 #include <cmath>
+#include <cstdint>
 #include <cstdlib>
+#include <cstring>
 #include <optional>
 #include <string_view>
 #include <vector>
@@ -237,6 +239,91 @@ RawMesh read_ascii_off(const std::string& path, const std::string& text, long lo
       throw at(l, fmt::format("face {} uses vertex {} twice (a degenerate face)", i, *twice));
     for (size_t c = 1; c + 1 < ids.size(); ++c) raw.faces.push_back({ids[0], ids[c], ids[c + 1]});
   }
+  return raw;
+}
+
+namespace {
+
+// Little-endian 32-bit values at `at`, which the caller has checked to lie inside the text.
+std::int32_t int32_at(const std::string& text, size_t at) {
+  std::uint32_t u = 0;
+  for (int b = 3; b >= 0; --b) u = (u << 8) | static_cast<unsigned char>(text[at + static_cast<size_t>(b)]);
+  std::int32_t v;
+  std::memcpy(&v, &u, sizeof v);
+  return v;
+}
+
+float float32_at(const std::string& text, size_t at) {
+  const std::int32_t i = int32_at(text, at);
+  float f;
+  std::memcpy(&f, &i, sizeof f);
+  return f;
+}
+
+}  // namespace
+
+RawMesh read_binary_off(const std::string& path, const std::string& text, long long max_elements) {
+  // The data start after the keyword line ("OFF BINARY").
+  const size_t keyword = text.find("BINARY");
+  const size_t eol = keyword == std::string::npos ? std::string::npos : text.find('\n', keyword);
+  if (eol == std::string::npos) throw MeshError(path, "binary OFF: no line break after \"OFF BINARY\"");
+  size_t at = eol + 1;
+  auto need = [&](size_t bytes, const std::string& what) {
+    if (text.size() - at < bytes)
+      throw MeshError(path, fmt::format("binary OFF: the file ends at byte {} inside {} (truncated, or the counts are "
+                                        "wrong)",
+                                        text.size(), what));
+  };
+  need(12, "the header's counts");
+  const long long vertices = int32_at(text, at), faces = int32_at(text, at + 4);
+  at += 12;
+  if (vertices < 0 || faces < 0)
+    throw MeshError(path, fmt::format("binary OFF: the header's counts ({} vertices, {} faces) are negative "
+                                      "(OpenMesh's little-endian layout is read)",
+                                      vertices, faces));
+  if (vertices > max_elements || faces > max_elements)
+    throw MeshError(path, fmt::format("the header announces {} vertices and {} faces, more than the limit of {}",
+                                      vertices, faces, max_elements));
+  // Each vertex is 12 bytes and each face at least 16: counts the file cannot hold are refused at once.
+  if (static_cast<long long>(text.size() - at) < 12 * vertices + 16 * faces)
+    throw MeshError(path, fmt::format("the header announces {} vertices and {} faces, but the file has only {} bytes "
+                                      "(truncated, or the counts are wrong)",
+                                      vertices, faces, text.size()));
+  RawMesh raw;
+  raw.positions.reserve(static_cast<size_t>(vertices));
+  for (long long i = 0; i < vertices; ++i, at += 12) {
+    double x[3];
+    for (int c = 0; c < 3; ++c) {
+      x[c] = float32_at(text, at + 4 * static_cast<size_t>(c));
+      if (!std::isfinite(x[c])) throw MeshError(path, fmt::format("vertex {} has a coordinate that is not finite", i));
+      if (std::abs(x[c]) > kMaxCoordinate)
+        throw MeshError(path, fmt::format("vertex {} has {}", i, coordinate_problem(std::abs(x[c]))));
+    }
+    raw.positions.emplace_back(x[0], x[1], x[2]);
+  }
+  std::vector<int> ids, sorted;
+  for (long long i = 0; i < faces; ++i) {
+    need(4, fmt::format("face {}", i));
+    const long long n = int32_at(text, at);
+    at += 4;
+    if (n < 3) throw MeshError(path, fmt::format("face {} has {} corners; a face has at least 3", i, n));
+    need(4 * static_cast<size_t>(n), fmt::format("face {}'s {} indices", i, n));
+    ids.resize(static_cast<size_t>(n));
+    for (long long c = 0; c < n; ++c, at += 4) {
+      const long long idx = int32_at(text, at);
+      if (idx < 0 || idx >= vertices)
+        throw MeshError(path, fmt::format("face {} uses vertex index {}, but the file has {} vertices (valid: 0..{})",
+                                          i, idx, vertices, vertices - 1));
+      ids[static_cast<size_t>(c)] = static_cast<int>(idx);
+    }
+    sorted.assign(ids.begin(), ids.end());
+    std::sort(sorted.begin(), sorted.end());
+    if (auto twice = std::adjacent_find(sorted.begin(), sorted.end()); twice != sorted.end())
+      throw MeshError(path, fmt::format("face {} uses vertex {} twice (a degenerate face)", i, *twice));
+    for (size_t c = 1; c + 1 < ids.size(); ++c) raw.faces.push_back({ids[0], ids[c], ids[c + 1]});
+  }
+  if (at != text.size())
+    raw.warnings.push_back(fmt::format("binary OFF: {} bytes after the last face were ignored", text.size() - at));
   return raw;
 }
 

@@ -16,7 +16,7 @@ namespace isoring::mesh_io {
 
 struct OffKeyword {
   bool texcoords = false, colours = false, normals = false, homogeneous = false, dimension_line = false;
-  bool binary = false;  // "OFF BINARY": left to OpenMesh's reader
+  bool binary = false;  // "OFF BINARY": read_binary_off
 };
 
 // The first content line's keyword; throws MeshError "not an OFF file" when it is none of the variants.
@@ -25,5 +25,12 @@ OffKeyword read_off_keyword(const std::string& path, const std::string& text);
 // The whole ASCII file, already read into `text`; throws MeshError naming the line for anything the
 // header and the lines disagree on, and for counts over `max_elements`.
 RawMesh read_ascii_off(const std::string& path, const std::string& text, long long max_elements);
+
+// "OFF BINARY" as OpenMesh writes it (and read it, before isoring read it here): after the keyword
+// line, little-endian int32 vertex, face and edge counts, float32 x y z per vertex, then per face an
+// int32 corner count and that many int32 indices. Every count is checked against the bytes left
+// before it is used, so no count can make the reader loop past the file's end (OpenMesh's reader
+// hung on one, found by fuzzing).
+RawMesh read_binary_off(const std::string& path, const std::string& text, long long max_elements);
 
 }  // namespace isoring::mesh_io
