@@ -41,6 +41,15 @@ std::string coordinate_problem(double magnitude) {
       magnitude, kMaxCoordinate);
 }
 
+std::string add_polygon(const std::vector<int>& corners, long long face, std::vector<Face>& faces) {
+  std::vector<int> sorted = corners;
+  std::sort(sorted.begin(), sorted.end());
+  if (auto twice = std::adjacent_find(sorted.begin(), sorted.end()); twice != sorted.end())
+    return fmt::format("face {} uses vertex {} twice (a degenerate face)", face, *twice);
+  for (size_t c = 1; c + 1 < corners.size(); ++c) faces.push_back({corners[0], corners[c], corners[c + 1]});
+  return "";
+}
+
 namespace {
 
 std::string quoted(const std::string& text, size_t n) { return printable(text, n); }

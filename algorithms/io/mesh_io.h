@@ -29,6 +29,11 @@ std::string coordinate_problem(double magnitude);
 // A piece of a file for an error message: at most `n` bytes, anything not printable ASCII as \xNN.
 std::string printable(const std::string& text, size_t n);
 
+// Appends a polygon's fan of triangles (corners[0], corners[c], corners[c + 1]) to `faces`. A polygon
+// that uses a vertex twice adds nothing: the problem is returned ("face F uses vertex V twice (a
+// degenerate face)") for the caller to place in its message; "" when the polygon was added.
+std::string add_polygon(const std::vector<int>& corners, long long face, std::vector<Face>& faces);
+
 struct RawMesh {
   std::vector<Vec3> positions;
   std::vector<Face> faces;  // polygons are fan-triangulated

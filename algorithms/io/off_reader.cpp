@@ -208,7 +208,7 @@ RawMesh read_ascii_off(const std::string& path, const std::string& text, long lo
                     extra_numbers));
 
   raw.faces.reserve(static_cast<size_t>(faces));
-  std::vector<int> ids, sorted;
+  std::vector<int> ids;
   for (long long i = 0; i < faces; ++i) {
     const Line& l = lines[static_cast<size_t>(next + vertices + i)];
     split(l.text, words);
@@ -233,11 +233,7 @@ RawMesh read_ascii_off(const std::string& path, const std::string& text, long lo
                                 printable(word, 20), vertices, vertices - 1));
       ids[static_cast<size_t>(c)] = static_cast<int>(idx);
     }
-    sorted.assign(ids.begin(), ids.end());
-    std::sort(sorted.begin(), sorted.end());
-    if (auto twice = std::adjacent_find(sorted.begin(), sorted.end()); twice != sorted.end())
-      throw at(l, fmt::format("face {} uses vertex {} twice (a degenerate face)", i, *twice));
-    for (size_t c = 1; c + 1 < ids.size(); ++c) raw.faces.push_back({ids[0], ids[c], ids[c + 1]});
+    if (const std::string problem = add_polygon(ids, i, raw.faces); !problem.empty()) throw at(l, problem);
   }
   return raw;
 }
@@ -301,7 +297,7 @@ RawMesh read_binary_off(const std::string& path, const std::string& text, long l
     }
     raw.positions.emplace_back(x[0], x[1], x[2]);
   }
-  std::vector<int> ids, sorted;
+  std::vector<int> ids;
   for (long long i = 0; i < faces; ++i) {
     need(4, fmt::format("face {}", i));
     const long long n = int32_at(text, at);
@@ -316,11 +312,7 @@ RawMesh read_binary_off(const std::string& path, const std::string& text, long l
                                           i, idx, vertices, vertices - 1));
       ids[static_cast<size_t>(c)] = static_cast<int>(idx);
     }
-    sorted.assign(ids.begin(), ids.end());
-    std::sort(sorted.begin(), sorted.end());
-    if (auto twice = std::adjacent_find(sorted.begin(), sorted.end()); twice != sorted.end())
-      throw MeshError(path, fmt::format("face {} uses vertex {} twice (a degenerate face)", i, *twice));
-    for (size_t c = 1; c + 1 < ids.size(); ++c) raw.faces.push_back({ids[0], ids[c], ids[c + 1]});
+    if (const std::string problem = add_polygon(ids, i, raw.faces); !problem.empty()) throw MeshError(path, problem);
   }
   if (at != text.size())
     raw.warnings.push_back(fmt::format("binary OFF: {} bytes after the last face were ignored", text.size() - at));

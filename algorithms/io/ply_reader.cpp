@@ -267,7 +267,7 @@ RawMesh read_ply(const std::string& path, const std::string& bytes, long long ma
   RawMesh raw;
   raw.positions.reserve(static_cast<size_t>(n_vertices));
   Data data(path, bytes, start, format, line_no + 1);
-  std::vector<int> ids, sorted;
+  std::vector<int> ids;
   for (const auto& e : elements) {
     const bool is_vertex = &e == &*vertex_element, is_face = e.name == "face";
     for (long long i = 0; i < e.count; ++i) {
@@ -301,11 +301,8 @@ RawMesh read_ply(const std::string& path, const std::string& bytes, long long ma
         if (!face_list) continue;
         if (ids.size() < 3)
           throw MeshError(path, fmt::format("face {} has {} vertices; a face needs at least 3", i, ids.size()));
-        sorted = ids;
-        std::sort(sorted.begin(), sorted.end());
-        if (auto twice = std::adjacent_find(sorted.begin(), sorted.end()); twice != sorted.end())
-          throw MeshError(path, fmt::format("face {} uses vertex {} twice (a degenerate face)", i, *twice));
-        for (size_t c = 1; c + 1 < ids.size(); ++c) raw.faces.push_back({ids[0], ids[c], ids[c + 1]});
+        if (const std::string problem = add_polygon(ids, i, raw.faces); !problem.empty())
+          throw MeshError(path, problem);
       }
       if (is_vertex) {
         if (const double m = p.cwiseAbs().maxCoeff(); !(m <= kMaxCoordinate))
