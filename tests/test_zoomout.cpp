@@ -157,6 +157,34 @@ TEST_CASE("laplace::smallest_eigenpairs: vertices in no face get zero rows, bad 
   CHECK_THROWS_AS(laplace::smallest_eigenpairs(s, s.n_vertices()), std::runtime_error);
 }
 
+TEST_CASE("zoomout::nearest_rows tells sites apart that single precision cannot") {
+  // Pairs of sites 1e-5 apart in one coordinate: their squared distances to a point differ by 2e-8,
+  // far below single precision's resolution at this scale (|s|^2 ~ 6000) and far above double's. The
+  // search's single-precision products must hand every close call to double precision.
+  std::mt19937 rng(11);
+  std::normal_distribution<double> g;
+  const int k = 60;
+  Eigen::MatrixXd sites(400, k), points(300, k);
+  for (Eigen::Index i = 0; i < 200; ++i) {
+    for (int c = 0; c < k; ++c) sites(2 * i, c) = 10.0 * g(rng);
+    sites.row(2 * i + 1) = sites.row(2 * i);
+    sites(2 * i + 1, 0) += 1e-5;
+  }
+  for (Eigen::Index p = 0; p < points.rows(); ++p) {
+    // Each point a little off one site, on the side of its twin or away from it.
+    points.row(p) = sites.row(2 * (p % 200));
+    for (int c = 1; c < k; ++c) points(p, c) += 1e-3 * g(rng);
+    points(p, 0) += (p % 2 == 0 ? 1.0 : -1.0) * 1e-3;
+  }
+  const auto nearest = zoomout::nearest_rows(points, sites);
+  for (Eigen::Index p = 0; p < points.rows(); ++p) {
+    Eigen::Index best = 0;
+    (sites.rowwise() - points.row(p)).rowwise().squaredNorm().minCoeff(&best);
+    CHECK(nearest[p] == best);
+    CHECK(best == 2 * (p % 200) + (p % 2 == 0 ? 1 : 0));
+  }
+}
+
 TEST_CASE("zoomout::nearest_rows agrees with brute force") {
   std::mt19937 rng(7);
   std::normal_distribution<double> g;

@@ -82,26 +82,47 @@ int first_basis_size(const Options& o, int start) { return o.k_start + 2 * start
 std::vector<int> nearest_rows(const Eigen::MatrixXd& points, const Eigen::MatrixXd& sites) {
   if (points.cols() != sites.cols()) throw std::invalid_argument("zoomout: points and sites differ in dimension");
   if (sites.rows() == 0 && points.rows() > 0) throw std::invalid_argument("zoomout: no sites to be nearest to");
-  const Eigen::VectorXd site_norms = sites.rowwise().squaredNorm();
   std::vector<int> nearest(static_cast<size_t>(points.rows()), -1);
-  constexpr Eigen::Index kBlock = 256;  // rows per product: a block of distances stays in a few MiB
-  const Eigen::Index blocks = (points.rows() + kBlock - 1) / kBlock;
+  if (points.rows() == 0) return nearest;
+  // |p - s|^2 = |s|^2 - 2 p.s + |p|^2; the last term does not change the argmin. The products are made
+  // in single precision (twice the throughput), and every site within the single-precision error bound
+  // of the best is then measured again in double: the answer is the double-precision argmin.
+  const Eigen::VectorXd site_norms = sites.rowwise().squaredNorm();
+  const Eigen::MatrixXf sites_f = sites.cast<float>();
+  const Eigen::VectorXf site_norms_f = site_norms.cast<float>();
+  const double largest_site = std::sqrt(site_norms.maxCoeff());
+  // |fl(v) - v| <= (k + 8) u (2 |p| |s| + |s|^2) for v = |s|^2 - 2 p.s in single precision (u = 2^-24);
+  // twice that either side of the best keeps every site that could beat it, with a factor 2 to spare.
+  const double bound_per_scale = 4.0 * static_cast<double>(sites.cols() + 8) * std::ldexp(1.0, -24);
+  // Rows per product: a block of products stays in a few MiB whatever the number of sites.
+  const Eigen::Index block_rows =
+      std::clamp<Eigen::Index>((Eigen::Index{1} << 20) / std::max<Eigen::Index>(sites.rows(), 1), 8, 256);
+  const Eigen::Index blocks = (points.rows() + block_rows - 1) / block_rows;
   // Its own task group: when this runs inside one of refine's parallel runs and another run throws (a
   // stop), the cancellation would otherwise skip blocks here and leave -1 in `nearest`.
   tbb::task_group_context own(tbb::task_group_context::isolated);
   tbb::parallel_for(
       Eigen::Index{0}, blocks,
       [&](Eigen::Index b) {
-        const Eigen::Index first = b * kBlock, rows = std::min(kBlock, points.rows() - first);
-        // |p - s|^2 = |s|^2 - 2 p.s + |p|^2; the last term does not change the argmin. Sites x points, so
-        // that each point's products are one contiguous column for the scan.
-        const Eigen::MatrixXd dots = sites * points.middleRows(first, rows).transpose();
+        const Eigen::Index first = b * block_rows, rows = std::min(block_rows, points.rows() - first);
+        // Sites x points, so that each point's products are one contiguous column for the scan.
+        const Eigen::MatrixXf dots = sites_f * points.middleRows(first, rows).cast<float>().transpose();
+        std::vector<Eigen::Index> close;
         for (Eigen::Index r = 0; r < rows; ++r) {
-          const double* col = dots.col(r).data();
-          Eigen::Index best = 0;
+          const float* col = dots.col(r).data();
+          float best_f = std::numeric_limits<float>::infinity();
+          for (Eigen::Index j = 0; j < sites.rows(); ++j) best_f = std::min(best_f, site_norms_f[j] - 2.0f * col[j]);
+          const auto point = points.row(first + r);
+          const double norm = point.norm();
+          const double slack = bound_per_scale * (2.0 * norm * largest_site + largest_site * largest_site);
+          const double within = static_cast<double>(best_f) + slack;
+          close.clear();
+          for (Eigen::Index j = 0; j < sites.rows(); ++j)
+            if (static_cast<double>(site_norms_f[j] - 2.0f * col[j]) <= within) close.push_back(j);
+          Eigen::Index best = close.empty() ? 0 : close.front();
           double best_value = std::numeric_limits<double>::infinity();
-          for (Eigen::Index j = 0; j < sites.rows(); ++j) {
-            const double value = site_norms[j] - 2.0 * col[j];
+          for (Eigen::Index j : close) {
+            const double value = site_norms[j] - 2.0 * sites.row(j).dot(point);
             if (value < best_value) {
               best_value = value;
               best = j;
@@ -188,38 +209,81 @@ Result refine(const Eigen::MatrixXd& phi_s, const Eigen::MatrixXd& phi_t,
   auto design_of = [&](int k) -> const Design& {
     return designs[static_cast<size_t>(std::lower_bound(sizes.begin(), sizes.end(), k) - sizes.begin())];
   };
+  // The runs advance together, one iteration each per pass. Two runs of the same schedule that reach
+  // the same point map at the same pass go on identically from there (each fit depends only on that
+  // map and the basis size), so the later one follows the earlier and is not computed again.
+  struct State {
+    std::vector<int> ks;
+    Eigen::MatrixXd c;
+    std::vector<int> from, to;  // the point map the last fit was made to
+    int leader = -1;            // the run this one follows, once their point maps met
+  };
+  std::vector<State> states(runs.size());
   tbb::parallel_for(size_t{0}, runs.size(), [&](size_t r) {
-    Run& run = runs[r];
-    const std::vector<int> s = sources_of(hypotheses[run.hypothesis]), t = targets_of(hypotheses[run.hypothesis]);
-    const std::vector<int> ks = schedule(run.first, options);
-    Eigen::MatrixXd c = fit_map(phi_s, phi_t, s, t, ks.front(), options.orthogonal);
-    for (size_t i = 1; i < ks.size(); ++i) {
+    const std::vector<VertexPair>& pairs = hypotheses[runs[r].hypothesis];
+    states[r].ks = schedule(runs[r].first, options);
+    states[r].c = fit_map(phi_s, phi_t, sources_of(pairs), targets_of(pairs), states[r].ks.front(), options.orthogonal);
+  });
+  std::vector<size_t> active;
+  for (size_t r = 0; r < runs.size(); ++r)
+    if (states[r].ks.size() > 1) active.push_back(r);
+  for (size_t i = 1; !active.empty(); ++i) {
+    tbb::parallel_for(size_t{0}, active.size(), [&](size_t a) {
       if (stop) stop();
+      Run& run = runs[active[a]];
+      State& st = states[active[a]];
       // Map the samples with the current map, then fit the next, larger one to that point map.
-      const int ki = ks[i - 1];
-      const Eigen::MatrixXd moved = sample_rows.leftCols(ki) * c;
-      std::vector<int> from = samples, to;
+      const int ki = st.ks[i - 1];
+      const Eigen::MatrixXd moved = sample_rows.leftCols(ki) * st.c;
+      st.from = samples;
+      st.to.clear();
       if (options.bijective) {
         const Nearest both = nearest_both_ways(moved, candidate_rows.leftCols(ki));
-        for (int n : both.of_points) to.push_back(candidates[n]);
+        for (int n : both.of_points) st.to.push_back(candidates[n]);
         for (size_t j = 0; j < both.of_sites.size(); ++j) {
-          from.push_back(samples[both.of_sites[j]]);
-          to.push_back(candidates[j]);
+          st.from.push_back(samples[both.of_sites[j]]);
+          st.to.push_back(candidates[j]);
         }
-        c = fit_map(phi_s, phi_t, from, to, ks[i], options.orthogonal);
+        st.c = fit_map(phi_s, phi_t, st.from, st.to, st.ks[i], options.orthogonal);
       } else {
-        for (int n : nearest_rows(moved, candidate_rows.leftCols(ki))) to.push_back(candidates[n]);
-        c = fitted(design_of(ks[i]), rows_of(phi_t, to, ks[i]), options.orthogonal);
+        for (int n : nearest_rows(moved, candidate_rows.leftCols(ki))) st.to.push_back(candidates[n]);
+        st.c = fitted(design_of(st.ks[i]), rows_of(phi_t, st.to, st.ks[i]), options.orthogonal);
       }
       ++run.iterations;
+    });
+    std::vector<size_t> leaders, next;
+    for (size_t r : active) {
+      State& st = states[r];
+      for (size_t l : leaders)
+        if (runs[l].first == runs[r].first && states[l].to == st.to && states[l].from == st.from) {
+          st.leader = static_cast<int>(l);
+          break;
+        }
+      if (st.leader >= 0) continue;
+      leaders.push_back(r);
+      if (i + 1 < st.ks.size()) next.push_back(r);
     }
-    const Eigen::MatrixXd moved = sample_rows * c;
+    active = std::move(next);
+  }
+  tbb::parallel_for(size_t{0}, runs.size(), [&](size_t r) {
+    if (states[r].leader >= 0) return;
+    Run& run = runs[r];
+    const Eigen::MatrixXd moved = sample_rows * states[r].c;
     const std::vector<int> nearest = nearest_rows(moved, candidate_rows);
     run.residual = mean_residual(moved, candidate_rows, nearest);
     for (int n : nearest) run.sample_targets.push_back(candidates[n]);
     if (options.admissible) run.admissible = options.admissible(run.sample_targets);
-    run.map = std::move(c);
+    run.map = std::move(states[r].c);
   });
+  // A follower ends where its leader ends (a leader follows no run).
+  for (size_t r = 0; r < runs.size(); ++r) {
+    if (states[r].leader < 0) continue;
+    const Run& lead = runs[static_cast<size_t>(states[r].leader)];
+    runs[r].residual = lead.residual;
+    runs[r].sample_targets = lead.sample_targets;
+    runs[r].admissible = lead.admissible;
+    runs[r].map = lead.map;
+  }
   Result result;
   result.admissible_found = std::any_of(runs.begin(), runs.end(), [](const Run& r) { return r.admissible; });
   double best = std::numeric_limits<double>::infinity();
