@@ -19,7 +19,9 @@
 #include <doctest/doctest.h>
 #include <Eigen/Geometry>
 
+#include <algorithm>
 #include <cmath>
+#include <limits>
 #include <filesystem>
 #include <fstream>
 #include <random>
@@ -289,6 +291,47 @@ TEST_CASE("pair_distances::measure: exact up to exact_within, beyond it estimate
   for (const auto& p : pairs) sum += oracle->between(p.source, p.target);
   CHECK(bounds.lower_sum <= sum * (1 + 1e-9));
   CHECK(bounds.upper_sum >= sum * (1 - 1e-9));
+}
+
+TEST_CASE("pair_distances::measure: pairs sharing a first vertex share a propagation, with the same distances") {
+  // As a dense map's error asks: many vertices sent to one image, each against its own true image.
+  const Surface s = procedural::creature({48, 20, 0.0, 0.0});
+  const auto oracle = geodesic::make_propagation_oracle(s, geodesic::Method::fmm);
+  std::mt19937 rng(5);
+  std::uniform_int_distribution<int> any(0, s.n_vertices() - 1);
+  std::vector<VertexPair> pairs;
+  for (int image = 0; image < 40; ++image) {
+    const int a = any(rng);
+    for (int j = 0; j < 1 + image % 7; ++j) pairs.push_back({a, any(rng)});
+    pairs.push_back({a, a});
+    pairs.push_back(pairs.back());  // a repeated pair
+  }
+  std::shuffle(pairs.begin(), pairs.end(), rng);
+  pair_distances::Options o;
+  o.exact_within = 0.3 * std::sqrt(s.area);
+  for (const auto& landmarks : {pair_distances::Landmarks{}, pair_distances::make_landmarks(*oracle, s.positions, 8)}) {
+    const auto r = pair_distances::measure(*oracle, landmarks, pairs, o);
+    for (size_t i = 0; i < pairs.size(); ++i) {
+      const double alone = landmarks.empty() ? oracle->between(pairs[i].source, pairs[i].target)
+                                             : oracle->between_within(pairs[i].source, pairs[i].target, o.exact_within);
+      if (!r.estimated[i]) CHECK(r.distances[i] == alone);  // bit for bit: the same propagation's values
+    }
+  }
+  // The propagator itself: one run to many targets gives each the value a run to it alone gives.
+  geodesic::Propagator propagator(s, geodesic::Method::fmm);
+  auto scratch = propagator.make_scratch();
+  std::vector<int> targets;
+  for (int j = 0; j < 25; ++j) targets.push_back(any(rng));
+  targets.push_back(targets.front());
+  for (const double within : {std::numeric_limits<double>::infinity(), 0.2 * std::sqrt(s.area)}) {
+    const auto together = propagator.distances_to(targets.back(), targets, scratch, within);
+    for (size_t j = 0; j < targets.size(); ++j)
+      CHECK(together[j] == propagator.distance(targets.back(), targets[j], scratch, within));
+  }
+  CHECK_THROWS_AS(propagator.distances_to(0, std::vector<int>{s.n_vertices()}, scratch), std::out_of_range);
+  // A refused call leaves the scratch clean for the next.
+  CHECK(propagator.distance(0, 0, scratch) == 0.0);
+  CHECK(std::all_of(scratch.goal.begin(), scratch.goal.end(), [](unsigned char g) { return g == 0; }));
 }
 
 TEST_CASE("zoomout::refine: with an orientation test, the admissible start wins even when it fits worse") {

@@ -18,6 +18,13 @@ double DistanceOracle::between_within(int a, int b, double within) const {
   return d <= within ? d : std::numeric_limits<double>::infinity();
 }
 
+std::vector<double> DistanceOracle::many_within(int a, std::span<const int> targets, double within) const {
+  std::vector<double> d;
+  d.reserve(targets.size());
+  for (int b : targets) d.push_back(between_within(a, b, within));
+  return d;
+}
+
 namespace {
 
 class PropagationOracle : public DistanceOracle {
@@ -35,6 +42,9 @@ class PropagationOracle : public DistanceOracle {
   double between(int a, int b) const override { return propagator_.distance(a, b, scratch_.local()); }
   double between_within(int a, int b, double within) const override {
     return propagator_.distance(a, b, scratch_.local(), within);
+  }
+  std::vector<double> many_within(int a, std::span<const int> targets, double within) const override {
+    return propagator_.distances_to(a, targets, scratch_.local(), within);
   }
   Method method() const override { return propagator_.method(); }
 

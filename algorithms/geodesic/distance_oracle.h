@@ -24,6 +24,8 @@ class DistanceOracle {
   virtual double between(int a, int b) const;
   // The same when it is at most `within`, else +inf (a propagation stops at that radius).
   virtual double between_within(int a, int b, double within) const;
+  // between_within(a, b, within) for each b of `targets`; a propagation reaches them all at once.
+  virtual std::vector<double> many_within(int a, std::span<const int> targets, double within) const;
   virtual Method method() const = 0;
 };
 

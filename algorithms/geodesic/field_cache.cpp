@@ -33,6 +33,10 @@ class FieldCache : public DistanceOracle {
   }
   void ball(int center, double radius, std::vector<Reached>& out) const override { inner_->ball(center, radius, out); }
   double between(int a, int b) const override { return inner_->between(a, b); }
+  double between_within(int a, int b, double within) const override { return inner_->between_within(a, b, within); }
+  std::vector<double> many_within(int a, std::span<const int> targets, double within) const override {
+    return inner_->many_within(a, targets, within);
+  }
   Method method() const override { return inner_->method(); }
 
  private:

@@ -299,6 +299,7 @@ Propagator::Scratch Propagator::make_scratch() const {
   s.distance.assign(n, kInf);
   s.state.assign(n, kUntouched);
   s.heap_pos.assign(n, -1);
+  s.goal.assign(n, 0);
   s.touched.reserve(std::min<size_t>(n, 4096));
   s.heap.reserve(std::min<size_t>(n, 4096));
   return s;
@@ -314,15 +315,32 @@ void Propagator::reset(Scratch& s) const {
   s.heap.clear();
 }
 
-void Propagator::run(std::span<const int> sources, double max_distance, int stop_at, Scratch& s,
+void Propagator::run(std::span<const int> sources, double max_distance, std::span<const int> stop_after, Scratch& s,
                      std::vector<Reached>* out) const {
   const int nv = surface_.n_vertices();
   const auto n = static_cast<size_t>(nv);
-  if (s.distance.size() != n || s.state.size() != n || s.heap_pos.size() != n)
+  if (s.distance.size() != n || s.state.size() != n || s.heap_pos.size() != n || s.goal.size() != n)
     throw std::invalid_argument("geodesic::Propagator: scratch was made for another surface");
   // Checked before anything is touched so that a throw leaves the scratch clean.
   for (int v : sources)
     if (v < 0 || v >= nv) throw std::out_of_range("geodesic::Propagator: source vertex " + std::to_string(v));
+  for (int v : stop_after)
+    if (v < 0 || v >= nv) throw std::out_of_range("geodesic::Propagator: target vertex " + std::to_string(v));
+  // The goals are marked for the run and cleared after it, however it ends.
+  unsigned char* goal = s.goal.data();
+  int pending = 0;
+  for (int v : stop_after)
+    if (!goal[v]) {
+      goal[v] = 1;
+      ++pending;
+    }
+  struct Unmark {
+    unsigned char* goal;
+    std::span<const int> vertices;
+    ~Unmark() {
+      for (int v : vertices) goal[v] = 0;
+    }
+  } unmark{goal, stop_after};
   double* dist = s.distance.data();
   unsigned char* state = s.state.data();
   auto& heap = s.heap;
@@ -344,7 +362,7 @@ void Propagator::run(std::span<const int> sources, double max_distance, int stop
     if (tx > max_distance) break;
     state[x] = kFinal;
     if (out) out->push_back({x, to_float(tx, max_distance)});
-    if (x == stop_at) break;
+    if (goal[x] && --pending == 0) break;
 
     if (!fmm) {
       for (int i = edge_offsets_[x], e = edge_offsets_[x + 1]; i < e; ++i) {
@@ -382,24 +400,31 @@ void Propagator::run(std::span<const int> sources, double max_distance, int stop
 
 void Propagator::propagate(std::span<const int> sources, double max_distance, Scratch& scratch,
                            std::vector<Reached>& out) const {
-  run(sources, max_distance, -1, scratch, &out);
+  run(sources, max_distance, {}, scratch, &out);
   for (int v : scratch.touched)
     if (scratch.state[v] != kFinal) out.push_back({v, to_float(scratch.distance[v], max_distance)});
   reset(scratch);
 }
 
 std::vector<double> Propagator::distances_from(std::span<const int> sources, Scratch& scratch) const {
-  run(sources, kInf, -1, scratch, nullptr);
+  run(sources, kInf, {}, scratch, nullptr);
   std::vector<double> result(scratch.distance);
   reset(scratch);
   return result;
 }
 
 double Propagator::distance(int a, int b, Scratch& scratch, double within) const {
-  if (b < 0 || b >= surface_.n_vertices()) throw std::out_of_range("geodesic::Propagator: target vertex");
+  const int targets[] = {b};
+  return distances_to(a, targets, scratch, within).front();
+}
+
+std::vector<double> Propagator::distances_to(int a, std::span<const int> targets, Scratch& scratch,
+                                             double within) const {
   const int sources[] = {a};
-  run(sources, within, b, scratch, nullptr);
-  const double d = scratch.state[b] == kFinal ? scratch.distance[b] : kInf;
+  run(sources, within, targets, scratch, nullptr);
+  std::vector<double> d;
+  d.reserve(targets.size());
+  for (int b : targets) d.push_back(scratch.state[b] == kFinal ? scratch.distance[b] : kInf);
   reset(scratch);
   return d;
 }

@@ -55,6 +55,7 @@ class Propagator {
     // heap and other per-run storage are implementation details
     std::vector<std::pair<double, int>> heap;  // (distance, vertex) of the trial vertices
     std::vector<int> heap_pos;                 // slot of each vertex in heap, -1 if none
+    std::vector<unsigned char> goal;           // 1 at the vertices a run stops after (all zero between runs)
   };
   Scratch make_scratch() const;
 
@@ -72,6 +73,11 @@ class Propagator {
   // Distance from a to b, stopping the propagation as soon as b is final, or (+inf) once the front
   // passes `within`.
   double distance(int a, int b, Scratch& scratch, double within = std::numeric_limits<double>::infinity()) const;
+
+  // Distances from a to each of `targets` (+inf beyond `within`), by one propagation that stops once
+  // all of them are final: the same values as distance(a, b) for each b, for the cost of the farthest.
+  std::vector<double> distances_to(int a, std::span<const int> targets, Scratch& scratch,
+                                   double within = std::numeric_limits<double>::infinity()) const;
 
   const Surface& surface() const { return surface_; }
   Method method() const { return method_; }
@@ -108,7 +114,7 @@ class Propagator {
   static Update make_edge(int c, double length);
   int across(int face, int p, int q) const;
   Split unfold(int face, int c, int a, int b, int max_steps) const;
-  void run(std::span<const int> sources, double max_distance, int stop_at, Scratch& scratch,
+  void run(std::span<const int> sources, double max_distance, std::span<const int> stop_after, Scratch& scratch,
            std::vector<Reached>* out) const;
   void reset(Scratch& scratch) const;
 

@@ -7,7 +7,9 @@
 // over landmarks L spread by farthest-point sampling. A pair whose lower bound is within `exact_within`
 // is measured by a propagation that stops at that radius; a pair beyond it (by the bound or by the
 // propagation) takes the middle of max(lower, exact_within) and the upper bound (flagged as estimated).
-// So every distance up to `exact_within` is exact, and the others are known to lie beyond it.
+// So every distance up to `exact_within` is exact, and the others are known to lie beyond it. Pairs that
+// share their first vertex (a dense map sends many vertices to one image: 28k to 13k on the cat) are
+// measured by one propagation from it, which stops once all of their second vertices are final.
 #pragma once
 
 #include "algorithms/geodesic/distance_oracle.h"
