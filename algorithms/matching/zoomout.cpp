@@ -106,19 +106,19 @@ std::vector<int> nearest_rows(const Eigen::MatrixXd& points, const Eigen::Matrix
       [&](Eigen::Index b) {
         const Eigen::Index first = b * block_rows, rows = std::min(block_rows, points.rows() - first);
         // Sites x points, so that each point's products are one contiguous column for the scan.
-        const Eigen::MatrixXf dots = sites_f * points.middleRows(first, rows).cast<float>().transpose();
+        Eigen::MatrixXf values = sites_f * points.middleRows(first, rows).cast<float>().transpose();
+        values.array() = (-2.0f * values.array()).colwise() + site_norms_f.array();
         std::vector<Eigen::Index> close;
         for (Eigen::Index r = 0; r < rows; ++r) {
-          const float* col = dots.col(r).data();
-          float best_f = std::numeric_limits<float>::infinity();
-          for (Eigen::Index j = 0; j < sites.rows(); ++j) best_f = std::min(best_f, site_norms_f[j] - 2.0f * col[j]);
+          const float* col = values.col(r).data();
+          const float best_f = values.col(r).minCoeff();
           const auto point = points.row(first + r);
           const double norm = point.norm();
           const double slack = bound_per_scale * (2.0 * norm * largest_site + largest_site * largest_site);
           const double within = static_cast<double>(best_f) + slack;
           close.clear();
           for (Eigen::Index j = 0; j < sites.rows(); ++j)
-            if (static_cast<double>(site_norms_f[j] - 2.0f * col[j]) <= within) close.push_back(j);
+            if (static_cast<double>(col[j]) <= within) close.push_back(j);
           Eigen::Index best = close.empty() ? 0 : close.front();
           double best_value = std::numeric_limits<double>::infinity();
           for (Eigen::Index j : close) {
