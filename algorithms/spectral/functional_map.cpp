@@ -97,12 +97,13 @@ struct KroneckerTerm {
 
 // n += the sum of the terms, block by block: each k x k block of the (k^2 x k^2) matrix is summed over
 // the terms in cache and written once, where a pass per term streamed the whole matrix each time.
+// Only the blocks on and below the diagonal: the symmetric matrix's Cholesky factor reads no other.
 void add_kronecker_sum(Eigen::MatrixXd& n, const std::vector<KroneckerTerm>& terms) {
   if (terms.empty()) return;
   const Eigen::Index k = terms.front().a.rows();
   tbb::parallel_for(Eigen::Index{0}, k, [&](Eigen::Index q) {
     Eigen::MatrixXd block(k, k);
-    for (Eigen::Index p = 0; p < k; ++p) {
+    for (Eigen::Index p = q; p < k; ++p) {
       block.setZero();
       bool any = false;
       for (const KroneckerTerm& t : terms) {
@@ -116,11 +117,12 @@ void add_kronecker_sum(Eigen::MatrixXd& n, const std::vector<KroneckerTerm>& ter
   });
 }
 
-// n += w kron(a, I): each k x k block is a multiple of the identity, so only its diagonal is touched.
+// n += w kron(a, I): each k x k block is a multiple of the identity, so only its diagonal is touched
+// (on and below the diagonal blocks, as add_kronecker_sum).
 void add_kronecker_identity(Eigen::MatrixXd& n, double w, const Eigen::MatrixXd& a) {
   const Eigen::Index k = a.rows();
   for (Eigen::Index p = 0; p < k; ++p)
-    for (Eigen::Index q = 0; q < k; ++q) {
+    for (Eigen::Index q = 0; q <= p; ++q) {
       const double s = w * a(p, q);
       if (s != 0) n.block(p * k, q * k, k, k).diagonal().array() += s;
     }
@@ -217,8 +219,8 @@ Result solve(const Prepared& s, const Prepared& t, const Options& o) {
   const std::vector<Eigen::MatrixXd>& orient_t = o.orientation > 0 ? t.orientation : none;
   // A ridge far below every term keeps the system definite when descriptors are too few or alike.
   normal.diagonal().array() += 1e-9 * normal.diagonal().mean() + 1e-12;
-  // Positive definite (the ridge): a blocked Cholesky factor.
-  const Eigen::VectorXd x = normal.llt().solve(rhs);
+  // Positive definite (the ridge): a blocked Cholesky factor, of the lower triangle (all that was filled).
+  const Eigen::VectorXd x = normal.selfadjointView<Eigen::Lower>().llt().solve(rhs);
   Result r;
   r.map = Eigen::Map<const Eigen::MatrixXd>(x.data(), k, k);
   r.descriptor_residual = (r.map * b - a).norm() / std::max(a.norm(), 1e-300);
