@@ -183,6 +183,14 @@ TEST_CASE("zoomout::nearest_rows tells sites apart that single precision cannot"
     CHECK(nearest[p] == best);
     CHECK(best == 2 * (p % 200) + (p % 2 == 0 ? 1 : 0));
   }
+  // Coordinates whose products overflow single precision: still the double-precision answer.
+  const Eigen::MatrixXd huge_sites = 1e25 * sites.topRows(40), huge_points = 1e25 * points.topRows(40);
+  const auto huge = zoomout::nearest_rows(huge_points, huge_sites);
+  for (Eigen::Index p = 0; p < huge_points.rows(); ++p) {
+    Eigen::Index best = 0;
+    (huge_sites.rowwise() - huge_points.row(p)).rowwise().squaredNorm().minCoeff(&best);
+    CHECK(huge[p] == best);
+  }
 }
 
 TEST_CASE("zoomout::nearest_rows agrees with brute force") {

@@ -117,8 +117,10 @@ std::vector<int> nearest_rows(const Eigen::MatrixXd& points, const Eigen::Matrix
           const double slack = bound_per_scale * (2.0 * norm * largest_site + largest_site * largest_site);
           const double within = static_cast<double>(best_f) + slack;
           close.clear();
+          // Not above, rather than at most: a product that overflowed single precision (NaN) is measured
+          // again too, and so is every site when the best itself did (coordinates beyond 1e19).
           for (Eigen::Index j = 0; j < sites.rows(); ++j)
-            if (static_cast<double>(col[j]) <= within) close.push_back(j);
+            if (!(static_cast<double>(col[j]) > within)) close.push_back(j);
           Eigen::Index best = close.empty() ? 0 : close.front();
           double best_value = std::numeric_limits<double>::infinity();
           for (Eigen::Index j : close) {
