@@ -62,8 +62,10 @@ Index::Index(const Eigen::MatrixXd& sites) : tree_(std::make_unique<Tree>()) {
   tree_->cloud.coords.resize(static_cast<size_t>(sites.size()));
   Eigen::Map<Eigen::Matrix<double, Eigen::Dynamic, Eigen::Dynamic, Eigen::RowMajor>>(
       tree_->cloud.coords.data(), sites.rows(), sites.cols()) = sites;
+  // Leaves of 8: on michael's dense read-out (52k sites, 40 dimensions) 3-6% faster than 16, and 64 or
+  // more much slower (docs/performance.md); the answers do not depend on it.
   tree_->tree = std::make_unique<kd_tree::Tree>(static_cast<int>(sites.cols()), tree_->cloud,
-                                                nanoflann::KDTreeSingleIndexAdaptorParams(16));
+                                                nanoflann::KDTreeSingleIndexAdaptorParams(8));
 }
 
 Index::~Index() = default;
