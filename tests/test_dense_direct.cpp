@@ -15,6 +15,7 @@
 #include "nodes/load.h"
 #include "nodes/types.h"
 #include "tests/node_runner.h"
+#include "tests/spectra_skip.h"
 
 #include <doctest/doctest.h>
 #include <Eigen/Geometry>
@@ -122,10 +123,7 @@ TEST_CASE("kd_tree::Index: the same nearest rows as brute force, in a high-dimen
 }
 
 TEST_CASE("functional_map: the wave kernel signature ignores rigid motion and is positive") {
-  if (!laplace::available()) {
-    MESSAGE("skipped: this build has no Spectra, which the Laplace-Beltrami basis needs");
-    return;
-  }
+  if (testing::skipped_without_spectra()) return;
   const Surface a = procedural::creature({32, 16, 0.0, 0.0});
   std::vector<Vec3> moved;
   const Eigen::Matrix3d rot = Eigen::AngleAxisd(0.7, Vec3(1, 2, 3).normalized()).toRotationMatrix();
@@ -178,10 +176,7 @@ TEST_CASE("functional_map::orientation_operator: the face-by-face integral of ph
 TEST_CASE(
     "functional_map::solve: the direct map of a symmetric creature onto its bent copy is the identity, the "
     "mirrored one its left-right symmetry") {
-  if (!laplace::available()) {
-    MESSAGE("skipped: this build has no Spectra, which the Laplace-Beltrami basis needs");
-    return;
-  }
+  if (testing::skipped_without_spectra()) return;
   procedural::CreatureOptions o{64, 28, 0.0, 0.0};
   o.symmetric = true;
   const Surface a = procedural::creature(o);
@@ -215,10 +210,7 @@ TEST_CASE(
 TEST_CASE(
     "intrinsic_symmetry::find: the refined symmetry of a symmetric creature stays its mirror image, and an "
     "unreflecting refinement is not kept") {
-  if (!laplace::available()) {
-    MESSAGE("skipped: this build has no Spectra, which the Laplace-Beltrami basis needs");
-    return;
-  }
+  if (testing::skipped_without_spectra()) return;
   procedural::CreatureOptions o{64, 28, 0.0, 0.0};
   o.symmetric = true;
   o.bend = 0.4;
@@ -335,10 +327,7 @@ TEST_CASE("pair_distances::measure: pairs sharing a first vertex share a propaga
 }
 
 TEST_CASE("zoomout::refine: with an orientation test, the admissible start wins even when it fits worse") {
-  if (!laplace::available()) {
-    MESSAGE("skipped: this build has no Spectra, which the Laplace-Beltrami basis needs");
-    return;
-  }
+  if (testing::skipped_without_spectra()) return;
   const Surface a = procedural::creature({48, 20, 0.0, 0.0});
   const Surface b = procedural::creature({48, 20, 0.8, 0.2});
   const auto ba = laplace::smallest_eigenpairs(a, 20), bb = laplace::smallest_eigenpairs(b, 20);
@@ -389,10 +378,7 @@ testing::SnippetRun run_symmetric(const std::string& sym_file, const std::string
 TEST_CASE(
     "zoomout node: on a left-right symmetric pair, direct gives the identity, mirrored the mirror image, the "
     "dense map covers every vertex once and is the same at 1 and 2 threads") {
-  if (!laplace::available()) {
-    MESSAGE("skipped: this build has no Spectra, which the Laplace-Beltrami basis needs");
-    return;
-  }
+  if (testing::skipped_without_spectra()) return;
   const auto dir = temp_dir("symmetric");
   const auto sym = dir / "creature.sym";
   {
@@ -430,10 +416,7 @@ TEST_CASE(
 }
 
 TEST_CASE("export_dense_map: header source,target, one row per source vertex in vertex order") {
-  if (!laplace::available()) {
-    MESSAGE("skipped: this build has no Spectra, which the Laplace-Beltrami basis needs");
-    return;
-  }
+  if (testing::skipped_without_spectra()) return;
   const auto dir = temp_dir("export");
   const std::string graph = testing::kSmallPairGraph +
                             "  lap_src:  {type: laplacian, in: {mesh: src.mesh}, params: {eigenpairs: 41}}\n"

@@ -7,6 +7,7 @@
 #include "algorithms/matching/zoomout.h"
 #include "nodes/types.h"
 #include "tests/node_runner.h"
+#include "tests/spectra_skip.h"
 
 #include <doctest/doctest.h>
 #include <oneapi/tbb/task_arena.h>
@@ -32,12 +33,6 @@ double hit_rate(const Surface& target, const std::vector<int>& queries, const st
   for (size_t i = 0; i < queries.size(); ++i)
     hits += (target.positions[images[i]] - target.positions[queries[i]]).norm() <= tolerance * std::sqrt(target.area);
   return queries.empty() ? 0.0 : static_cast<double>(hits) / queries.size();
-}
-
-bool skipped_without_spectra() {
-  if (laplace::available()) return false;
-  MESSAGE("skipped: this build has no Spectra, which the Laplace-Beltrami basis needs");
-  return true;
 }
 
 // A creature and its bent, twisted copy (vertex i corresponds to vertex i), with their bases.
@@ -100,7 +95,7 @@ TEST_CASE("laplace::cotangent_operator: symmetric, rows summing to 0, positive s
 }
 
 TEST_CASE("laplace::smallest_eigenpairs: a sphere's spectrum is l(l+1) with multiplicity 2l+1") {
-  if (skipped_without_spectra()) return;
+  if (testing::skipped_without_spectra()) return;
   const Surface s = primitives::icosphere(2.0, 4);  // 2562 vertices
   // 20 eigenpairs end inside the l = 4 cluster; ending at an exact multiplicity's edge (16) would let
   // Lanczos trade one of the l = 3 functions for an l = 4 one, which real shapes (no exact
@@ -121,7 +116,7 @@ TEST_CASE("laplace::smallest_eigenpairs: a sphere's spectrum is l(l+1) with mult
 }
 
 TEST_CASE("laplace::smallest_eigenpairs: the spectrum ignores rigid motion, scale and vertex order") {
-  if (skipped_without_spectra()) return;
+  if (testing::skipped_without_spectra()) return;
   const Surface s = procedural::creature({48, 20, 0.0, 0.0});
   const auto base = laplace::smallest_eigenpairs(s, 12);
 
@@ -145,7 +140,7 @@ TEST_CASE("laplace::smallest_eigenpairs: the spectrum ignores rigid motion, scal
 }
 
 TEST_CASE("laplace::smallest_eigenpairs: vertices in no face get zero rows, bad requests are refused") {
-  if (skipped_without_spectra()) return;
+  if (testing::skipped_without_spectra()) return;
   Surface s = primitives::icosphere(1.0, 2);
   std::vector<Vec3> positions = s.positions;
   positions.push_back(Vec3(5, 5, 5));  // in no face
@@ -227,7 +222,7 @@ TEST_CASE("zoomout::schedule counts up by step and ends at k_end") {
 }
 
 TEST_CASE("zoomout::refine recovers the identity between a creature and its bent copy from a corrupted map") {
-  if (skipped_without_spectra()) return;
+  if (testing::skipped_without_spectra()) return;
   const BentPair pair;
   const Surface &a = pair.a, &b = pair.b;
   const laplace::Basis &ba = pair.ba, &bb = pair.bb;
@@ -264,7 +259,7 @@ TEST_CASE("zoomout::refine recovers the identity between a creature and its bent
 }
 
 TEST_CASE("zoomout::refine: the bijective fit recovers the identity too") {
-  if (skipped_without_spectra()) return;
+  if (testing::skipped_without_spectra()) return;
   const BentPair pair;
   const Surface &a = pair.a, &b = pair.b;
   const laplace::Basis &ba = pair.ba, &bb = pair.bb;
@@ -290,7 +285,7 @@ TEST_CASE("zoomout::refine: the bijective fit recovers the identity too") {
 }
 
 TEST_CASE("zoomout::refine: of two starting maps, the run from the better one wins") {
-  if (skipped_without_spectra()) return;
+  if (testing::skipped_without_spectra()) return;
   const BentPair pair;
   const TwoStarts t(pair, 5);
   zoomout::Options o;
@@ -304,7 +299,7 @@ TEST_CASE("zoomout::refine: of two starting maps, the run from the better one wi
 
 TEST_CASE(
     "zoomout::refine: the runs go in parallel, yet the result is the same at any thread count, a stop ends them") {
-  if (skipped_without_spectra()) return;
+  if (testing::skipped_without_spectra()) return;
   const BentPair pair;
   const TwoStarts t(pair, 11);
   const auto &noise = t.noise, &near = t.near;
@@ -369,7 +364,7 @@ TEST_CASE("zoomout::refine validates its input") {
 }
 
 TEST_CASE("laplacian and zoomout nodes: through the engine, zoomout improves the procedural pair's match") {
-  if (skipped_without_spectra()) return;
+  if (testing::skipped_without_spectra()) return;
   const std::string graph = testing::kSmallPairGraph + zoomout_nodes("match.hypotheses");
   auto run = testing::run_snippet(graph);
   REQUIRE_MESSAGE(run.result.ok, run.result.error);
@@ -386,7 +381,7 @@ TEST_CASE("laplacian and zoomout nodes: through the engine, zoomout improves the
 }
 
 TEST_CASE("alternatives node: two maps as hypotheses, zoomout placing the first one's vertices") {
-  if (skipped_without_spectra()) return;
+  if (testing::skipped_without_spectra()) return;
   const std::string graph =
       testing::kSmallPairGraph +
       "  shuffled: {type: alternatives, in: {first: match.correspondences, second: match.correspondences}}\n" +
