@@ -217,7 +217,7 @@ Result refine(const Eigen::MatrixXd& phi_s, const Eigen::MatrixXd& phi_t,
   struct State {
     std::vector<int> ks;
     Eigen::MatrixXd c;
-    std::vector<int> from, to;  // the point map the last fit was made to
+    std::vector<int> from, to;  // the point map the last fit was made to (`from` empty: the samples)
     int leader = -1;            // the run this one follows, once their point maps met
   };
   std::vector<State> states(runs.size());
@@ -237,9 +237,9 @@ Result refine(const Eigen::MatrixXd& phi_s, const Eigen::MatrixXd& phi_t,
       // Map the samples with the current map, then fit the next, larger one to that point map.
       const int ki = st.ks[i - 1];
       const Eigen::MatrixXd moved = sample_rows.leftCols(ki) * st.c;
-      st.from = samples;
       st.to.clear();
       if (options.bijective) {
+        st.from = samples;
         const Nearest both = nearest_both_ways(moved, candidate_rows.leftCols(ki));
         for (int n : both.of_points) st.to.push_back(candidates[n]);
         for (size_t j = 0; j < both.of_sites.size(); ++j) {
