@@ -1,6 +1,7 @@
 // Mesh loading: files that work keep every vertex in order; broken files are refused with the file
 // and the problem named.
 #include "algorithms/io/mesh_io.h"
+#include "algorithms/geometry/edge_faces.h"
 #include "node_runner.h"
 #include "process.h"
 
@@ -125,6 +126,36 @@ TEST_CASE("broken files are refused with the file and the problem") {
   }
   CHECK(refusal(scratch_dir() / "missing.off").find("no such file") != std::string::npos);
   CHECK(refusal(scratch_dir()).find("is a directory") != std::string::npos);
+}
+
+TEST_CASE("edge table: each undirected edge's faces, in the order a map keyed by the edge gives") {
+  // A fan with a boundary, an edge shared by three faces, a face listed twice and one turned the other way.
+  const std::vector<Face> faces = {{0, 1, 2}, {0, 2, 3}, {0, 3, 4}, {2, 1, 5}, {1, 2, 6},
+                                   {0, 2, 3}, {3, 2, 0}, {7, 4, 3}, {4, 7, 8}};
+  std::map<std::pair<int, int>, std::vector<std::pair<int, bool>>> expected;
+  for (int f = 0; f < static_cast<int>(faces.size()); ++f)
+    for (int k = 0; k < 3; ++k) {
+      const int a = faces[f][k], b = faces[f][(k + 1) % 3];
+      expected[{std::min(a, b), std::max(a, b)}].push_back({f, a < b});
+    }
+  for (int n_vertices : {0, 9, 20}) {
+    const edge_faces::Table t = edge_faces::build(faces, n_vertices);
+    REQUIRE(t.n_edges() == static_cast<int>(expected.size()));
+    int e = 0;
+    for (const auto& [edge, uses] : expected) {
+      CHECK(t.edges[e] == edge);
+      REQUIRE(t.uses(e) == static_cast<int>(uses.size()));
+      for (int i = 0; i < t.uses(e); ++i) {
+        CHECK(t.face[t.offsets[e] + i] == uses[i].first);
+        CHECK(static_cast<bool>(t.forward[t.offsets[e] + i]) == uses[i].second);
+      }
+      CHECK(t.find(edge.first, edge.second) == e);
+      CHECK(t.find(edge.second, edge.first) == e);
+      ++e;
+    }
+    CHECK(t.find(5, 8) == -1);
+    CHECK(t.find(0, 100) == -1);
+  }
 }
 
 TEST_CASE("topology: components, boundaries and orientation are counted") {

@@ -1,5 +1,7 @@
 #include "algorithms/io/mesh_io.h"
 
+#include "algorithms/geometry/edge_faces.h"
+
 #include "algorithms/io/off_reader.h"
 #include "algorithms/io/openmesh_messages.h"
 #include "algorithms/io/ply_reader.h"
@@ -13,7 +15,6 @@
 #include <cmath>
 #include <filesystem>
 #include <fstream>
-#include <map>
 #include <mutex>
 #include <numeric>
 #include <sstream>
@@ -396,20 +397,16 @@ Topology analyze(const Surface& s) {
       ++t.components;
   }
 
-  // Edge uses: count faces per undirected edge and how they traverse it.
-  std::map<std::pair<int, int>, std::pair<int, int>> edges;  // (a<b) -> (faces, forward traversals)
-  for (const Face& f : s.faces)
-    for (int k = 0; k < 3; ++k) {
-      int a = f[k], b = f[(k + 1) % 3];
-      auto& e = edges[{std::min(a, b), std::max(a, b)}];
-      ++e.first;
-      if (a < b) ++e.second;
-    }
+  // Edge uses: how many faces have each undirected edge and how they traverse it.
+  const edge_faces::Table table = edge_faces::build(s.faces, nv);
   std::vector<std::pair<int, int>> boundary;
-  for (const auto& [key, e] : edges) {
-    if (e.first == 1) boundary.push_back(key);
-    if (e.first > 2) ++t.nonmanifold_edges;
-    if (e.first == 2 && e.second != 1) ++t.inconsistent_edges;
+  for (int e = 0; e < table.n_edges(); ++e) {
+    const int uses = table.uses(e);
+    int forward = 0;
+    for (int i = table.offsets[e]; i < table.offsets[e + 1]; ++i) forward += table.forward[i];
+    if (uses == 1) boundary.push_back(table.edges[e]);
+    if (uses > 2) ++t.nonmanifold_edges;
+    if (uses == 2 && forward != 1) ++t.inconsistent_edges;
   }
   t.boundary_edges = static_cast<int>(boundary.size());
   // Boundary loops: components of the boundary-edge graph.
@@ -431,13 +428,8 @@ Topology analyze(const Surface& s) {
 
 int orient_consistently(std::vector<Face>& faces) {
   const int nf = static_cast<int>(faces.size());
-  // Faces around each undirected edge.
-  std::map<std::pair<int, int>, std::vector<int>> edge_faces;
-  for (int f = 0; f < nf; ++f)
-    for (int k = 0; k < 3; ++k) {
-      int a = faces[f][k], b = faces[f][(k + 1) % 3];
-      edge_faces[{std::min(a, b), std::max(a, b)}].push_back(f);
-    }
+  // Faces around each undirected edge (a flip below turns a face, it keeps its edges).
+  const edge_faces::Table table = edge_faces::build(faces);
   auto has_directed = [&](int f, int a, int b) {
     for (int k = 0; k < 3; ++k)
       if (faces[f][k] == a && faces[f][(k + 1) % 3] == b) return true;
@@ -454,8 +446,9 @@ int orient_consistently(std::vector<Face>& faces) {
       int f = queue[q];
       for (int k = 0; k < 3; ++k) {
         int a = faces[f][k], b = faces[f][(k + 1) % 3];
-        const auto& around = edge_faces[{std::min(a, b), std::max(a, b)}];
-        if (around.size() != 2) continue;  // only manifold edges say how a neighbour should turn
+        const int e = table.find(a, b);
+        if (e < 0 || table.uses(e) != 2) continue;  // only manifold edges say how a neighbour should turn
+        const int* around = table.face.data() + table.offsets[e];
         int g = around[0] == f ? around[1] : around[0];
         if (seen[g]) continue;
         seen[g] = 1;
