@@ -138,12 +138,12 @@ Propagator::Update Propagator::make_update(int c, int y, double xx, double xy, d
   u.to = c;
   u.other = y;
   u.length = std::sqrt(xx);
-  u.k1 = (q01 + q11) * inv_a;
-  u.k2 = u.k1 * u.k1 - q11 * inv_a;
+  u.s1 = q01 + q11;
+  const double k1 = u.s1 * inv_a;
+  u.k2 = k1 * k1 - q11 * inv_a;
   u.k3 = inv_a;
   u.s0 = q00 + q01;
   u.q01 = q01;
-  u.s1 = q01 + q11;
   u.q11 = q11;
   return u;
 }
@@ -384,7 +384,7 @@ void Propagator::run(std::span<const int> sources, double max_distance, std::spa
         // root; du <= 0 because other became final first. Branch-free: these tests are unpredictable.
         const double du = dist[u.other] - tx;
         const double disc = u.k2 * du * du + u.k3;
-        const double t = u.k1 * du + std::sqrt(std::max(disc, 0.0));
+        const double t = (u.s1 * u.k3) * du + std::sqrt(std::max(disc, 0.0));
         // t >= 0 keeps the accepted order monotone; upwind: the characteristic reaching C comes from
         // inside the triangle, i.e. non-negative coefficients on C->x and C->other.
         const bool ok = (disc >= 0.0) & (t >= 0.0) & (u.s0 * t >= u.q01 * du) & (u.s1 * t >= u.q11 * du);

@@ -91,12 +91,13 @@ class Propagator {
   };
   // When `from` becomes final, `to` is updated along the (possibly virtual) edge of length
   // `length` and, if `other` >= 0 is final too, from the triangle (from, other, to). The other
-  // fields are the triangle's precomputed coefficients (see make_update).
+  // fields are the triangle's precomputed coefficients (see make_update); k1 = s1 k3 is formed where
+  // it is used, which keeps a record at 64 bytes (fast marching waits on these records).
   struct Update {
     int to = -1;
     int other = -1;
     double length = 0.0;
-    double k1 = 0.0, k2 = 0.0, k3 = 0.0;
+    double k2 = 0.0, k3 = 0.0;
     double s0 = 0.0, q01 = 0.0, s1 = 0.0, q11 = 0.0;
   };
 
