@@ -19,6 +19,7 @@
 #include <oneapi/tbb/parallel_invoke.h>
 
 #include <algorithm>
+#include <cmath>
 #include <optional>
 
 namespace isoring::nodes {
@@ -97,6 +98,19 @@ NodeType zoomout_node_type() {
                  "a run counts for the direction when its mean orientation vote (+1 direct, -1 mirrored) is beyond "
                  "this on that side; maps mixing a direct and a mirrored part vote near 0",
                  0.0, 1.0),
+      real_param("orientation_term", 0.01,
+                 "weight per sample of Ren et al.'s orientation term in the fits up to orientation_term_k functions, "
+                 "each run on the side its first point map votes for, so that no run ends direct on one part and "
+                 "mirrored on another (0: the plain fits; bijective fits are plain too)",
+                 0.0),
+      int_param("orientation_term_k", 24,
+                "the fits in at most this many functions carry the orientation term (at most fmap_k; each size costs "
+                "a Cholesky factor of (k^2 x k^2) per side)",
+                1, 40),
+      real_param("vote_weight", 1.0,
+                 "runs are ranked by their residual less this times their orientation vote on the asked-for side "
+                 "(its size for either): of two maps that fit alike, the one oriented more clearly wins",
+                 0.0),
       int_param("dense_k", 40,
                 "target functions the final map is read in, for the dense map and the placed matches (at most k_end)",
                 1),
@@ -227,7 +241,9 @@ NodeType zoomout_node_type() {
     functional_map::Options fo;
     fo.k = static_cast<int>(p.integer("fmap_k"));
     if (!trusted) fo.orientation = 0;
-    const bool want_fmaps = p.boolean("descriptor_start") || (p.boolean("flipped_starts") && trusted);
+    const bool orientation_term = trusted && p.real("orientation_term") > 0;
+    const bool want_fmaps =
+        p.boolean("descriptor_start") || (p.boolean("flipped_starts") && trusted) || orientation_term;
     if (want_fmaps && fo.k + 1 > k_have) {
       // The default suits the paper graph's 60 eigenpairs; a smaller basis takes what it has.
       if (k_have < 3)
@@ -311,6 +327,18 @@ NodeType zoomout_node_type() {
     if (direction != Direction::either)
       o.admissible = [&, want, margin](const std::vector<int>& t) { return want * votes.mean_vote(t) > margin; };
 
+    if (orientation_term) {
+      o.orientation.source = &source_prepared.orientation;
+      o.orientation.target = &target_prepared.orientation;
+      o.orientation.weight = p.real("orientation_term");
+      o.orientation.max_k = std::min(static_cast<int>(p.integer("orientation_term_k")), fo.k);
+      o.orientation.vote = [&](const std::vector<int>& t) { return votes.mean_vote(t); };
+    }
+    if (const double weight = p.real("vote_weight"); weight > 0)
+      o.preference = [&, weight, direction](const std::vector<int>& t) {
+        const double v = votes.mean_vote(t);
+        return weight * (direction == Direction::either ? std::abs(v) : direction == Direction::direct ? v : -v);
+      };
     const auto runs = zoomout_starts::runs_of(starts, o);
     // Every source vertex is a query: the dense map; the first hypothesis's sources are the sparse one.
     std::vector<int> every(static_cast<size_t>(ss.n_vertices()));
@@ -332,7 +360,7 @@ NodeType zoomout_node_type() {
         ctx.info(fmt::format("second round: {} mirrored runs composed with either symmetry; best residual {:.3f}{}",
                              twins.size() / 2, r2.residual,
                              r2.admissible_found ? "" : " (none on the asked-for side)"));
-        if (r2.admissible_found && (!r.admissible_found || r2.residual < r.residual)) {
+        if (r2.admissible_found && (!r.admissible_found || r2.score < r.score)) {
           r2.iterations += r.iterations;
           r2.start_residuals.insert(r2.start_residuals.begin(), r.start_residuals.begin(), r.start_residuals.end());
           r = std::move(r2);

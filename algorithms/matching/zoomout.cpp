@@ -1,7 +1,9 @@
 #include "algorithms/matching/zoomout.h"
 
 #include "algorithms/geometry/kd_tree.h"
+#include "algorithms/spectral/commuting_normal.h"
 
+#include <Eigen/Cholesky>
 #include <Eigen/QR>
 #include <Eigen/SVD>
 #include <oneapi/tbb/parallel_for.h>
@@ -25,13 +27,16 @@ Eigen::MatrixXd rows_of(const Eigen::MatrixXd& m, const std::vector<int>& rows, 
 
 using Design = Eigen::ColPivHouseholderQR<Eigen::MatrixXd>;
 
-// C from a factored design matrix and the target rows; the nearest orthogonal matrix (Procrustes: U V^T
-// of the SVD) when asked.
-Eigen::MatrixXd fitted(const Design& design, const Eigen::MatrixXd& target_rows, bool orthogonal) {
-  Eigen::MatrixXd c = design.solve(target_rows);
+// The nearest orthogonal matrix (Procrustes: U V^T of the SVD) when asked, else c itself.
+Eigen::MatrixXd orthogonalised(Eigen::MatrixXd c, bool orthogonal) {
   if (!orthogonal) return c;
   Eigen::BDCSVD<Eigen::MatrixXd> svd(c, Eigen::ComputeFullU | Eigen::ComputeFullV);
   return svd.matrixU() * svd.matrixV().transpose();
+}
+
+// C from a factored design matrix and the target rows, orthogonalised when asked.
+Eigen::MatrixXd fitted(const Design& design, const Eigen::MatrixXd& target_rows, bool orthogonal) {
+  return orthogonalised(design.solve(target_rows), orthogonal);
 }
 
 // C fitted to pairs (s_i, t_i) in the first k basis functions: PhiS(s_i) C ~ PhiT(t_i). The source rows
@@ -208,6 +213,43 @@ Result refine(const Eigen::MatrixXd& phi_s, const Eigen::MatrixXd& phi_t,
   sizes.erase(std::unique(sizes.begin(), sizes.end()), sizes.end());
   std::vector<Design> designs(sizes.size());
   tbb::parallel_for(size_t{0}, sizes.size(), [&](size_t i) { designs[i].compute(sample_rows.leftCols(sizes[i])); });
+  // With the orientation term, a fit at a basis size up to max_k solves its normal equations: one
+  // Cholesky factor per size and side, shared by the runs as the designs are.
+  const Options::OrientationTerm& ot = options.orientation;
+  const bool oriented = ot.weight > 0 && ot.source && ot.target && !ot.source->empty() && ot.vote && !options.bijective;
+  if (oriented) {
+    if (ot.source->size() != ot.target->size())
+      throw std::invalid_argument("zoomout: the source and the target have different numbers of orientation operators");
+    for (const auto* ops : {ot.source, ot.target})
+      for (const Eigen::MatrixXd& m : *ops)
+        if (m.rows() < std::min(ot.max_k, k) || m.cols() != m.rows())
+          throw std::invalid_argument("zoomout: an orientation operator is smaller than max_k");
+  }
+  std::vector<Eigen::LLT<Eigen::MatrixXd>> oriented_normal[2];  // [side: direct, mirrored][size]
+  if (oriented) {
+    for (auto& side : oriented_normal) side.resize(sizes.size());
+    tbb::parallel_for(size_t{0}, 2 * sizes.size(), [&](size_t job) {
+      const size_t i = job / 2;
+      const int kk = sizes[i];
+      if (kk > ot.max_k) return;
+      const int sign = job % 2 == 0 ? 1 : -1;
+      const double w = ot.weight * static_cast<double>(samples.size());
+      std::vector<commuting_normal::Term> terms;
+      for (size_t f = 0; f < ot.source->size(); ++f)
+        terms.push_back({w, (*ot.source)[f].topLeftCorner(kk, kk), (*ot.target)[f].topLeftCorner(kk, kk), sign});
+      const auto a = sample_rows.leftCols(kk);
+      Eigen::MatrixXd normal = Eigen::MatrixXd::Zero(kk * kk, kk * kk);
+      commuting_normal::add(normal, a.transpose() * a, Eigen::MatrixXd::Zero(kk, kk), terms);
+      oriented_normal[job % 2][i].compute(normal);  // LLT reads the lower triangle
+    });
+  }
+  auto oriented_fit = [&](int kk, int sign, const Eigen::MatrixXd& target_rows) {
+    const size_t i = static_cast<size_t>(std::lower_bound(sizes.begin(), sizes.end(), kk) - sizes.begin());
+    const Eigen::MatrixXd rhs = sample_rows.leftCols(kk).transpose() * target_rows;
+    const Eigen::VectorXd x =
+        oriented_normal[sign > 0 ? 0 : 1][i].solve(Eigen::Map<const Eigen::VectorXd>(rhs.data(), rhs.size()));
+    return orthogonalised(Eigen::Map<const Eigen::MatrixXd>(x.data(), kk, kk), options.orthogonal);
+  };
   auto design_of = [&](int k) -> const Design& {
     return designs[static_cast<size_t>(std::lower_bound(sizes.begin(), sizes.end(), k) - sizes.begin())];
   };
@@ -219,6 +261,7 @@ Result refine(const Eigen::MatrixXd& phi_s, const Eigen::MatrixXd& phi_t,
     Eigen::MatrixXd c;
     std::vector<int> from, to;  // the point map the last fit was made to (`from` empty: the samples)
     int leader = -1;            // the run this one follows, once their point maps met
+    int side = 0;               // the orientation term's sign, from the first point map (0: not yet)
   };
   std::vector<State> states(runs.size());
   tbb::parallel_for(size_t{0}, runs.size(), [&](size_t r) {
@@ -249,7 +292,12 @@ Result refine(const Eigen::MatrixXd& phi_s, const Eigen::MatrixXd& phi_t,
         st.c = fit_map(phi_s, phi_t, st.from, st.to, st.ks[i], options.orthogonal);
       } else {
         for (int n : nearest_rows(moved, candidate_rows.leftCols(ki))) st.to.push_back(candidates[n]);
-        st.c = fitted(design_of(st.ks[i]), rows_of(phi_t, st.to, st.ks[i]), options.orthogonal);
+        if (oriented && st.ks[i] <= ot.max_k) {
+          if (st.side == 0) st.side = ot.vote(st.to) >= 0 ? 1 : -1;
+          st.c = oriented_fit(st.ks[i], st.side, rows_of(phi_t, st.to, st.ks[i]));
+        } else {
+          st.c = fitted(design_of(st.ks[i]), rows_of(phi_t, st.to, st.ks[i]), options.orthogonal);
+        }
       }
       ++run.iterations;
     });
@@ -257,7 +305,8 @@ Result refine(const Eigen::MatrixXd& phi_s, const Eigen::MatrixXd& phi_t,
     for (size_t r : active) {
       State& st = states[r];
       for (size_t l : leaders)
-        if (runs[l].first == runs[r].first && states[l].to == st.to && states[l].from == st.from) {
+        if (runs[l].first == runs[r].first && states[l].side == st.side && states[l].to == st.to &&
+            states[l].from == st.from) {
           st.leader = static_cast<int>(l);
           break;
         }
@@ -294,8 +343,10 @@ Result refine(const Eigen::MatrixXd& phi_s, const Eigen::MatrixXd& phi_t,
     result.start_residuals.push_back(run.residual);
     result.start_hypothesis.push_back(static_cast<int>(run.hypothesis));
     result.start_sample_targets.push_back(run.sample_targets);
-    if ((run.admissible || !result.admissible_found) && run.residual < best) {
-      best = run.residual;
+    const double score = options.preference ? run.residual - options.preference(run.sample_targets) : run.residual;
+    if ((run.admissible || !result.admissible_found) && score < best) {
+      best = score;
+      result.score = score;
       result.residual = run.residual;
       result.winning_start = run.first;
       result.winning_hypothesis = static_cast<int>(run.hypothesis);

@@ -8,7 +8,12 @@
 // Several runs are made, from each given map (hypothesis) and each first basis size k_start,
 // k_start + 2, ..., and the one whose final map fits best (the lowest mean embedding residual over the
 // samples) wins.
-// Only intrinsic quantities enter, so a map and its left-right mirror are refined alike.
+// Only intrinsic quantities enter the plain fits, so a map and its left-right mirror are refined alike,
+// and so are maps that are direct on one part and mirrored on another (an arm turned over about its own
+// axis fits about as well as the right one). With `orientation`, the fits up to a basis size also carry
+// Ren, Poulenard, Wonka and Ovsjanikov's (2018) orientation term, sum_f ||O_S^f C - s C O_T^f||^2, each
+// run on the side (s) its first point map votes for: a run is then pushed towards one orientation
+// everywhere.
 #pragma once
 
 #include "algorithms/geometry/vertex_pair.h"
@@ -32,6 +37,21 @@ struct Options {
   // When set, the winner is the best-fitting run whose final map of the samples (one target vertex per
   // sample) it accepts, such as a map of the asked-for orientation; the best of all when it accepts none.
   std::function<bool(const std::vector<int>& sample_targets)> admissible;
+  // When set, runs are ranked by their residual minus this (of their final map of the samples), not by
+  // the residual alone.
+  std::function<double(const std::vector<int>& sample_targets)> preference;
+  struct OrientationTerm {
+    // The source's and the target's orientation operators in their bases (functional_map.h), pairwise;
+    // each at least max_k x max_k (its top-left block is the operator in fewer functions).
+    const std::vector<Eigen::MatrixXd>* source = nullptr;
+    const std::vector<Eigen::MatrixXd>* target = nullptr;
+    double weight = 0;  // per sample (the fit's own normal matrix grows with the samples); 0: no term.
+                        // Not with `bijective`, whose fits are plain.
+    int max_k = 0;      // the fits in at most this many functions carry the term
+    // The side of each run's term: +1 where its first point map (one target vertex per sample) votes
+    // >= 0, else -1.
+    std::function<double(const std::vector<int>& sample_targets)> vote;
+  } orientation;
 };
 
 struct Result {
@@ -43,7 +63,8 @@ struct Result {
   // Mean || PhiS(s) C - PhiT(t(s)) || over the samples in the final basis, one per run and the winner's.
   std::vector<double> start_residuals;
   double residual = 0;
-  std::vector<int> start_hypothesis;                   // per run, the hypothesis it started from
+  double score = 0;                   // the winner's ranking: its residual, less its preference when one is set
+  std::vector<int> start_hypothesis;  // per run, the hypothesis it started from
   std::vector<std::vector<int>> start_sample_targets;  // per run, its final map of the samples
   bool admissible_found = true;                        // false: no run was admissible, the best of all won
   std::vector<int> sample_targets;                     // the winner's final map of the samples (target vertex ids)

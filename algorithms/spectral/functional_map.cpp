@@ -1,6 +1,7 @@
 #include "algorithms/spectral/functional_map.h"
 
 #include "algorithms/geometry/kd_tree.h"
+#include "algorithms/spectral/commuting_normal.h"
 #include "algorithms/matching/zoomout.h"
 
 #include <Eigen/Cholesky>
@@ -89,45 +90,6 @@ Eigen::MatrixXd orientation_operator(const Surface& surface, const Eigen::Matrix
 
 namespace {
 
-// One term w kron(a, b) of the normal matrix, for the column-major vec of a k x k unknown.
-struct KroneckerTerm {
-  double w;
-  Eigen::MatrixXd a, b;
-};
-
-// n += the sum of the terms, block by block: each k x k block of the (k^2 x k^2) matrix is summed over
-// the terms in cache and written once, where a pass per term streamed the whole matrix each time.
-// Only the blocks on and below the diagonal: the symmetric matrix's Cholesky factor reads no other.
-void add_kronecker_sum(Eigen::MatrixXd& n, const std::vector<KroneckerTerm>& terms) {
-  if (terms.empty()) return;
-  const Eigen::Index k = terms.front().a.rows();
-  tbb::parallel_for(Eigen::Index{0}, k, [&](Eigen::Index q) {
-    Eigen::MatrixXd block(k, k);
-    for (Eigen::Index p = q; p < k; ++p) {
-      block.setZero();
-      bool any = false;
-      for (const KroneckerTerm& t : terms) {
-        const double s = t.w * t.a(p, q);
-        if (s == 0) continue;
-        block += s * t.b;
-        any = true;
-      }
-      if (any) n.block(p * k, q * k, k, k) += block;
-    }
-  });
-}
-
-// n += w kron(a, I): each k x k block is a multiple of the identity, so only its diagonal is touched
-// (on and below the diagonal blocks, as add_kronecker_sum).
-void add_kronecker_identity(Eigen::MatrixXd& n, double w, const Eigen::MatrixXd& a) {
-  const Eigen::Index k = a.rows();
-  for (Eigen::Index p = 0; p < k; ++p)
-    for (Eigen::Index q = 0; q <= p; ++q) {
-      const double s = w * a(p, q);
-      if (s != 0) n.block(p * k, q * k, k, k).diagonal().array() += s;
-    }
-}
-
 // Descriptors normalised to unit norm under the mass, so that no energy band outweighs the others.
 Eigen::MatrixXd normalised(Eigen::MatrixXd d, const Eigen::VectorXd& mass) {
   for (Eigen::Index j = 0; j < d.cols(); ++j) {
@@ -178,7 +140,6 @@ Result solve(const Prepared& s, const Prepared& t, const Options& o) {
        (s.orientation.size() != s.multiplication.size() || t.orientation.size() != s.multiplication.size())))
     throw std::invalid_argument("functional map: the shapes were prepared with other options");
   const Eigen::Index k = o.k, kk = k * k;
-  const Eigen::MatrixXd id = Eigen::MatrixXd::Identity(k, k);
   Eigen::MatrixXd normal = Eigen::MatrixXd::Zero(kk, kk);
   Eigen::VectorXd rhs = Eigen::VectorXd::Zero(kk);
 
@@ -196,24 +157,13 @@ Result solve(const Prepared& s, const Prepared& t, const Options& o) {
       normal(i + j * k, i + j * k) += o.laplacian * d * d;
     }
 
-  // ||P C - sign C Q||^2 = vec(C)^T [I x P^T P + Q Q^T x I - sign (Q^T x P^T + Q x P)] vec(C). The
-  // I x . and . x I parts of all operators add up before they enter the matrix.
-  Eigen::MatrixXd left = Eigen::MatrixXd::Zero(k, k), right = b * b.transpose();
-  std::vector<KroneckerTerm> terms;
-  auto add_operator = [&](double w, const Eigen::MatrixXd& p, const Eigen::MatrixXd& q, int sign) {
-    if (w <= 0) return;
-    left += w * (p.transpose() * p);
-    right += w * (q * q.transpose());
-    terms.push_back({-w * sign, q.transpose(), p.transpose()});
-    terms.push_back({-w * sign, q, p});
-  };
+  // The operators' commutativity terms, and the descriptors' fit as C (B B^T) = A B^T.
+  std::vector<commuting_normal::Term> terms;
   for (size_t i = 0; i < s.multiplication.size(); ++i) {
-    add_operator(o.commutativity, s.multiplication[i], t.multiplication[i], 1);
-    if (o.orientation > 0) add_operator(o.orientation, s.orientation[i], t.orientation[i], o.sign);
+    terms.push_back({o.commutativity, s.multiplication[i], t.multiplication[i], 1});
+    if (o.orientation > 0) terms.push_back({o.orientation, s.orientation[i], t.orientation[i], o.sign});
   }
-  terms.push_back({1.0, id, left});
-  add_kronecker_sum(normal, terms);
-  add_kronecker_identity(normal, 1.0, right);
+  commuting_normal::add(normal, Eigen::MatrixXd::Zero(k, k), b * b.transpose(), terms);
   const std::vector<Eigen::MatrixXd> none;
   const std::vector<Eigen::MatrixXd>& orient_s = o.orientation > 0 ? s.orientation : none;
   const std::vector<Eigen::MatrixXd>& orient_t = o.orientation > 0 ? t.orientation : none;

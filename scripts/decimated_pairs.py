@@ -1,0 +1,89 @@
+#!/usr/bin/env python3
+"""Scores a graph (default graphs/paper.yaml) on triangulations nobody tuned on: the full-resolution
+TOSCA pairs of ../shared/data/tosca, each mesh decimated on its own to a vertex count (quadric edge
+collapse, the decimate node), in both directions and at three pairs of counts. Decimation gives
+other triangulations than tosca5k's remeshing (anisotropic, and different on the two sides), while
+the identity ground truth still holds through each kept vertex's file index. Prints a Markdown table.
+
+    scripts/decimated_pairs.py [--graph G] [--data DIR] [--out DIR] [override ...]
+
+The graph's two load nodes `src` and `tgt` are renamed raw_src and raw_tgt and a decimate node takes
+their place, so every other node is the graph's own.
+"""
+import argparse
+import json
+import os
+import re
+import subprocess
+import sys
+import tempfile
+
+ROOT = os.path.dirname(os.path.dirname(os.path.abspath(__file__)))
+PAIRS = [("cat0", "cat2", "cat"), ("michael1", "michael2", "michael"), ("victoria0", "victoria4", "victoria")]
+COUNTS = [(3000, 3000), (5000, 8000), (8000, 4000)]
+
+
+def decimated_graph(text):
+    """The graph with decimate nodes between its loads and everything that read them."""
+    out, found = [], 0
+    for line in text.splitlines():
+        m = re.match(r"^  (src|tgt):(\s+)\{type: load,(.*)$", line)
+        if m:
+            name, count = m.group(1), "${verts}" if m.group(1) == "src" else "${verts_t}"
+            out.append(f"  raw_{name}:{m.group(2)[:-4] or ' '}{{type: load,{m.group(3)}")
+            out.append(f'  {name}: {{type: decimate, in: {{mesh: raw_{name}.mesh}}, params: {{vertices: "{count}"}}}}')
+            found += 1
+        elif line == "vars:":
+            out += [line, "  verts: 5000", "  verts_t: 5000"]
+        else:
+            out.append(line)
+    if found != 2:
+        sys.exit("decimated_pairs.py: the graph needs load nodes named src and tgt, one per line")
+    return "\n".join(out) + "\n"
+
+
+def main():
+    ap = argparse.ArgumentParser(description=__doc__, formatter_class=argparse.RawDescriptionHelpFormatter)
+    ap.add_argument("--graph", default=os.path.join(ROOT, "graphs", "paper.yaml"))
+    ap.add_argument("--data", default=os.path.join(ROOT, "..", "shared", "data"))
+    ap.add_argument("--out", default=None, help="keep the run folders here (default: a temporary folder)")
+    ap.add_argument("overrides", nargs="*")
+    args = ap.parse_args()
+    exe = os.path.join(ROOT, "build", "isoring")
+    tosca = os.path.join(args.data, "tosca")
+    if not os.path.isdir(tosca):
+        sys.exit(f"decimated_pairs.py: {tosca} not found (the full-resolution TOSCA meshes)")
+    out = args.out or tempfile.mkdtemp(prefix="isoring-decimated-")
+    graph = os.path.join(out, "decimated.yaml")
+    os.makedirs(out, exist_ok=True)
+    with open(args.graph) as f, open(graph, "w") as g:
+        g.write(decimated_graph(f.read()))
+    print("| pair | vertices | best_error | mean_error | dense direct | dense best | map_residual | map_orientation | s |")
+    print("|---|---|---|---|---|---|---|---|---|")
+    direct = []
+    for a, b, cls in PAIRS:
+        for src, tgt in ((a, b), (b, a)):
+            for n_src, n_tgt in COUNTS:
+                run = os.path.join(out, f"{src}-{tgt}-{n_src}-{n_tgt}")
+                cmd = [exe, "run", graph, f"source={tosca}/{src}.off", f"target={tosca}/{tgt}.off", "truth=identity",
+                       f"truth_sym=sym:{tosca}/{cls}.sym", f"verts={n_src}", f"verts_t={n_tgt}", "pictures=false",
+                       *args.overrides, "--out", run, "-q"]
+                done = subprocess.run(cmd, stdout=subprocess.DEVNULL, stderr=subprocess.PIPE, text=True)
+                if done.returncode != 0:
+                    print(f"| {src} -> {tgt} | {n_src} -> {n_tgt} | failed: {done.stderr.strip()[:200]} |")
+                    continue
+                with open(os.path.join(run, "metrics.json")) as f:
+                    m = json.load(f)
+                direct.append(m["dense_mean_error"])
+                print(f"| {src} -> {tgt} | {n_src} -> {n_tgt} | {m['best_error']:.3f} | {m['mean_error']:.3f} | "
+                      f"{m['dense_mean_error']:.3f} | {m['dense_best_error']:.3f} | {m['map_residual']:.2f} | "
+                      f"{m['map_orientation']:+.2f} | {m['total_seconds']:.1f} |")
+    if direct:
+        direct.sort()
+        median = direct[len(direct) // 2] if len(direct) % 2 else 0.5 * sum(direct[len(direct) // 2 - 1:][:2])
+        print(f"\n{len(direct)} runs: dense direct median {median:.3f}, "
+              f"{sum(e <= 0.10 for e in direct)} of {len(direct)} at or under 0.10, worst {direct[-1]:.3f}")
+
+
+if __name__ == "__main__":
+    main()
