@@ -339,6 +339,12 @@ NodeType zoomout_node_type() {
         const double v = votes.mean_vote(t);
         return weight * (direction == Direction::either ? std::abs(v) : direction == Direction::direct ? v : -v);
       };
+    // The descriptors' map was solved for the asked-for side, and the second round's twins are on it by
+    // construction: their runs keep that side whatever their first point map votes (a map placed
+    // right as a whole can vote the other way where its limbs are turned over).
+    if (orientation_term && direction != Direction::either)
+      for (const auto& start : starts)
+        o.orientation.sides.push_back(start.part == Part::descriptors ? static_cast<int>(want) : 0);
     const auto runs = zoomout_starts::runs_of(starts, o);
     // Every source vertex is a query: the dense map; the first hypothesis's sources are the sparse one.
     std::vector<int> every(static_cast<size_t>(ss.n_vertices()));
@@ -353,7 +359,8 @@ NodeType zoomout_node_type() {
     if (!sym.empty() && direction != Direction::either) {
       const auto twins = zoomout_starts::second_round(r, samples, votes, direction, margin, sym, target_sym);
       if (!twins.empty()) {
-        const zoomout::Options o2 = zoomout_starts::second_round_options(o);
+        zoomout::Options o2 = zoomout_starts::second_round_options(o);
+        if (!o2.orientation.sides.empty()) o2.orientation.sides.assign(twins.size(), static_cast<int>(want));
         auto r2 =
             zoomout::refine(bs->vectors, bt->vectors, twins, samples, candidates, {}, o2, [&] { ctx.check_stop(); });
         const int first_round = static_cast<int>(r.start_residuals.size());

@@ -104,6 +104,16 @@ TEST_CASE(
   CHECK(near(oriented.sample_targets, mirrored) > 0.9);
   CHECK(near(oriented.sample_targets, !mirrored) < 0.5 * near(oriented.sample_targets, mirrored));
   CHECK(near(plain.sample_targets, mirrored) < 0.9);
+  // A side fixed in advance overrides the vote: asked for the other side, the run ends there.
+  o.orientation.sides = {mirrored ? 1 : -1};
+  const auto other = zoomout::refine(ba.vectors, bb.vectors, {mixed}, samples, candidates, {}, o);
+  const double other_vote = votes.mean_vote(other.sample_targets);
+  MESSAGE("the other side fixed: vote " << other_vote << ", " << near(other.sample_targets, !mirrored) << " near it");
+  CHECK((mirrored ? other_vote > 0.5 : other_vote < -0.5));
+  CHECK(near(other.sample_targets, !mirrored) > 0.9);
+  o.orientation.sides = {1, 1};  // one per hypothesis
+  CHECK_THROWS_AS(zoomout::refine(ba.vectors, bb.vectors, {mixed}, samples, candidates, {}, o), std::invalid_argument);
+  o.orientation.sides.clear();
   // Operators smaller than the fits that would use them are refused.
   o.orientation.max_k = 25;
   CHECK_THROWS_AS(zoomout::refine(ba.vectors, bb.vectors, {mixed}, samples, candidates, {}, o), std::invalid_argument);

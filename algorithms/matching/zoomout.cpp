@@ -218,6 +218,8 @@ Result refine(const Eigen::MatrixXd& phi_s, const Eigen::MatrixXd& phi_t,
   const Options::OrientationTerm& ot = options.orientation;
   const bool oriented = ot.weight > 0 && ot.source && ot.target && !ot.source->empty() && ot.vote && !options.bijective;
   if (oriented) {
+    if (!ot.sides.empty() && ot.sides.size() != hypotheses.size())
+      throw std::invalid_argument("zoomout: one orientation side per hypothesis is needed");
     if (ot.source->size() != ot.target->size())
       throw std::invalid_argument("zoomout: the source and the target have different numbers of orientation operators");
     for (const auto* ops : {ot.source, ot.target})
@@ -293,7 +295,10 @@ Result refine(const Eigen::MatrixXd& phi_s, const Eigen::MatrixXd& phi_t,
       } else {
         for (int n : nearest_rows(moved, candidate_rows.leftCols(ki))) st.to.push_back(candidates[n]);
         if (oriented && st.ks[i] <= ot.max_k) {
-          if (st.side == 0) st.side = ot.vote(st.to) >= 0 ? 1 : -1;
+          if (st.side == 0) {
+            const int fixed = ot.sides.empty() ? 0 : ot.sides[run.hypothesis];
+            st.side = fixed != 0 ? fixed : ot.vote(st.to) >= 0 ? 1 : -1;
+          }
           st.c = oriented_fit(st.ks[i], st.side, rows_of(phi_t, st.to, st.ks[i]));
         } else {
           st.c = fitted(design_of(st.ks[i]), rows_of(phi_t, st.to, st.ks[i]), options.orthogonal);

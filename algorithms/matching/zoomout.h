@@ -51,6 +51,9 @@ struct Options {
     // The side of each run's term: +1 where its first point map (one target vertex per sample) votes
     // >= 0, else -1.
     std::function<double(const std::vector<int>& sample_targets)> vote;
+    // Per hypothesis, a side fixed in advance (+1 or -1) for the maps that are on one by construction;
+    // 0, or an empty list, leaves it to the vote.
+    std::vector<int> sides;
   } orientation;
 };
 
