@@ -133,6 +133,9 @@ NodeType zoomout_node_type() {
       {"zoomout_runs", "runs tried (starts x first basis sizes)"},
       {"zoomout_orthogonality", "|| C^T C - I ||_F / sqrt(k_end) of the winning map: near 0 when area-preserving"},
       {"map_residual", "the same fit as zoomout_residual, readable without ground truth"},
+      {"map_score",
+       "the criterion the winner is chosen by: map_residual less vote_weight times its orientation vote on the "
+       "asked-for side (lower is better)"},
       {"map_residual_any",
        "the best fit of any run, on either side: well below map_residual, the direct map fits far worse than a "
        "mirrored one"},
@@ -434,6 +437,7 @@ NodeType zoomout_node_type() {
     // its orientation (+1 direct, -1 mirrored).
     ctx.metric("map_residual", r.residual);
     ctx.metric("map_orientation", orientation_vote);
+    ctx.metric("map_score", r.score);
     ctx.metric("map_residual_any", *std::min_element(r.start_residuals.begin(), r.start_residuals.end()));
     ctx.metric("orientation_trusted", static_cast<int>(trusted));
     ctx.metric("direction_met", static_cast<int>(r.admissible_found));
