@@ -213,10 +213,15 @@ Result refine(const Eigen::MatrixXd& phi_s, const Eigen::MatrixXd& phi_t,
   sizes.erase(std::unique(sizes.begin(), sizes.end()), sizes.end());
   std::vector<Design> designs(sizes.size());
   tbb::parallel_for(size_t{0}, sizes.size(), [&](size_t i) { designs[i].compute(sample_rows.leftCols(sizes[i])); });
+  // Where a basis size's factors are kept.
+  auto slot_of = [&](int k) {
+    return static_cast<size_t>(std::lower_bound(sizes.begin(), sizes.end(), k) - sizes.begin());
+  };
   // With the orientation term, a fit at a basis size up to max_k solves its normal equations: one
   // Cholesky factor per size and side, shared by the runs as the designs are.
   const Options::OrientationTerm& ot = options.orientation;
   const bool oriented = ot.weight > 0 && ot.source && ot.target && !ot.source->empty() && ot.vote && !options.bijective;
+  std::vector<Eigen::LLT<Eigen::MatrixXd>> oriented_normal[2];  // [side: direct, mirrored][size]
   if (oriented) {
     if (!ot.sides.empty() && ot.sides.size() != hypotheses.size())
       throw std::invalid_argument("zoomout: one orientation side per hypothesis is needed");
@@ -226,9 +231,6 @@ Result refine(const Eigen::MatrixXd& phi_s, const Eigen::MatrixXd& phi_t,
       for (const Eigen::MatrixXd& m : *ops)
         if (m.rows() < std::min(ot.max_k, k) || m.cols() != m.rows())
           throw std::invalid_argument("zoomout: an orientation operator is smaller than max_k");
-  }
-  std::vector<Eigen::LLT<Eigen::MatrixXd>> oriented_normal[2];  // [side: direct, mirrored][size]
-  if (oriented) {
     for (auto& side : oriented_normal) side.resize(sizes.size());
     tbb::parallel_for(size_t{0}, 2 * sizes.size(), [&](size_t job) {
       const size_t i = job / 2;
@@ -246,15 +248,12 @@ Result refine(const Eigen::MatrixXd& phi_s, const Eigen::MatrixXd& phi_t,
     });
   }
   auto oriented_fit = [&](int kk, int sign, const Eigen::MatrixXd& target_rows) {
-    const size_t i = static_cast<size_t>(std::lower_bound(sizes.begin(), sizes.end(), kk) - sizes.begin());
     const Eigen::MatrixXd rhs = sample_rows.leftCols(kk).transpose() * target_rows;
     const Eigen::VectorXd x =
-        oriented_normal[sign > 0 ? 0 : 1][i].solve(Eigen::Map<const Eigen::VectorXd>(rhs.data(), rhs.size()));
+        oriented_normal[sign > 0 ? 0 : 1][slot_of(kk)].solve(Eigen::Map<const Eigen::VectorXd>(rhs.data(), rhs.size()));
     return orthogonalised(Eigen::Map<const Eigen::MatrixXd>(x.data(), kk, kk), options.orthogonal);
   };
-  auto design_of = [&](int k) -> const Design& {
-    return designs[static_cast<size_t>(std::lower_bound(sizes.begin(), sizes.end(), k) - sizes.begin())];
-  };
+  auto design_of = [&](int k) -> const Design& { return designs[slot_of(k)]; };
   // The runs advance together, one iteration each per pass. Two runs of the same schedule that reach
   // the same point map at the same pass go on identically from there (each fit depends only on that
   // map and the basis size), so the later one follows the earlier and is not computed again.

@@ -11,8 +11,7 @@ namespace {
 // One term w kron(a, b) of the normal matrix.
 struct KroneckerTerm {
   double w;
-  const Eigen::MatrixXd* a;
-  const Eigen::MatrixXd* b;
+  Eigen::MatrixXd a, b;
 };
 
 // n += the sum of the terms, block by block: each k x k block of the (k^2 x k^2) matrix is summed over
@@ -20,16 +19,16 @@ struct KroneckerTerm {
 // Only the blocks on and below the diagonal.
 void add_kronecker_sum(Eigen::MatrixXd& n, const std::vector<KroneckerTerm>& terms) {
   if (terms.empty()) return;
-  const Eigen::Index k = terms.front().a->rows();
+  const Eigen::Index k = terms.front().a.rows();
   tbb::parallel_for(Eigen::Index{0}, k, [&](Eigen::Index q) {
     Eigen::MatrixXd block(k, k);
     for (Eigen::Index p = q; p < k; ++p) {
       block.setZero();
       bool any = false;
       for (const KroneckerTerm& t : terms) {
-        const double s = t.w * (*t.a)(p, q);
+        const double s = t.w * t.a(p, q);
         if (s == 0) continue;
-        block += s * *t.b;
+        block += s * t.b;
         any = true;
       }
       if (any) n.block(p * k, q * k, k, k) += block;
@@ -58,22 +57,15 @@ void add(Eigen::MatrixXd& normal, Eigen::MatrixXd left, Eigen::MatrixXd right, c
     if (t.p.rows() != k || t.p.cols() != k || t.q.rows() != k || t.q.cols() != k)
       throw std::invalid_argument("commuting normal: an operator is not k x k");
   // The I x . and . x I parts of all operators add up before they enter the matrix.
-  std::vector<Eigen::MatrixXd> transposed;
-  transposed.reserve(2 * terms.size());
   std::vector<KroneckerTerm> kron;
   for (const Term& t : terms) {
     if (t.weight <= 0) continue;
     left += t.weight * (t.p.transpose() * t.p);
     right += t.weight * (t.q * t.q.transpose());
-    transposed.push_back(t.q.transpose());
-    transposed.push_back(t.p.transpose());
-    const Eigen::MatrixXd& qt = transposed[transposed.size() - 2];
-    const Eigen::MatrixXd& pt = transposed.back();
-    kron.push_back({-t.weight * t.sign, &qt, &pt});
-    kron.push_back({-t.weight * t.sign, &t.q, &t.p});
+    kron.push_back({-t.weight * t.sign, t.q.transpose(), t.p.transpose()});
+    kron.push_back({-t.weight * t.sign, t.q, t.p});
   }
-  const Eigen::MatrixXd id = Eigen::MatrixXd::Identity(k, k);
-  kron.push_back({1.0, &id, &left});
+  kron.push_back({1.0, Eigen::MatrixXd::Identity(k, k), left});
   add_kronecker_sum(normal, kron);
   add_kronecker_identity(normal, 1.0, right);
 }
