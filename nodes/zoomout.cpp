@@ -7,6 +7,7 @@
 #include "algorithms/spectral/intrinsic_symmetry.h"
 #include "algorithms/geometry/kd_tree.h"
 #include "algorithms/matching/map_coverage.h"
+#include "algorithms/matching/map_margin.h"
 #include "algorithms/matching/orientation.h"
 #include "algorithms/geometry/sampling.h"
 #include "engine/context.h"
@@ -111,6 +112,10 @@ NodeType zoomout_node_type() {
                  "runs are ranked by their residual less this times their orientation vote on the asked-for side "
                  "(its size for either): of two maps that fit alike, the one oriented more clearly wins",
                  0.0),
+      real_param("margin_apart", 0.05,
+                 "for map_margin: a run ended elsewhere when its samples' images lie farther than this from the "
+                 "winner's on average (in `units`, straight-line on the target)",
+                 0.0, std::nullopt, true),
       int_param("dense_k", 40,
                 "target functions the final map is read in, for the dense map and the placed matches (at most k_end)",
                 1),
@@ -136,6 +141,11 @@ NodeType zoomout_node_type() {
       {"map_score",
        "the criterion the winner is chosen by: map_residual less vote_weight times its orientation vote on the "
        "asked-for side (lower is better)"},
+      {"map_margin",
+       "how clearly the winner won: the best map_score of the runs that ended elsewhere (margin_apart) less the "
+       "winner's; small (below about 0.2 on TOSCA): another basin scored nearly as well, a doubtful map. Absent when "
+       "every run ended with the winner"},
+      {"map_competitors", "runs that ended elsewhere and could have won (0: every run agreed with the winner)"},
       {"map_residual_any",
        "the best fit of any run, on either side: well below map_residual, the direct map fits far worse than a "
        "mirrored one"},
@@ -371,14 +381,12 @@ NodeType zoomout_node_type() {
                              twins.size() / 2, r2.residual,
                              r2.admissible_found ? "" : " (none on the asked-for side)"));
         if (r2.admissible_found && (!r.admissible_found || r2.score < r.score)) {
-          r2.iterations += r.iterations;
-          r2.start_residuals.insert(r2.start_residuals.begin(), r.start_residuals.begin(), r.start_residuals.end());
+          zoomout::merge_runs(r2, r, true);
           r = std::move(r2);
           winner_part = Part::twice_flipped;
           winner_origin = first_round;
         } else {
-          r.iterations += r2.iterations;
-          r.start_residuals.insert(r.start_residuals.end(), r2.start_residuals.begin(), r2.start_residuals.end());
+          zoomout::merge_runs(r, r2, false);
         }
       }
     }
@@ -439,6 +447,10 @@ NodeType zoomout_node_type() {
     ctx.metric("map_orientation", orientation_vote);
     ctx.metric("map_score", r.score);
     ctx.metric("map_residual_any", *std::min_element(r.start_residuals.begin(), r.start_residuals.end()));
+    const auto contest = map_margin::margin({&r.start_scores, &r.start_admissible, &r.start_sample_targets}, r.score,
+                                            r.sample_targets, ts, to_absolute(p, "margin_apart", ts));
+    ctx.metric("map_competitors", contest ? contest->competitors : 0);
+    if (contest) ctx.metric("map_margin", contest->gap);
     ctx.metric("orientation_trusted", static_cast<int>(trusted));
     ctx.metric("direction_met", static_cast<int>(r.admissible_found));
     ctx.metric("map_coverage", map_coverage::area_share(r.targets, ts));

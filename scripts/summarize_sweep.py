@@ -53,10 +53,23 @@ def main():
                  key=lambda r: -float(r["dense_mean_error"]))
     print("\nPairs whose dense direct error is above 0.10 ({}):\n".format(len(bad)))
     for r in bad:
+        # map_margin is absent where no run ended elsewhere (and in sweeps made before it existed).
+        margin = ", map_margin {:.2f}".format(float(r["map_margin"])) if r.get("map_margin") else ""
         print("- {}: dense direct {:.3f}, dense best {:.3f}, sparse best {:.3f}, map_residual {:.2f}, "
-              "map_orientation {:+.2f}".format(r["pairs"], float(r["dense_mean_error"]), float(r["dense_best_error"]),
-                                               float(r["best_error"]), float(r["map_residual"]),
-                                               float(r["map_orientation"])))
+              "map_orientation {:+.2f}{}".format(r["pairs"], float(r["dense_mean_error"]), float(r["dense_best_error"]),
+                                                 float(r["best_error"]), float(r["map_residual"]),
+                                                 float(r["map_orientation"]), margin))
+    margins = sorted(float(r["map_margin"]) if r.get("map_margin") else float("inf") for r in rows
+                     if r.get("dense_mean_error"))
+    if margins and any(m != float("inf") for m in margins):
+        # The quarter of pairs whose winner won least clearly (no competitor counts as the clearest win).
+        bound = margins[len(margins) // 4]
+        low = [r for r in rows if r.get("dense_mean_error") and r.get("map_margin") and float(r["map_margin"]) < bound]
+        high = [r for r in rows if r.get("dense_mean_error") and r not in low]
+        count = lambda group, t: sum(float(r["dense_mean_error"]) > t for r in group)
+        print("\nmap_margin below {:.2f} (the lowest quarter, {} pairs): {} dense direct errors above 0.10 and {} "
+              "above 0.06; the other {} pairs: {} and {}".format(bound, len(low), count(low, 0.10), count(low, 0.06),
+                                                                len(high), count(high, 0.10), count(high, 0.06)))
 
 
 if __name__ == "__main__":

@@ -398,6 +398,10 @@ TEST_CASE(
     const double vote = run.metrics_of("zoomout")["map_orientation"].get<double>();
     CHECK((direction == "direct" ? vote > 0.5 : vote < -0.5));
     CHECK(run.metrics_of("zoomout")["direction_met"].get<int>() == 1);
+    // The winner ranks first among the runs that could win, so no competitor scored better.
+    const auto& zm = run.metrics_of("zoomout");
+    CHECK(zm["map_competitors"].get<int>() >= 0);
+    if (zm.contains("map_margin")) CHECK(zm["map_margin"].get<double>() >= 0);
     const auto map = run.output<Correspondences>("zoomout", "dense_map");
     const auto src = run.output<Mesh>("src", "mesh");
     REQUIRE(static_cast<int>(map->matches.size()) == src->surface.n_vertices());

@@ -348,6 +348,8 @@ Result refine(const Eigen::MatrixXd& phi_s, const Eigen::MatrixXd& phi_t,
     result.start_hypothesis.push_back(static_cast<int>(run.hypothesis));
     result.start_sample_targets.push_back(run.sample_targets);
     const double score = options.preference ? run.residual - options.preference(run.sample_targets) : run.residual;
+    result.start_scores.push_back(score);
+    result.start_admissible.push_back(static_cast<char>(run.admissible));
     if ((run.admissible || !result.admissible_found) && score < best) {
       best = score;
       result.score = score;
@@ -365,6 +367,18 @@ Result refine(const Eigen::MatrixXd& phi_s, const Eigen::MatrixXd& phi_t,
   result.orthogonality = (result.map.transpose() * result.map - Eigen::MatrixXd::Identity(k, k)).norm() /
                          std::sqrt(static_cast<double>(k));
   return result;
+}
+
+void merge_runs(Result& into, const Result& other, bool other_first) {
+  into.iterations += other.iterations;
+  auto join = [other_first](auto& mine, const auto& theirs) {
+    mine.insert(other_first ? mine.begin() : mine.end(), theirs.begin(), theirs.end());
+  };
+  join(into.start_residuals, other.start_residuals);
+  join(into.start_hypothesis, other.start_hypothesis);
+  join(into.start_sample_targets, other.start_sample_targets);
+  join(into.start_scores, other.start_scores);
+  join(into.start_admissible, other.start_admissible);
 }
 
 }  // namespace isoring::zoomout

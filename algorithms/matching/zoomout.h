@@ -69,11 +69,18 @@ struct Result {
   double score = 0;                   // the winner's ranking: its residual, less its preference when one is set
   std::vector<int> start_hypothesis;  // per run, the hypothesis it started from
   std::vector<std::vector<int>> start_sample_targets;  // per run, its final map of the samples
+  std::vector<double> start_scores;                    // per run, its ranking (as `score`)
+  std::vector<char> start_admissible;                  // per run, 1 when `admissible` accepts it (or is unset)
   bool admissible_found = true;                        // false: no run was admissible, the best of all won
   std::vector<int> sample_targets;                     // the winner's final map of the samples (target vertex ids)
   // || C^T C - I ||_F / sqrt(k_end) of the winner: near 0 for an area-preserving map.
   double orthogonality = 0;
 };
+
+// Two refinements of the same maps as one: the runs of `other` join those of `into` (before them when
+// `other_first`, in the order the runs were made), and their iterations add up; the winner stays
+// `into`'s.
+void merge_runs(Result& into, const Result& other, bool other_first);
 
 // The basis sizes one run uses: first, first + step, ..., k_end.
 std::vector<int> schedule(int first, const Options& options);
