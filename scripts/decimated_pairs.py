@@ -58,8 +58,9 @@ def main():
     os.makedirs(out, exist_ok=True)
     with open(args.graph) as f, open(graph, "w") as g:
         g.write(decimated_graph(f.read()))
-    print("| pair | vertices | best_error | mean_error | dense direct | dense best | map_residual | map_orientation | s |")
-    print("|---|---|---|---|---|---|---|---|---|")
+    print("| pair | vertices | best_error | mean_error | dense direct | dense best | map_residual | map_orientation | "
+          "map_margin | s |")
+    print("|---|---|---|---|---|---|---|---|---|---|")
     direct = []
     for a, b, cls in PAIRS:
         for src, tgt in ((a, b), (b, a)):
@@ -75,9 +76,10 @@ def main():
                 with open(os.path.join(run, "metrics.json")) as f:
                     m = json.load(f)
                 direct.append(m["dense_mean_error"])
+                margin = f"{m['map_margin']:.2f}" if "map_margin" in m else "none"  # absent: no run ended elsewhere
                 print(f"| {src} -> {tgt} | {n_src} -> {n_tgt} | {m['best_error']:.3f} | {m['mean_error']:.3f} | "
                       f"{m['dense_mean_error']:.3f} | {m['dense_best_error']:.3f} | {m['map_residual']:.2f} | "
-                      f"{m['map_orientation']:+.2f} | {m['total_seconds']:.1f} |")
+                      f"{m['map_orientation']:+.2f} | {margin} | {m['total_seconds']:.1f} |")
     if direct:
         direct.sort()
         median = direct[len(direct) // 2] if len(direct) % 2 else 0.5 * sum(direct[len(direct) // 2 - 1:][:2])
