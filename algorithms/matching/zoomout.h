@@ -67,7 +67,7 @@ struct Result {
   std::vector<double> start_residuals;
   double residual = 0;
   double score = 0;                   // the winner's ranking: its residual, less its preference when one is set
-  std::vector<int> start_hypothesis;  // per run, the hypothesis it started from
+  std::vector<int> start_hypothesis;  // per run, the hypothesis it started from (in its own refine call)
   std::vector<std::vector<int>> start_sample_targets;  // per run, its final map of the samples
   std::vector<double> start_scores;                    // per run, its ranking (as `score`)
   std::vector<char> start_admissible;                  // per run, 1 when `admissible` accepts it (or is unset)
