@@ -17,8 +17,8 @@
 
 namespace isoring::functional_map {
 
-Eigen::MatrixXd wave_kernel_signature(const Eigen::VectorXd& eigenvalues, const Eigen::MatrixXd& vectors, int count,
-                                      double variance) {
+Eigen::MatrixXd wave_kernel_signature(const Eigen::Ref<const Eigen::VectorXd>& eigenvalues,
+                                      const Eigen::Ref<const Eigen::MatrixXd>& vectors, int count, double variance) {
   if (count < 1) throw std::invalid_argument("wave kernel signature: at least one energy");
   if (eigenvalues.size() != vectors.cols())
     throw std::invalid_argument("wave kernel signature: eigenvalues and vectors differ in count");
@@ -60,13 +60,15 @@ Eigen::MatrixXd multiplication_operator(const Eigen::MatrixXd& phi, const Eigen:
   return phi.transpose() * (mass.cwiseProduct(f).asDiagonal() * phi);
 }
 
-Eigen::MatrixXd orientation_operator(const Surface& surface, const Eigen::MatrixXd& phi, const Eigen::VectorXd& f) {
+namespace {
+
+// orientation_operator from the basis transposed (k x #V), which the operators of one shape share.
+Eigen::MatrixXd orientation_operator_t(const Surface& surface, const Eigen::MatrixXd& phi_t, const Eigen::VectorXd& f) {
   // O = mean^T along, where per face `mean` is each basis function's mean over the corners weighted by
   // the face's area, and `along` its derivative along the field. Both are sparse in the vertices
   // (mean = M phi, along = G phi), so O = phi^T (M^T G phi). M^T G phi is summed face by face into the
   // columns of its transpose, which are contiguous, from the columns of phi^T.
-  const Eigen::Index k = phi.cols();
-  const Eigen::MatrixXd phi_t = phi.transpose();
+  const Eigen::Index k = phi_t.rows();
   Eigen::MatrixXd coupled_t = Eigen::MatrixXd::Zero(k, surface.n_vertices());  // (M^T G phi)^T
   Eigen::VectorXd along(k);
   for (int fi = 0; fi < surface.n_faces(); ++fi) {
@@ -86,6 +88,12 @@ Eigen::MatrixXd orientation_operator(const Surface& surface, const Eigen::Matrix
     for (int c = 0; c < 3; ++c) coupled_t.col(face[c]) += (twice_area / 6.0) * along;
   }
   return phi_t * coupled_t.transpose();
+}
+
+}  // namespace
+
+Eigen::MatrixXd orientation_operator(const Surface& surface, const Eigen::MatrixXd& phi, const Eigen::VectorXd& f) {
+  return orientation_operator_t(surface, phi.transpose(), f);
 }
 
 namespace {
@@ -111,19 +119,22 @@ Prepared prepare(const Shape& shape, const Options& o) {
   if (shape.vectors.rows() != shape.surface->n_vertices())
     throw std::invalid_argument("functional map: the basis and the surface differ in vertex count");
   Prepared p;
+  p.k = o.k;
   p.eigenvalues = shape.eigenvalues.head(o.k);
-  p.phi = shape.vectors.leftCols(o.k);
+  // The first k functions, and transposed for the orientation operators: copies for this call only.
+  const Eigen::MatrixXd phi = shape.vectors.leftCols(o.k);
+  const Eigen::MatrixXd phi_t = phi.transpose();
   p.mass = unit_area_mass(*shape.surface);
   p.descriptors = normalised(wave_kernel_signature(shape.eigenvalues, shape.vectors, o.descriptors), p.mass);
-  p.coefficients = p.phi.transpose() * p.mass.asDiagonal() * p.descriptors;
+  p.coefficients = phi_t * p.mass.asDiagonal() * p.descriptors;
   const int n = o.operator_descriptors;
   p.multiplication.resize(static_cast<size_t>(n));
   if (o.orientation > 0) p.orientation.resize(static_cast<size_t>(n));
   tbb::parallel_for(0, n, [&](int i) {
     const Eigen::Index col = n == 1 ? o.descriptors / 2 : static_cast<Eigen::Index>(i) * (o.descriptors - 1) / (n - 1);
     const Eigen::VectorXd f = p.descriptors.col(col);
-    p.multiplication[static_cast<size_t>(i)] = multiplication_operator(p.phi, p.mass, f);
-    if (o.orientation > 0) p.orientation[static_cast<size_t>(i)] = orientation_operator(*shape.surface, p.phi, f);
+    p.multiplication[static_cast<size_t>(i)] = multiplication_operator(phi, p.mass, f);
+    if (o.orientation > 0) p.orientation[static_cast<size_t>(i)] = orientation_operator_t(*shape.surface, phi_t, f);
   });
   return p;
 }
@@ -133,8 +144,7 @@ Result solve(const Shape& source, const Shape& target, const Options& o) {
 }
 
 Result solve(const Prepared& s, const Prepared& t, const Options& o) {
-  if (s.phi.cols() != o.k || t.phi.cols() != o.k ||
-      s.multiplication.size() != static_cast<size_t>(o.operator_descriptors) ||
+  if (s.k != o.k || t.k != o.k || s.multiplication.size() != static_cast<size_t>(o.operator_descriptors) ||
       t.multiplication.size() != s.multiplication.size() ||
       (o.orientation > 0 &&
        (s.orientation.size() != s.multiplication.size() || t.orientation.size() != s.multiplication.size())))
@@ -169,8 +179,9 @@ Result solve(const Prepared& s, const Prepared& t, const Options& o) {
   const std::vector<Eigen::MatrixXd>& orient_t = o.orientation > 0 ? t.orientation : none;
   // A ridge far below every term keeps the system definite when descriptors are too few or alike.
   normal.diagonal().array() += 1e-9 * normal.diagonal().mean() + 1e-12;
-  // Positive definite (the ridge): a blocked Cholesky factor, of the lower triangle (all that was filled).
-  const Eigen::VectorXd x = normal.selfadjointView<Eigen::Lower>().llt().solve(rhs);
+  // Positive definite (the ridge): a blocked Cholesky factor of the lower triangle (all that was filled),
+  // in place: a copy would be another 20 MB at k = 40, fresh pages the kernel must clear.
+  const Eigen::VectorXd x = Eigen::LLT<Eigen::Ref<Eigen::MatrixXd>, Eigen::Lower>(normal).solve(rhs);
   Result r;
   r.map = Eigen::Map<const Eigen::MatrixXd>(x.data(), k, k);
   r.descriptor_residual = (r.map * b - a).norm() / std::max(a.norm(), 1e-300);

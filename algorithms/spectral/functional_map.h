@@ -24,7 +24,8 @@ namespace isoring::functional_map {
 // The wave kernel signature (Aubry, Schlickewei and Cremers 2011) at every vertex: `count` log-energies
 // spread over the basis's eigenvalues, each a band-pass of the squared eigenfunctions. eigenvalues:
 // ascending, the first (constant function) is skipped; vectors: #V x k. Returns #V x count.
-Eigen::MatrixXd wave_kernel_signature(const Eigen::VectorXd& eigenvalues, const Eigen::MatrixXd& vectors, int count,
+Eigen::MatrixXd wave_kernel_signature(const Eigen::Ref<const Eigen::VectorXd>& eigenvalues,
+                                      const Eigen::Ref<const Eigen::MatrixXd>& vectors, int count,
                                       double variance = 6.0);
 
 // The lumped (barycentric) vertex areas of the surface scaled to unit area: the mass under which the
@@ -49,10 +50,11 @@ struct Options {
   int sign = 1;                   // +1 direct, -1 mirrored
 };
 
+// Views of a basis held elsewhere (a LaplaceBasis): no copy of its #V x 60 vectors.
 struct Shape {
   const Surface* surface = nullptr;
-  Eigen::VectorXd eigenvalues;  // ascending, unit-area shape
-  Eigen::MatrixXd vectors;      // #V x (at least k)
+  Eigen::Ref<const Eigen::VectorXd> eigenvalues;  // ascending, unit-area shape
+  Eigen::Ref<const Eigen::MatrixXd> vectors;      // #V x (at least k)
 };
 
 struct Result {
@@ -66,7 +68,7 @@ struct Result {
 // coefficients, and the reduced operators of the chosen descriptors.
 struct Prepared {
   Eigen::VectorXd eigenvalues;                  // the first k
-  Eigen::MatrixXd phi;                          // #V x k
+  int k = 0;                                    // basis functions
   Eigen::VectorXd mass;                         // unit-area lumped mass
   Eigen::MatrixXd descriptors;                  // #V x descriptors, unit norm under the mass
   Eigen::MatrixXd coefficients;                 // k x descriptors
