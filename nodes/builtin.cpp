@@ -17,6 +17,7 @@ void register_builtin_nodes(engine::Registry& registry) {
   // From sparse matches to a dense map: placing more points, then ZoomOut in the Laplace-Beltrami basis.
   registry.add(refine_node_type());
   registry.add(alternatives_node_type());
+  registry.add(join_node_type());
   registry.add(laplacian_node_type());
   registry.add(zoomout_node_type());
   // Scoring against ground truth.

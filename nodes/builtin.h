@@ -20,6 +20,7 @@ engine::NodeType spectral_node_type();
 engine::NodeType discretize_node_type();
 engine::NodeType refine_node_type();
 engine::NodeType alternatives_node_type();
+engine::NodeType join_node_type();
 engine::NodeType laplacian_node_type();
 engine::NodeType zoomout_node_type();
 engine::NodeType error_node_type();

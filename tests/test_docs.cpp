@@ -130,13 +130,17 @@ TEST_CASE("graph files: every *.yaml under graphs/ loads, and is named after its
 TEST_CASE("graph files: each ablation is graphs/paper.yaml with one change") {
   const fs::path root = testing::source_dir();
   const std::vector<std::pair<std::string, std::vector<std::string>>> ablations = {
-      {"linear", {"desc_src.spacing=linear", "desc_tgt.spacing=linear"}},
-      {"first_order", {"affinity.order=first"}},
-      {"second_order", {"affinity.order=second"}},
-      {"greedy", {"match.method=greedy", "match.refine=none"}},
+      // The change applies to both feature radii's chains (the _w nodes are the wide radius's).
+      {"linear",
+       {"desc_src.spacing=linear", "desc_tgt.spacing=linear", "desc_w_src.spacing=linear",
+        "desc_w_tgt.spacing=linear"}},
+      {"first_order", {"affinity.order=first", "affinity_w.order=first"}},
+      {"second_order", {"affinity.order=second", "affinity_w.order=second"}},
+      {"greedy", {"match.method=greedy", "match.refine=none", "match_w.method=greedy", "match_w.refine=none"}},
       {"exact", {"geo_src.method=exact", "geo_tgt.method=exact"}},
       {"dijkstra", {"geo_src.method=dijkstra", "geo_tgt.method=dijkstra"}},
-      {"partial", {"desc_src.area=partial", "desc_tgt.area=partial"}},
+      {"partial",
+       {"desc_src.area=partial", "desc_tgt.area=partial", "desc_w_src.area=partial", "desc_w_tgt.area=partial"}},
       {"all_pairs", {"geo_src.mode=all_pairs", "geo_tgt.mode=all_pairs", "geo_src.centres=all", "geo_tgt.centres=all"}},
       {"no_refine", {}},
   };
@@ -156,8 +160,10 @@ TEST_CASE("graph files: each ablation is graphs/paper.yaml with one change") {
     CHECK_MESSAGE(ablation.vars == paper.vars, (relative + ": the vars differ from graphs/paper.yaml's"));
     for (const auto& node : paper.nodes) {
       const int k = ablation.index_of(node.id);
-      // no_refine drops the refine node and the alternatives node that pairs its map with the matcher's.
-      if (stem == "no_refine" && (node.id == "refine" || node.id == "starts")) {
+      // no_refine drops the refine nodes and the alternatives nodes that pair their maps with the matchers'.
+      const bool refining =
+          node.id == "refine" || node.id == "starts" || node.id == "refine_w" || node.id == "starts_w";
+      if (stem == "no_refine" && refining) {
         CHECK_MESSAGE(k < 0, (relative + ": still has the node " + node.id));
         continue;
       }
@@ -178,10 +184,11 @@ TEST_CASE("graph files: each ablation is graphs/paper.yaml with one change") {
       std::vector<std::string> want = inputs_of(paper, node);
       if (stem == "no_refine")
         for (auto& in : want)
-          if (in == "hypotheses=starts.hypotheses") in = "hypotheses=match.hypotheses";
+          if (in == "first=starts.hypotheses" || in == "second=starts_w.hypotheses")
+            in = in.substr(0, in.find('=') + 1) + (in[0] == 'f' ? "match.hypotheses" : "match_w.hypotheses");
       CHECK_MESSAGE(inputs_of(ablation, other) == want, (where + ": its inputs differ from graphs/paper.yaml's"));
     }
-    const size_t expected_nodes = paper.nodes.size() - (stem == "no_refine" ? 2 : 0);
+    const size_t expected_nodes = paper.nodes.size() - (stem == "no_refine" ? 4 : 0);
     CHECK_MESSAGE(ablation.nodes.size() == expected_nodes, (relative + ": has nodes that graphs/paper.yaml lacks"));
   }
 }

@@ -59,6 +59,33 @@ TEST_CASE("single node: alternatives passes two maps on as hypotheses, and refus
   CHECK(apart.outcome().error.find("between the same source and target meshes") != std::string::npos);
 }
 
+TEST_CASE("single node: join puts the second set of hypotheses after the first, and refuses other meshes") {
+  const auto mesh = procedural("creature");
+  auto two = [&](int n, int shift) {
+    SingleNode pair("alternatives");
+    pair.input<Correspondences>("first", map_of(mesh, n, shift)).input<Correspondences>("second", map_of(mesh, 3, 0));
+    REQUIRE(pair.run().ok);
+    return pair.output<Hypotheses>("hypotheses");
+  };
+  SingleNode join("join");
+  join.input<Hypotheses>("first", two(10, 0)).input<Hypotheses>("second", two(6, 2));
+  REQUIRE(join.run().ok);
+  const auto joined = join.output<Hypotheses>("hypotheses");
+  REQUIRE(joined->maps.size() == 4);
+  CHECK(joined->maps[0].size() == 10);  // the first's maps first: zoomout places the first map's sources
+  CHECK(joined->maps[1].size() == 3);
+  REQUIRE(joined->maps[2].size() == 6);
+  CHECK(joined->maps[2][0].target_vertex == 2);
+  CHECK(joined->source == mesh);
+
+  auto other = std::make_shared<Hypotheses>(*two(4, 0));
+  other->target = procedural("creature-bent");
+  SingleNode apart("join");
+  apart.input<Hypotheses>("first", two(4, 0)).input<Hypotheses>("second", other);
+  CHECK_FALSE(apart.run().ok);
+  CHECK(apart.outcome().error.find("between the same source and target meshes") != std::string::npos);
+}
+
 TEST_CASE("single node: the error node scores a hand-made map against the identity") {
   const auto mesh = procedural("creature");
   SingleNode geodesic("geodesic");

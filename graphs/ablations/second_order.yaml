@@ -6,12 +6,13 @@ vars:
   truth: identity                  # identity, sym:FILE, vts:A.vts,B.vts, or empty
   truth_sym: ""                    # the left-right flipped ground truth, same forms
   radius: 0.05                     # rho_B / sqrt(area)
+  radius_wide: 0.08                # a second feature radius, matched on its own: more starts for zoomout (the vicinities reach it)
   pictures: true                   # false: no matches.png or descriptor.png (report.html still)
 nodes:
   src:      {type: load, params: {path: "${source}"}}
   tgt:      {type: load, params: {path: "${target}"}}
-  geo_src:  {type: geodesic, in: {mesh: src.mesh}, params: {method: fmm, radius: "${radius}", centres: sample, spacing: 0.02}}
-  geo_tgt:  {type: geodesic, in: {mesh: tgt.mesh}, params: {method: fmm, radius: "${radius}", centres: sample, spacing: 0.02}}
+  geo_src:  {type: geodesic, in: {mesh: src.mesh}, params: {method: fmm, radius: "${radius_wide}", centres: sample, spacing: 0.02}}
+  geo_tgt:  {type: geodesic, in: {mesh: tgt.mesh}, params: {method: fmm, radius: "${radius_wide}", centres: sample, spacing: 0.02}}
   desc_src: {type: descriptor, in: {geodesics: geo_src.geodesics}, params: {radius: "${radius}", rings: 9, spacing: exponential}}
   desc_tgt: {type: descriptor, in: {geodesics: geo_tgt.geodesics}, params: {radius: "${radius}", rings: 9, spacing: exponential}}
   feat_src: {type: nms, in: {descriptor: desc_src.descriptor}, params: {max_features: 60}}
@@ -21,9 +22,19 @@ nodes:
   match:    {type: discretize, in: {scores: spectral.scores}, params: {method: hungarian, refine: ipfp}}
   refine:   {type: refine, in: {correspondences: match.correspondences, source: geo_src.geodesics, target: geo_tgt.geodesics}, params: {iterations: 1}}
   starts:   {type: alternatives, in: {first: refine.correspondences, second: match.correspondences}}
+  desc_w_src: {type: descriptor, in: {geodesics: geo_src.geodesics}, params: {radius: "${radius_wide}", rings: 9, spacing: exponential}}
+  desc_w_tgt: {type: descriptor, in: {geodesics: geo_tgt.geodesics}, params: {radius: "${radius_wide}", rings: 9, spacing: exponential}}
+  feat_w_src: {type: nms, in: {descriptor: desc_w_src.descriptor}, params: {max_features: 60}}
+  feat_w_tgt: {type: nms, in: {descriptor: desc_w_tgt.descriptor}, params: {max_features: 60}}
+  affinity_w: {type: affinity, in: {source: feat_w_src.features, target: feat_w_tgt.features}, params: {order: second, sd1: 0.1, tolerance: distortion, sd2: 0.1, cutoff: 0.1}}
+  spectral_w: {type: spectral, in: {affinity: affinity_w.affinity}}
+  match_w:  {type: discretize, in: {scores: spectral_w.scores}, params: {method: hungarian, refine: ipfp}}
+  refine_w: {type: refine, in: {correspondences: match_w.correspondences, source: geo_src.geodesics, target: geo_tgt.geodesics}, params: {iterations: 1}}
+  starts_w: {type: alternatives, in: {first: refine_w.correspondences, second: match_w.correspondences}}
+  all_starts: {type: join, in: {first: starts.hypotheses, second: starts_w.hypotheses}}
   lap_src:  {type: laplacian, in: {mesh: src.mesh}, params: {eigenpairs: 60}}
   lap_tgt:  {type: laplacian, in: {mesh: tgt.mesh}, params: {eigenpairs: 60}}
-  zoomout:  {type: zoomout, in: {hypotheses: starts.hypotheses, source: lap_src.basis, target: lap_tgt.basis}, params: {k_end: 60}}
+  zoomout:  {type: zoomout, in: {hypotheses: all_starts.hypotheses, source: lap_src.basis, target: lap_tgt.basis}, params: {k_end: 60}}
   error:    {type: error, in: {correspondences: zoomout.correspondences, geodesics: geo_tgt.geodesics}, params: {truth: "${truth}", truth_sym: "${truth_sym}"}}
   dense_error: {type: error, in: {correspondences: zoomout.dense_map, geodesics: geo_tgt.geodesics}, params: {truth: "${truth}", truth_sym: "${truth_sym}", prefix: dense_, listed_only: true, exact_within: 0.1}}
   dense_export: {type: export_dense_map, in: {map: zoomout.dense_map}}
