@@ -143,6 +143,12 @@ TEST_CASE("graph files: each ablation is graphs/paper.yaml with one change") {
        {"desc_src.area=partial", "desc_tgt.area=partial", "desc_w_src.area=partial", "desc_w_tgt.area=partial"}},
       {"all_pairs", {"geo_src.mode=all_pairs", "geo_tgt.mode=all_pairs", "geo_src.centres=all", "geo_tgt.centres=all"}},
       {"no_refine", {}},
+      // one_radius drops the wide radius's nodes; its vicinities reach the one radius.
+      {"one_radius", {"geo_src.radius=0.05", "geo_tgt.radius=0.05"}},
+  };
+  auto wide = [](const std::string& id) {
+    return id == "all_starts" || (id.size() > 2 && id.compare(id.size() - 2, 2, "_w") == 0) ||
+           id.find("_w_") != std::string::npos;
   };
   auto inputs_of = [](const engine::Graph& g, const engine::GraphNode& node) {
     std::vector<std::string> out;
@@ -157,13 +163,15 @@ TEST_CASE("graph files: each ablation is graphs/paper.yaml with one change") {
     CAPTURE(relative);
     const engine::Graph paper = engine::load_graph_file((root / "graphs" / "paper.yaml").string(), overrides);
     const engine::Graph ablation = engine::load_graph_file((root / relative).string());
-    CHECK_MESSAGE(ablation.vars == paper.vars, (relative + ": the vars differ from graphs/paper.yaml's"));
+    auto vars = paper.vars;
+    if (stem == "one_radius") vars.erase("radius_wide");
+    CHECK_MESSAGE(ablation.vars == vars, (relative + ": the vars differ from graphs/paper.yaml's"));
     for (const auto& node : paper.nodes) {
       const int k = ablation.index_of(node.id);
       // no_refine drops the refine nodes and the alternatives nodes that pair their maps with the matchers'.
       const bool refining =
           node.id == "refine" || node.id == "starts" || node.id == "refine_w" || node.id == "starts_w";
-      if (stem == "no_refine" && refining) {
+      if ((stem == "no_refine" && refining) || (stem == "one_radius" && wide(node.id))) {
         CHECK_MESSAGE(k < 0, (relative + ": still has the node " + node.id));
         continue;
       }
@@ -182,13 +190,18 @@ TEST_CASE("graph files: each ablation is graphs/paper.yaml with one change") {
                              " (with " + std::to_string(overrides.size()) + " overrides for this ablation)"));
       }
       std::vector<std::string> want = inputs_of(paper, node);
+      if (stem == "one_radius")
+        for (auto& in : want)
+          if (in == "hypotheses=all_starts.hypotheses") in = "hypotheses=starts.hypotheses";
       if (stem == "no_refine")
         for (auto& in : want)
           if (in == "first=starts.hypotheses" || in == "second=starts_w.hypotheses")
             in = in.substr(0, in.find('=') + 1) + (in[0] == 'f' ? "match.hypotheses" : "match_w.hypotheses");
       CHECK_MESSAGE(inputs_of(ablation, other) == want, (where + ": its inputs differ from graphs/paper.yaml's"));
     }
-    const size_t expected_nodes = paper.nodes.size() - (stem == "no_refine" ? 4 : 0);
+    size_t expected_nodes = paper.nodes.size() - (stem == "no_refine" ? 4 : 0);
+    if (stem == "one_radius")
+      for (const auto& node : paper.nodes) expected_nodes -= wide(node.id) ? 1 : 0;
     CHECK_MESSAGE(ablation.nodes.size() == expected_nodes, (relative + ": has nodes that graphs/paper.yaml lacks"));
   }
 }
