@@ -144,7 +144,7 @@ TEST_CASE("graph files: each ablation is graphs/paper.yaml with one change") {
       {"all_pairs", {"geo_src.mode=all_pairs", "geo_tgt.mode=all_pairs", "geo_src.centres=all", "geo_tgt.centres=all"}},
       {"no_refine", {}},
       // one_radius drops the wide radius's nodes; its vicinities reach the one radius.
-      {"one_radius", {"geo_src.radius=0.05", "geo_tgt.radius=0.05"}},
+      {"one_radius", {"radius=0.05", "geo_src.radius=0.05", "geo_tgt.radius=0.05"}},
   };
   auto wide = [](const std::string& id) {
     return id == "all_starts" || (id.size() > 2 && id.compare(id.size() - 2, 2, "_w") == 0) ||

@@ -5,7 +5,7 @@ vars:
   target: builtin:creature-bent
   truth: identity                  # identity, sym:FILE, vts:A.vts,B.vts, or empty
   truth_sym: ""                    # the left-right flipped ground truth, same forms
-  radius: 0.05                     # rho_B / sqrt(area)
+  radius: 0.065                    # rho_B / sqrt(area) (0.05 before the second radius; docs/results.md)
   radius_wide: 0.08                # a second feature radius, matched on its own: more starts for zoomout (the vicinities reach it)
   pictures: true                   # false: no matches.png or descriptor.png (report.html still)
 nodes:
