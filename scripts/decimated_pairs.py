@@ -5,7 +5,7 @@ collapse, the decimate node), in both directions and at three pairs of counts. D
 other triangulations than tosca5k's remeshing (anisotropic, and different on the two sides), while
 the identity ground truth still holds through each kept vertex's file index. Prints a Markdown table.
 
-    scripts/decimated_pairs.py [--graph G] [--data DIR] [--out DIR] [override ...]
+    scripts/decimated_pairs.py [--graph G] [--data DIR] [--out DIR] [--counts 3000x3000,...] [override ...]
 
 The graph's two load nodes `src` and `tgt` are renamed raw_src and raw_tgt and a decimate node takes
 their place, so every other node is the graph's own.
@@ -47,8 +47,16 @@ def main():
     ap.add_argument("--graph", default=os.path.join(ROOT, "graphs", "paper.yaml"))
     ap.add_argument("--data", default=os.path.join(ROOT, "..", "shared", "data"))
     ap.add_argument("--out", default=None, help="keep the run folders here (default: a temporary folder)")
+    ap.add_argument("--counts", default=",".join(f"{a}x{b}" for a, b in COUNTS),
+                    help="source x target vertex counts, comma-separated (default %(default)s)")
     ap.add_argument("overrides", nargs="*")
     args = ap.parse_args()
+    try:
+        counts = [tuple(int(n) for n in c.split("x")) for c in args.counts.split(",")]
+        if any(len(c) != 2 or min(c) < 4 for c in counts):
+            raise ValueError
+    except ValueError:
+        sys.exit(f"decimated_pairs.py: --counts wants pairs such as 3000x3000,5000x8000, got {args.counts!r}")
     exe = os.path.join(ROOT, "build", "isoring")
     tosca = os.path.join(args.data, "tosca")
     if not os.path.isdir(tosca):
@@ -64,7 +72,7 @@ def main():
     direct = []
     for a, b, cls in PAIRS:
         for src, tgt in ((a, b), (b, a)):
-            for n_src, n_tgt in COUNTS:
+            for n_src, n_tgt in counts:
                 run = os.path.join(out, f"{src}-{tgt}-{n_src}-{n_tgt}")
                 cmd = [exe, "run", graph, f"source={tosca}/{src}.off", f"target={tosca}/{tgt}.off", "truth=identity",
                        f"truth_sym=sym:{tosca}/{cls}.sym", f"verts={n_src}", f"verts_t={n_tgt}", "pictures=false",
