@@ -6,6 +6,7 @@ other triangulations than tosca5k's remeshing (anisotropic, and different on the
 the identity ground truth still holds through each kept vertex's file index. Prints a Markdown table.
 
     scripts/decimated_pairs.py [--graph G] [--data DIR] [--out DIR] [--counts 3000x3000,...] [override ...]
+    scripts/decimated_pairs.py [--graph G] --write-graph FILE   # only write the decimating graph, for a sweep
 
 The graph's two load nodes `src` and `tgt` are renamed raw_src and raw_tgt and a decimate node takes
 their place, so every other node is the graph's own.
@@ -49,6 +50,8 @@ def main():
     ap.add_argument("--out", default=None, help="keep the run folders here (default: a temporary folder)")
     ap.add_argument("--counts", default=",".join(f"{a}x{b}" for a, b in COUNTS),
                     help="source x target vertex counts, comma-separated (default %(default)s)")
+    ap.add_argument("--write-graph", metavar="FILE",
+                    help="write the graph with its decimate nodes (vars verts, verts_t) to FILE and stop")
     ap.add_argument("overrides", nargs="*")
     args = ap.parse_args()
     try:
@@ -57,6 +60,10 @@ def main():
             raise ValueError
     except ValueError:
         sys.exit(f"decimated_pairs.py: --counts wants pairs such as 3000x3000,5000x8000, got {args.counts!r}")
+    if args.write_graph:
+        with open(args.graph) as f, open(args.write_graph, "w") as g:
+            g.write(decimated_graph(f.read()))
+        return
     exe = os.path.join(ROOT, "build", "isoring")
     tosca = os.path.join(args.data, "tosca")
     if not os.path.isdir(tosca):
