@@ -119,7 +119,6 @@ Prepared prepare(const Shape& shape, const Options& o) {
   if (shape.vectors.rows() != shape.surface->n_vertices())
     throw std::invalid_argument("functional map: the basis and the surface differ in vertex count");
   Prepared p;
-  p.k = o.k;
   p.eigenvalues = shape.eigenvalues.head(o.k);
   // The first k functions, and transposed for the orientation operators: copies for this call only.
   const Eigen::MatrixXd phi = shape.vectors.leftCols(o.k);
@@ -144,7 +143,8 @@ Result solve(const Shape& source, const Shape& target, const Options& o) {
 }
 
 Result solve(const Prepared& s, const Prepared& t, const Options& o) {
-  if (s.k != o.k || t.k != o.k || s.multiplication.size() != static_cast<size_t>(o.operator_descriptors) ||
+  if (s.eigenvalues.size() != o.k || t.eigenvalues.size() != o.k ||
+      s.multiplication.size() != static_cast<size_t>(o.operator_descriptors) ||
       t.multiplication.size() != s.multiplication.size() ||
       (o.orientation > 0 &&
        (s.orientation.size() != s.multiplication.size() || t.orientation.size() != s.multiplication.size())))

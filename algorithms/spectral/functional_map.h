@@ -67,8 +67,7 @@ struct Result {
 // itself need not pay twice): its first k functions, mass, normalised descriptors and their
 // coefficients, and the reduced operators of the chosen descriptors.
 struct Prepared {
-  Eigen::VectorXd eigenvalues;                  // the first k
-  int k = 0;                                    // basis functions
+  Eigen::VectorXd eigenvalues;                  // the first k (their count is the maps' basis size)
   Eigen::VectorXd mass;                         // unit-area lumped mass
   Eigen::MatrixXd descriptors;                  // #V x descriptors, unit norm under the mass
   Eigen::MatrixXd coefficients;                 // k x descriptors
