@@ -16,6 +16,8 @@
 #include <cstdlib>
 #include <filesystem>
 #include <fstream>
+#include <map>
+#include <set>
 #include <sstream>
 #include <string>
 #include <vector>
@@ -126,10 +128,20 @@ TEST_CASE("graph files: every *.yaml under graphs/ loads, and is named after its
 
 // Each ablation is graphs/paper.yaml with one change, so that a change to the paper graph cannot leave
 // the ablations behind: it loads to the same nodes, params and inputs as the paper graph with these
-// overrides. (thesis.yaml differs in many places on purpose; no_refine.yaml is checked below.)
+// overrides, less the nodes it drops and with the inputs it rewires. (thesis.yaml differs in many places
+// on purpose.)
 TEST_CASE("graph files: each ablation is graphs/paper.yaml with one change") {
+  struct Ablation {
+    std::string stem;
+    std::vector<std::string> overrides;
+    std::set<std::string> dropped_nodes;
+    std::map<std::string, std::string> rewired;  // an input as paper.yaml has it -> as the ablation has it
+    std::set<std::string> dropped_vars;
+  };
   const fs::path root = testing::source_dir();
-  const std::vector<std::pair<std::string, std::vector<std::string>>> ablations = {
+  const std::set<std::string> wide_radius = {"desc_w_src", "desc_w_tgt", "feat_w_src", "feat_w_tgt", "affinity_w",
+                                             "spectral_w", "match_w",    "refine_w",   "starts_w",   "all_starts"};
+  const std::vector<Ablation> ablations = {
       // The change applies to both feature radii's chains (the _w nodes are the wide radius's).
       {"linear",
        {"desc_src.spacing=linear", "desc_tgt.spacing=linear", "desc_w_src.spacing=linear",
@@ -142,36 +154,35 @@ TEST_CASE("graph files: each ablation is graphs/paper.yaml with one change") {
       {"partial",
        {"desc_src.area=partial", "desc_tgt.area=partial", "desc_w_src.area=partial", "desc_w_tgt.area=partial"}},
       {"all_pairs", {"geo_src.mode=all_pairs", "geo_tgt.mode=all_pairs", "geo_src.centres=all", "geo_tgt.centres=all"}},
-      {"no_refine", {}},
-      // one_radius drops the wide radius's nodes; its vicinities reach the one radius.
-      {"one_radius", {"radius=0.05", "geo_src.radius=0.05", "geo_tgt.radius=0.05"}},
-  };
-  auto wide = [](const std::string& id) {
-    return id == "all_starts" || (id.size() > 2 && id.compare(id.size() - 2, 2, "_w") == 0) ||
-           id.find("_w_") != std::string::npos;
+      // The refine nodes and the alternatives nodes that pair their maps with the matchers' go.
+      {"no_refine",
+       {},
+       {"refine", "starts", "refine_w", "starts_w"},
+       {{"first=starts.hypotheses", "first=match.hypotheses"},
+        {"second=starts_w.hypotheses", "second=match_w.hypotheses"}}},
+      // The wide radius's nodes go; the vicinities reach the one radius.
+      {"one_radius",
+       {"radius=0.05", "geo_src.radius=0.05", "geo_tgt.radius=0.05"},
+       wide_radius,
+       {{"hypotheses=all_starts.hypotheses", "hypotheses=starts.hypotheses"}},
+       {"radius_wide"}},
   };
   auto inputs_of = [](const engine::Graph& g, const engine::GraphNode& node) {
     std::vector<std::string> out;
     for (const auto& in : node.inputs) out.push_back(in.port + "=" + g.nodes[in.producer].id + "." + in.producer_port);
     return out;
   };
-  for (const auto& ablation_case : ablations) {
-    // Plain variables, not structured bindings: CHECK_MESSAGE takes them in a lambda (clang 14).
-    const std::string& stem = ablation_case.first;
-    const std::vector<std::string>& overrides = ablation_case.second;
-    const std::string relative = "graphs/ablations/" + stem + ".yaml";
+  for (const Ablation& a : ablations) {
+    const std::string relative = "graphs/ablations/" + a.stem + ".yaml";
     CAPTURE(relative);
-    const engine::Graph paper = engine::load_graph_file((root / "graphs" / "paper.yaml").string(), overrides);
+    const engine::Graph paper = engine::load_graph_file((root / "graphs" / "paper.yaml").string(), a.overrides);
     const engine::Graph ablation = engine::load_graph_file((root / relative).string());
     auto vars = paper.vars;
-    if (stem == "one_radius") vars.erase("radius_wide");
+    for (const auto& name : a.dropped_vars) vars.erase(name);
     CHECK_MESSAGE(ablation.vars == vars, (relative + ": the vars differ from graphs/paper.yaml's"));
     for (const auto& node : paper.nodes) {
       const int k = ablation.index_of(node.id);
-      // no_refine drops the refine nodes and the alternatives nodes that pair their maps with the matchers'.
-      const bool refining =
-          node.id == "refine" || node.id == "starts" || node.id == "refine_w" || node.id == "starts_w";
-      if ((stem == "no_refine" && refining) || (stem == "one_radius" && wide(node.id))) {
+      if (a.dropped_nodes.count(node.id)) {
         CHECK_MESSAGE(k < 0, (relative + ": still has the node " + node.id));
         continue;
       }
@@ -187,22 +198,15 @@ TEST_CASE("graph files: each ablation is graphs/paper.yaml with one change") {
         const engine::ParamValue& value = param.second;
         const bool same = other.params.has(name) && other.params.all().at(name) == value;
         CHECK_MESSAGE(same, (where + ": param " + name + " is not graphs/paper.yaml's " + engine::to_string(value) +
-                             " (with " + std::to_string(overrides.size()) + " overrides for this ablation)"));
+                             " (with " + std::to_string(a.overrides.size()) + " overrides for this ablation)"));
       }
       std::vector<std::string> want = inputs_of(paper, node);
-      if (stem == "one_radius")
-        for (auto& in : want)
-          if (in == "hypotheses=all_starts.hypotheses") in = "hypotheses=starts.hypotheses";
-      if (stem == "no_refine")
-        for (auto& in : want)
-          if (in == "first=starts.hypotheses" || in == "second=starts_w.hypotheses")
-            in = in.substr(0, in.find('=') + 1) + (in[0] == 'f' ? "match.hypotheses" : "match_w.hypotheses");
+      for (auto& in : want)
+        if (auto it = a.rewired.find(in); it != a.rewired.end()) in = it->second;
       CHECK_MESSAGE(inputs_of(ablation, other) == want, (where + ": its inputs differ from graphs/paper.yaml's"));
     }
-    size_t expected_nodes = paper.nodes.size() - (stem == "no_refine" ? 4 : 0);
-    if (stem == "one_radius")
-      for (const auto& node : paper.nodes) expected_nodes -= wide(node.id) ? 1 : 0;
-    CHECK_MESSAGE(ablation.nodes.size() == expected_nodes, (relative + ": has nodes that graphs/paper.yaml lacks"));
+    CHECK_MESSAGE(ablation.nodes.size() == paper.nodes.size() - a.dropped_nodes.size(),
+                  (relative + ": has nodes that graphs/paper.yaml lacks"));
   }
 }
 
