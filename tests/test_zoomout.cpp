@@ -201,6 +201,13 @@ TEST_CASE("zoomout::nearest_rows agrees with brute force") {
     CHECK(nearest[p] == best);
   }
   CHECK_THROWS_AS(zoomout::nearest_rows(points, Eigen::MatrixXd(3, 4)), std::invalid_argument);
+  // A site repeated: the tie goes to the lower index, wherever the copies lie among the other sites.
+  Eigen::MatrixXd repeated = sites;
+  repeated.row(250) = repeated.row(17);
+  Eigen::MatrixXd near_copies(2, 5);
+  near_copies.row(0) = repeated.row(17);
+  near_copies.row(1) = repeated.row(17) + 1e-3 * Eigen::RowVectorXd::Ones(5);
+  CHECK(zoomout::nearest_rows(near_copies, repeated) == std::vector<int>{17, 17});
   const auto both = zoomout::nearest_both_ways(points, sites);
   CHECK(both.of_points == nearest);
   for (Eigen::Index q = 0; q < sites.rows(); ++q) {

@@ -92,13 +92,17 @@ std::vector<int> nearest_rows(const Eigen::MatrixXd& points, const Eigen::Matrix
   // |p - s|^2 = |s|^2 - 2 p.s + |p|^2; the last term does not change the argmin. The products are made
   // in single precision (twice the throughput), and every site within the single-precision error bound
   // of the best is then measured again in double: the answer is the double-precision argmin.
+  // |s|^2 rides in the product as one more coordinate, (s, |s|^2) . (-2 p, 1), so that each block's
+  // values come out of one matrix product with no pass of their own.
+  const Eigen::Index dims = sites.cols();
   const Eigen::VectorXd site_norms = sites.rowwise().squaredNorm();
-  const Eigen::MatrixXf sites_f = sites.cast<float>();
-  const Eigen::VectorXf site_norms_f = site_norms.cast<float>();
+  Eigen::MatrixXf sites_f(sites.rows(), dims + 1);
+  sites_f.leftCols(dims) = sites.cast<float>();
+  sites_f.col(dims) = site_norms.cast<float>();
   const double largest_site = std::sqrt(site_norms.maxCoeff());
   // |fl(v) - v| <= (k + 8) u (2 |p| |s| + |s|^2) for v = |s|^2 - 2 p.s in single precision (u = 2^-24);
   // twice that either side of the best keeps every site that could beat it, with a factor 2 to spare.
-  const double bound_per_scale = 4.0 * static_cast<double>(sites.cols() + 8) * std::ldexp(1.0, -24);
+  const double bound_per_scale = 4.0 * static_cast<double>(dims + 8) * std::ldexp(1.0, -24);
   // Rows per product: a block of products stays in a few MiB whatever the number of sites.
   const Eigen::Index block_rows =
       std::clamp<Eigen::Index>((Eigen::Index{1} << 20) / std::max<Eigen::Index>(sites.rows(), 1), 8, 256);
@@ -111,16 +115,34 @@ std::vector<int> nearest_rows(const Eigen::MatrixXd& points, const Eigen::Matrix
       [&](Eigen::Index b) {
         const Eigen::Index first = b * block_rows, rows = std::min(block_rows, points.rows() - first);
         // Sites x points, so that each point's products are one contiguous column for the scan.
-        Eigen::MatrixXf values = sites_f * points.middleRows(first, rows).cast<float>().transpose();
-        values.array() = (-2.0f * values.array()).colwise() + site_norms_f.array();
+        Eigen::MatrixXf query(dims + 1, rows);
+        query.topRows(dims) = (-2.0 * points.middleRows(first, rows)).cast<float>().transpose();
+        query.row(dims).setOnes();
+        Eigen::MatrixXf values(sites.rows(), rows);
+        values.noalias() = sites_f * query;
         std::vector<Eigen::Index> close;
         for (Eigen::Index r = 0; r < rows; ++r) {
-          const float* col = values.col(r).data();
-          const float best_f = values.col(r).minCoeff();
+          const auto column = values.col(r);
+          const float best_f = column.minCoeff();  // vectorised; an index alongside would not be
           const auto point = points.row(first + r);
           const double norm = point.norm();
           const double slack = bound_per_scale * (2.0 * norm * largest_site + largest_site * largest_site);
           const double within = static_cast<double>(best_f) + slack;
+          // The largest float at most `within`: for a float x, x > within_f exactly when x > within.
+          float within_f = static_cast<float>(within);
+          if (static_cast<double>(within_f) > within)
+            within_f = std::nextafter(within_f, -std::numeric_limits<float>::infinity());
+          const float* col = column.data();
+          // Nearly always the best is the only site within the bound (one vectorised count tells): it is
+          // then the double-precision argmin too, found by chunks of 16 that all lie above the bound.
+          if (std::isfinite(within) && (column.array() > within_f).count() + 1 == sites.rows()) {
+            constexpr Eigen::Index kChunk = 16;
+            Eigen::Index j = 0;
+            while (j + kChunk <= sites.rows() && (column.segment(j, kChunk).array() > within_f).all()) j += kChunk;
+            while (col[j] > within_f) ++j;
+            nearest[static_cast<size_t>(first + r)] = static_cast<int>(j);
+            continue;
+          }
           close.clear();
           // Not above, rather than at most: a product that overflowed single precision (NaN) is measured
           // again too, and so is every site when the best itself did (coordinates beyond 1e19).
