@@ -25,14 +25,21 @@ std::vector<std::vector<int>> distinct(const std::vector<std::vector<int>>& prod
 
 }  // namespace
 
-std::vector<unsigned> chain_priorities(const std::vector<std::vector<int>>& producers) {
+std::vector<unsigned> chain_priorities(const std::vector<std::vector<int>>& producers,
+                                       const std::vector<unsigned>& weights) {
+  if (!weights.empty() && weights.size() != producers.size())
+    throw std::invalid_argument("chain_priorities: one weight per node, or none");
+  auto weight = [&](size_t i) { return weights.empty() ? 1u : weights[i]; };
   // From the sinks up (the reverse of dependence order): a node's consumers all have their depth
-  // before it gets its own. Nodes on or behind a cycle are not in the order and keep 1.
-  std::vector<unsigned> depth(producers.size(), 1);
+  // before it gets its own. Nodes on or behind a cycle are not in the order and keep their weight.
+  std::vector<unsigned> depth(producers.size());
+  for (size_t i = 0; i < depth.size(); ++i) depth[i] = weight(i);
   const std::vector<int> order = topological_order(producers).order;
   for (auto it = order.rbegin(); it != order.rend(); ++it)
-    for (int q : producers[static_cast<size_t>(*it)])
-      depth[static_cast<size_t>(q)] = std::max(depth[static_cast<size_t>(q)], depth[static_cast<size_t>(*it)] + 1);
+    for (int q : producers[static_cast<size_t>(*it)]) {
+      const auto p = static_cast<size_t>(q);
+      depth[p] = std::max(depth[p], depth[static_cast<size_t>(*it)] + weight(p));
+    }
   return depth;
 }
 

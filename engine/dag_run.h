@@ -14,8 +14,12 @@ namespace isoring::engine {
 // when the cores are short the start of a long chain (geodesics -> affinity -> refine -> zoomout) runs
 // before a long but short-chained node (the Laplacian) rather than after it: the whole run then ends
 // sooner (the critical-path rule of list scheduling). Nodes on a cycle, which a valid graph has none of,
-// get 1.
-std::vector<unsigned> chain_priorities(const std::vector<std::vector<int>>& producers);
+// get their weight.
+// `weights` (one per node, or empty for all 1) counts a node as that many steps of a chain: a long node
+// that runs on one thread (the Laplacian's eigen-solve) then starts while the other cores still have a
+// longer chain's short steps to share, rather than last, alone on one core.
+std::vector<unsigned> chain_priorities(const std::vector<std::vector<int>>& producers,
+                                       const std::vector<unsigned>& weights = {});
 
 // Calls task(i) for every node, each after all of its producers' tasks returned. Throws
 // std::invalid_argument, before running anything, for a producer that is not another node or a cycle. Among ready

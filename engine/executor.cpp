@@ -109,7 +109,9 @@ RunResult execute(const Graph& graph, const RunOptions& options) {
     for (const auto& in : graph.nodes[i].inputs) producers[i].push_back(static_cast<int>(in.producer));
   auto body = [&] {
     try {
-      run_dag(producers, run_one, chain_priorities(producers));
+      std::vector<unsigned> weights;
+      for (const auto& node : graph.nodes) weights.push_back(node.type->chain_weight);
+      run_dag(producers, run_one, chain_priorities(producers, weights));
     } catch (const NodeFailed&) {
       // The failing node recorded itself; the graph is cancelled and the rest does not run.
     } catch (const std::exception& e) {

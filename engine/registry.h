@@ -96,6 +96,9 @@ struct NodeType {
   std::vector<MetricSpec> metrics;
   // Those of its metrics that benchmark tables show first, in this order (benchmark_metrics()).
   std::vector<std::string> benchmark_columns;
+  // How many ordinary steps the node counts for in the scheduler's critical-path priorities
+  // (chain_priorities): more for a node that runs long on one thread, so that it starts early.
+  unsigned chain_weight = 1;
   std::function<void(NodeContext&)> run;
   // Checks that no single param's spec can make (one param against another, against the build, or
   // against an upstream node's params), run by the loader so `isoring validate` reports them before

@@ -47,6 +47,9 @@ constexpr Output<LaplaceBasis> kBasis{"basis", "eigenvalues (unit-area shape) an
 NodeType laplacian_node_type() {
   NodeType t;
   t.name = "laplacian";
+  // Its eigen-solve runs on one thread about as long as the paper graph's steps from the affinity to
+  // ZoomOut: started with them rather than after them, it does not leave a core idle before ZoomOut.
+  t.chain_weight = 6;
   t.doc =
       "The first eigenfunctions of the cotangent Laplace-Beltrami operator with lumped mass (shift-invert Lanczos, "
       "Spectra)";

@@ -47,6 +47,16 @@ TEST_CASE("chain_priorities: the nodes on the longest chain down to a sink, 1 fo
   CHECK(chain_priorities({{1}, {0}, {}}) == std::vector<unsigned>{1, 1, 1});
 }
 
+TEST_CASE("chain_priorities: a weighted node counts as that many steps of its chain") {
+  // 0 -> 1 -> 2 -> 3 -> 4 and 5 -> 4: unweighted, 5 goes after 0, 1 and 2; weighing 4 it goes first.
+  const std::vector<std::vector<int>> producers = {{}, {0}, {1}, {2}, {3, 5}, {}};
+  CHECK(chain_priorities(producers) == std::vector<unsigned>{5, 4, 3, 2, 1, 2});
+  CHECK(chain_priorities(producers, {1, 1, 1, 1, 1, 5}) == std::vector<unsigned>{5, 4, 3, 2, 1, 6});
+  // The weights of a node's chain add up: 0 weighs 2 and its consumer 1 weighs 3.
+  CHECK(chain_priorities({{}, {0}}, {2, 3}) == std::vector<unsigned>{5, 3});
+  CHECK_THROWS_AS(chain_priorities(producers, {1, 2}), std::invalid_argument);
+}
+
 TEST_CASE("run_dag: every node once, each after all of its producers") {
   const std::vector<std::vector<int>> producers = {{}, {}, {0, 1}, {2}, {0}, {3, 4, 4}};
   std::vector<std::atomic<int>> runs(producers.size());
