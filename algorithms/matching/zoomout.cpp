@@ -2,10 +2,10 @@
 
 #include "algorithms/geometry/kd_tree.h"
 #include "algorithms/spectral/commuting_normal.h"
+#include "algorithms/spectral/procrustes.h"
 
 #include <Eigen/Cholesky>
 #include <Eigen/QR>
-#include <Eigen/SVD>
 #include <oneapi/tbb/parallel_for.h>
 #include <oneapi/tbb/task_group.h>
 
@@ -29,9 +29,7 @@ using Design = Eigen::ColPivHouseholderQR<Eigen::MatrixXd>;
 
 // The nearest orthogonal matrix (Procrustes: U V^T of the SVD) when asked, else c itself.
 Eigen::MatrixXd orthogonalised(Eigen::MatrixXd c, bool orthogonal) {
-  if (!orthogonal) return c;
-  Eigen::BDCSVD<Eigen::MatrixXd> svd(c, Eigen::ComputeFullU | Eigen::ComputeFullV);
-  return svd.matrixU() * svd.matrixV().transpose();
+  return orthogonal ? procrustes::nearest_orthogonal(c) : c;
 }
 
 // C from a factored design matrix and the target rows, orthogonalised when asked.

@@ -2,11 +2,11 @@
 
 #include "algorithms/geometry/kd_tree.h"
 #include "algorithms/spectral/commuting_normal.h"
+#include "algorithms/spectral/procrustes.h"
 #include "algorithms/matching/zoomout.h"
 
 #include <Eigen/Cholesky>
 #include <Eigen/Geometry>
-#include <Eigen/SVD>
 #include <Eigen/SparseCore>
 #include <oneapi/tbb/parallel_for.h>
 
@@ -200,11 +200,7 @@ std::vector<int> pointwise(const Eigen::MatrixXd& c, const Eigen::MatrixXd& phi_
   if (c.cols() != k || phi_s.cols() < k || phi_t.cols() < k)
     throw std::invalid_argument("functional map: pointwise needs a square map and bases of at least its size");
   if (candidates.empty()) throw std::invalid_argument("functional map: no candidate target vertices");
-  Eigen::MatrixXd map = c;
-  if (orthogonal) {
-    Eigen::BDCSVD<Eigen::MatrixXd> svd(c, Eigen::ComputeFullU | Eigen::ComputeFullV);
-    map = svd.matrixU() * svd.matrixV().transpose();
-  }
+  const Eigen::MatrixXd map = orthogonal ? procrustes::nearest_orthogonal(c) : c;
   Eigen::MatrixXd moved(static_cast<Eigen::Index>(samples.size()), k),
       sites(static_cast<Eigen::Index>(candidates.size()), k);
   for (size_t i = 0; i < samples.size(); ++i) moved.row(static_cast<Eigen::Index>(i)) = phi_s.row(samples[i]).head(k);
