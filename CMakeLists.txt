@@ -142,13 +142,17 @@ endforeach()
 
 # Algorithms: plain functions on plain data, no YAML, no engine.
 file(GLOB_RECURSE ISORING_ALGORITHM_SOURCES CONFIGURE_DEPENDS algorithms/*.cpp)
-list(FILTER ISORING_ALGORITHM_SOURCES EXCLUDE REGEX "(geodesic_exact|render/render|render/image)\\.cpp$")
+list(FILTER ISORING_ALGORITHM_SOURCES EXCLUDE REGEX "(geodesic_exact|render/render|render/image|render/osmesa_api)\\.cpp$")
 add_library(isoring_algorithms OBJECT ${ISORING_ALGORITHM_SOURCES})
 target_link_libraries(isoring_algorithms PUBLIC isoring_interface PRIVATE isoring_internal)
 if(ISORING_HAVE_PICTURES)
-  target_sources(isoring_algorithms PRIVATE algorithms/render/render.cpp algorithms/render/image.cpp)
+  target_sources(isoring_algorithms PRIVATE algorithms/render/render.cpp algorithms/render/image.cpp
+                                            algorithms/render/osmesa_api.cpp)
   target_link_libraries(isoring_algorithms PRIVATE PNG::PNG)
   target_include_directories(isoring_algorithms PRIVATE ${OSMESA_INCLUDE_DIR})
+  # Opened at the first picture (algorithms/render/osmesa_api.h), not linked: the file found here first.
+  get_filename_component(ISORING_OSMESA_REALPATH "${OSMESA_LIBRARY}" REALPATH)
+  target_compile_definitions(isoring_algorithms PRIVATE ISORING_OSMESA_LIBRARY="${ISORING_OSMESA_REALPATH}")
 endif()
 if(ISORING_HAVE_CGAL)
   target_sources(isoring_algorithms PRIVATE algorithms/geodesic/geodesic_exact.cpp)
@@ -190,7 +194,7 @@ target_link_libraries(isoring_library PUBLIC isoring_interface
                                       PRIVATE isoring_algorithms isoring_engine isoring_nodes isoring_reports
                                               isoring_internal)
 if(ISORING_HAVE_PICTURES)
-  target_link_libraries(isoring_library PRIVATE PNG::PNG ${OSMESA_LIBRARY})
+  target_link_libraries(isoring_library PRIVATE PNG::PNG ${CMAKE_DL_LIBS})
 endif()
 if(ISORING_HAVE_CGAL)
   target_link_libraries(isoring_library PRIVATE CGAL::CGAL)

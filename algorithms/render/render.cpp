@@ -1,7 +1,6 @@
 #include "algorithms/render/render.h"
 
-#include <GL/osmesa.h>
-#include <GL/gl.h>
+#include "algorithms/render/osmesa_api.h"
 
 #include <Eigen/Eigenvalues>
 #include <Eigen/Geometry>
@@ -73,25 +72,27 @@ const UnitSphere& unit_sphere() {
 }
 
 void set_lights() {
-  glEnable(GL_LIGHTING);
-  glLightModeli(GL_LIGHT_MODEL_TWO_SIDE, GL_TRUE);  // faces of either orientation are lit
+  const OsMesaApi& gl = osmesa();
+  gl.glEnable(GL_LIGHTING);
+  gl.glLightModeli(GL_LIGHT_MODEL_TWO_SIDE, GL_TRUE);  // faces of either orientation are lit
   const GLfloat ambient[] = {0.25f, 0.25f, 0.25f, 1};
-  glLightModelfv(GL_LIGHT_MODEL_AMBIENT, ambient);
+  gl.glLightModelfv(GL_LIGHT_MODEL_AMBIENT, ambient);
   // A key light from the upper left in front, and a weaker fill from the right.
   const GLfloat key_position[] = {-0.4f, 0.6f, 1.0f, 0}, key_colour[] = {0.75f, 0.75f, 0.75f, 1};
   const GLfloat fill_position[] = {0.7f, -0.2f, 0.6f, 0}, fill_colour[] = {0.3f, 0.3f, 0.3f, 1};
-  glEnable(GL_LIGHT0);
-  glLightfv(GL_LIGHT0, GL_POSITION, key_position);
-  glLightfv(GL_LIGHT0, GL_DIFFUSE, key_colour);
-  glEnable(GL_LIGHT1);
-  glLightfv(GL_LIGHT1, GL_POSITION, fill_position);
-  glLightfv(GL_LIGHT1, GL_DIFFUSE, fill_colour);
-  glEnable(GL_COLOR_MATERIAL);
-  glColorMaterial(GL_FRONT_AND_BACK, GL_AMBIENT_AND_DIFFUSE);
-  glEnable(GL_NORMALIZE);
+  gl.glEnable(GL_LIGHT0);
+  gl.glLightfv(GL_LIGHT0, GL_POSITION, key_position);
+  gl.glLightfv(GL_LIGHT0, GL_DIFFUSE, key_colour);
+  gl.glEnable(GL_LIGHT1);
+  gl.glLightfv(GL_LIGHT1, GL_POSITION, fill_position);
+  gl.glLightfv(GL_LIGHT1, GL_DIFFUSE, fill_colour);
+  gl.glEnable(GL_COLOR_MATERIAL);
+  gl.glColorMaterial(GL_FRONT_AND_BACK, GL_AMBIENT_AND_DIFFUSE);
+  gl.glEnable(GL_NORMALIZE);
 }
 
 void draw_mesh(const MeshLayer& m) {
+  const OsMesaApi& gl = osmesa();
   if (m.faces.empty()) return;
   std::vector<Eigen::Vector3f> positions(m.positions.size());
   for (size_t i = 0; i < positions.size(); ++i) positions[i] = m.positions[i].cast<float>();
@@ -101,50 +102,52 @@ void draw_mesh(const MeshLayer& m) {
   std::vector<unsigned> indices;
   indices.reserve(3 * m.faces.size());
   for (const Face& f : m.faces) indices.insert(indices.end(), {unsigned(f[0]), unsigned(f[1]), unsigned(f[2])});
-  glEnableClientState(GL_VERTEX_ARRAY);
-  glEnableClientState(GL_NORMAL_ARRAY);
-  glEnableClientState(GL_COLOR_ARRAY);
-  glVertexPointer(3, GL_FLOAT, sizeof(Eigen::Vector3f), positions.data());
-  glNormalPointer(GL_FLOAT, sizeof(Eigen::Vector3f), normals.data());
-  glColorPointer(3, GL_FLOAT, sizeof(Colour), colours.data());
-  glDrawElements(GL_TRIANGLES, static_cast<GLsizei>(indices.size()), GL_UNSIGNED_INT, indices.data());
-  glDisableClientState(GL_COLOR_ARRAY);
-  glDisableClientState(GL_NORMAL_ARRAY);
-  glDisableClientState(GL_VERTEX_ARRAY);
+  gl.glEnableClientState(GL_VERTEX_ARRAY);
+  gl.glEnableClientState(GL_NORMAL_ARRAY);
+  gl.glEnableClientState(GL_COLOR_ARRAY);
+  gl.glVertexPointer(3, GL_FLOAT, sizeof(Eigen::Vector3f), positions.data());
+  gl.glNormalPointer(GL_FLOAT, sizeof(Eigen::Vector3f), normals.data());
+  gl.glColorPointer(3, GL_FLOAT, sizeof(Colour), colours.data());
+  gl.glDrawElements(GL_TRIANGLES, static_cast<GLsizei>(indices.size()), GL_UNSIGNED_INT, indices.data());
+  gl.glDisableClientState(GL_COLOR_ARRAY);
+  gl.glDisableClientState(GL_NORMAL_ARRAY);
+  gl.glDisableClientState(GL_VERTEX_ARRAY);
 }
 
 void draw_spheres(const std::vector<Sphere>& spheres) {
+  const OsMesaApi& gl = osmesa();
   const UnitSphere& u = unit_sphere();
-  glEnableClientState(GL_VERTEX_ARRAY);
-  glEnableClientState(GL_NORMAL_ARRAY);
-  glVertexPointer(3, GL_FLOAT, sizeof(Eigen::Vector3f), u.points.data());
-  glNormalPointer(GL_FLOAT, sizeof(Eigen::Vector3f), u.points.data());
+  gl.glEnableClientState(GL_VERTEX_ARRAY);
+  gl.glEnableClientState(GL_NORMAL_ARRAY);
+  gl.glVertexPointer(3, GL_FLOAT, sizeof(Eigen::Vector3f), u.points.data());
+  gl.glNormalPointer(GL_FLOAT, sizeof(Eigen::Vector3f), u.points.data());
   for (const Sphere& s : spheres) {
-    glPushMatrix();
-    glTranslated(s.centre.x(), s.centre.y(), s.centre.z());
-    glScaled(s.radius, s.radius, s.radius);
-    glColor3f(s.colour.x(), s.colour.y(), s.colour.z());
-    glDrawElements(GL_TRIANGLES, static_cast<GLsizei>(u.indices.size()), GL_UNSIGNED_INT, u.indices.data());
-    glPopMatrix();
+    gl.glPushMatrix();
+    gl.glTranslated(s.centre.x(), s.centre.y(), s.centre.z());
+    gl.glScaled(s.radius, s.radius, s.radius);
+    gl.glColor3f(s.colour.x(), s.colour.y(), s.colour.z());
+    gl.glDrawElements(GL_TRIANGLES, static_cast<GLsizei>(u.indices.size()), GL_UNSIGNED_INT, u.indices.data());
+    gl.glPopMatrix();
   }
-  glDisableClientState(GL_NORMAL_ARRAY);
-  glDisableClientState(GL_VERTEX_ARRAY);
+  gl.glDisableClientState(GL_NORMAL_ARRAY);
+  gl.glDisableClientState(GL_VERTEX_ARRAY);
 }
 
 void draw_segments(const std::vector<Segment>& segments, double width) {
+  const OsMesaApi& gl = osmesa();
   if (segments.empty()) return;
-  glDisable(GL_LIGHTING);
-  glDisable(GL_DEPTH_TEST);
-  glEnable(GL_BLEND);
-  glBlendFunc(GL_SRC_ALPHA, GL_ONE_MINUS_SRC_ALPHA);
-  glLineWidth(static_cast<GLfloat>(width));
-  glBegin(GL_LINES);
+  gl.glDisable(GL_LIGHTING);
+  gl.glDisable(GL_DEPTH_TEST);
+  gl.glEnable(GL_BLEND);
+  gl.glBlendFunc(GL_SRC_ALPHA, GL_ONE_MINUS_SRC_ALPHA);
+  gl.glLineWidth(static_cast<GLfloat>(width));
+  gl.glBegin(GL_LINES);
   for (const Segment& s : segments) {
-    glColor4f(s.colour.x(), s.colour.y(), s.colour.z(), 0.85f);
-    glVertex3d(s.a.x(), s.a.y(), s.a.z());
-    glVertex3d(s.b.x(), s.b.y(), s.b.z());
+    gl.glColor4f(s.colour.x(), s.colour.y(), s.colour.z(), 0.85f);
+    gl.glVertex3d(s.a.x(), s.a.y(), s.a.z());
+    gl.glVertex3d(s.b.x(), s.b.y(), s.b.z());
   }
-  glEnd();
+  gl.glEnd();
 }
 
 }  // namespace
@@ -190,39 +193,40 @@ Image render(const Scene& scene, const RenderOptions& options) {
   // compiling its shaders) took about a third of a picture's time. It is never destroyed.
   static std::mutex mutex;
   std::lock_guard lock(mutex);
-  static OSMesaContext context = OSMesaCreateContextExt(OSMESA_RGBA, 24, 0, 0, nullptr);
+  const OsMesaApi& gl = osmesa();
+  static OSMesaContext context = gl.OSMesaCreateContextExt(OSMESA_RGBA, 24, 0, 0, nullptr);
   if (!context) throw std::runtime_error("OSMesa could not create a rendering context");
   Image big;
   big.width = w;
   big.height = h;
   big.rgba.assign(4 * static_cast<size_t>(w) * h, 0);
-  if (!OSMesaMakeCurrent(context, big.rgba.data(), GL_UNSIGNED_BYTE, w, h))
+  if (!gl.OSMesaMakeCurrent(context, big.rgba.data(), GL_UNSIGNED_BYTE, w, h))
     throw std::runtime_error("OSMesa could not render a " + std::to_string(w) + "x" + std::to_string(h) + " picture");
-  OSMesaPixelStore(OSMESA_Y_UP, 0);  // rows from the top, as PNG stores them
+  gl.OSMesaPixelStore(OSMESA_Y_UP, 0);  // rows from the top, as PNG stores them
   GLint max_size[2] = {0, 0};
-  glGetIntegerv(GL_MAX_VIEWPORT_DIMS, max_size);
+  gl.glGetIntegerv(GL_MAX_VIEWPORT_DIMS, max_size);
   if (w > max_size[0] || h > max_size[1])
     throw std::runtime_error("a " + std::to_string(w) + "x" + std::to_string(h) + " picture is larger than OSMesa's " +
                              std::to_string(max_size[0]) + "x" + std::to_string(max_size[1]));
 
-  glViewport(0, 0, w, h);
-  glDisable(GL_BLEND);  // the context is reused: the last render's segments left blending on
-  glClearColor(scene.background.x(), scene.background.y(), scene.background.z(), 1);
-  glClear(GL_COLOR_BUFFER_BIT | GL_DEPTH_BUFFER_BIT);
-  glMatrixMode(GL_PROJECTION);
-  glLoadIdentity();
+  gl.glViewport(0, 0, w, h);
+  gl.glDisable(GL_BLEND);  // the context is reused: the last render's segments left blending on
+  gl.glClearColor(scene.background.x(), scene.background.y(), scene.background.z(), 1);
+  gl.glClear(GL_COLOR_BUFFER_BIT | GL_DEPTH_BUFFER_BIT);
+  gl.glMatrixMode(GL_PROJECTION);
+  gl.glLoadIdentity();
   // The viewer looks down -z: visible depths are [-far, -near].
-  glOrtho(centre.x() - half.x(), centre.x() + half.x(), centre.y() - half.y(), centre.y() + half.y(),
-          -(centre.z() + half.z()) - 1e-3 * half.z(), -(centre.z() - half.z()) + 1e-3 * half.z());
-  glMatrixMode(GL_MODELVIEW);
-  glLoadIdentity();
-  glEnable(GL_DEPTH_TEST);
+  gl.glOrtho(centre.x() - half.x(), centre.x() + half.x(), centre.y() - half.y(), centre.y() + half.y(),
+             -(centre.z() + half.z()) - 1e-3 * half.z(), -(centre.z() - half.z()) + 1e-3 * half.z());
+  gl.glMatrixMode(GL_MODELVIEW);
+  gl.glLoadIdentity();
+  gl.glEnable(GL_DEPTH_TEST);
   set_lights();
   for (const auto& m : scene.meshes) draw_mesh(m);
   draw_spheres(scene.spheres);
   draw_segments(scene.segments, options.line_width * options.supersample);
-  glFinish();
-  OSMesaMakeCurrent(nullptr, nullptr, GL_UNSIGNED_BYTE, 0, 0);
+  gl.glFinish();
+  gl.OSMesaMakeCurrent(nullptr, nullptr, GL_UNSIGNED_BYTE, 0, 0);
   for (size_t i = 3; i < big.rgba.size(); i += 4) big.rgba[i] = 255;  // opaque, whatever alpha blending left
   return downsample(big, options.supersample);
 }
