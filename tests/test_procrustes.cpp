@@ -36,8 +36,8 @@ TEST_CASE("procrustes: the polar factor of the SVD, orthogonal, for near-orthogo
   for (Eigen::Index k : {1, 2, 9, 24, 60}) {
     const Eigen::MatrixXd rotation = Eigen::HouseholderQR<Eigen::MatrixXd>(gaussian(k, rng)).householderQ();
     // A functional map as ZoomOut fits it (near an isometry's orthogonal map), and a general matrix.
-    for (const Eigen::MatrixXd& c : {Eigen::MatrixXd(rotation + 0.2 * gaussian(k, rng) / std::sqrt(double(k))),
-                                     gaussian(k, rng)}) {
+    for (const Eigen::MatrixXd& c :
+         {Eigen::MatrixXd(rotation + 0.2 * gaussian(k, rng) / std::sqrt(double(k))), gaussian(k, rng)}) {
       const Eigen::MatrixXd q = nearest_orthogonal(c);
       CHECK(orthogonality(q) < 1e-12);
       CHECK((q - polar_by_svd(c)).norm() < 1e-10 * std::sqrt(double(k)));
