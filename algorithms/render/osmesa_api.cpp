@@ -28,8 +28,8 @@ Loaded load() {
     out.error = "pictures need Mesa's OSMesa library (Debian: libosmesa6), which could not be opened: " + tried;
     return out;
   }
-#define ISORING_OSMESA_LOOKUP(name)                                                                            \
-  out.api.name = reinterpret_cast<decltype(out.api.name)>(dlsym(handle, #name));                               \
+#define ISORING_OSMESA_LOOKUP(name)                                              \
+  out.api.name = reinterpret_cast<decltype(out.api.name)>(dlsym(handle, #name)); \
   if (!out.api.name && out.error.empty()) out.error = "the OSMesa library has no function " #name;
   ISORING_OSMESA_FUNCTIONS(ISORING_OSMESA_LOOKUP)
 #undef ISORING_OSMESA_LOOKUP

@@ -8,15 +8,41 @@
 #include <GL/gl.h>
 
 // Every OSMesa and OpenGL function the renderer calls.
-#define ISORING_OSMESA_FUNCTIONS(X)                                                                                 \
-  X(OSMesaCreateContextExt)                                                                                        \
-  X(OSMesaMakeCurrent)                                                                                             \
-  X(OSMesaPixelStore)                                                                                              \
-  X(glBegin) X(glBlendFunc) X(glClear) X(glClearColor) X(glColor3f) X(glColor4f) X(glColorMaterial)                \
-  X(glColorPointer) X(glDisable) X(glDisableClientState) X(glDrawElements) X(glEnable) X(glEnableClientState)     \
-  X(glEnd) X(glFinish) X(glGetIntegerv) X(glLightModelfv) X(glLightModeli) X(glLightfv) X(glLineWidth)             \
-  X(glLoadIdentity) X(glMatrixMode) X(glNormalPointer) X(glOrtho) X(glPopMatrix) X(glPushMatrix) X(glScaled)      \
-  X(glTranslated) X(glVertex3d) X(glVertexPointer) X(glViewport)
+#define ISORING_OSMESA_FUNCTIONS(X) \
+  X(OSMesaCreateContextExt)         \
+  X(OSMesaMakeCurrent)              \
+  X(OSMesaPixelStore)               \
+  X(glBegin)                        \
+  X(glBlendFunc)                    \
+  X(glClear)                        \
+  X(glClearColor)                   \
+  X(glColor3f)                      \
+  X(glColor4f)                      \
+  X(glColorMaterial)                \
+  X(glColorPointer)                 \
+  X(glDisable)                      \
+  X(glDisableClientState)           \
+  X(glDrawElements)                 \
+  X(glEnable)                       \
+  X(glEnableClientState)            \
+  X(glEnd)                          \
+  X(glFinish)                       \
+  X(glGetIntegerv)                  \
+  X(glLightModelfv)                 \
+  X(glLightModeli)                  \
+  X(glLightfv)                      \
+  X(glLineWidth)                    \
+  X(glLoadIdentity)                 \
+  X(glMatrixMode)                   \
+  X(glNormalPointer)                \
+  X(glOrtho)                        \
+  X(glPopMatrix)                    \
+  X(glPushMatrix)                   \
+  X(glScaled)                       \
+  X(glTranslated)                   \
+  X(glVertex3d)                     \
+  X(glVertexPointer)                \
+  X(glViewport)
 
 namespace isoring::render {
 
