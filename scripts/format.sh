@@ -6,7 +6,8 @@ set -euo pipefail
 cd "$(dirname "$0")/.."
 scripts/apt-install.sh clang-format
 # clang-format 14 (Debian 12) is the version the style was written for; a newer one may disagree.
-mapfile -t files < <(git ls-files '*.cpp' '*.h')
+# New files too (not yet added, not ignored): a file formatted only once it is added is easy to commit unformatted.
+mapfile -t files < <(git ls-files --cached --others --exclude-standard '*.cpp' '*.h')
 if [ "${1:-}" = "--check" ]; then
   bad=()
   for f in "${files[@]}"; do
