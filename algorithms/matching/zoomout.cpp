@@ -29,7 +29,8 @@ using Design = Eigen::ColPivHouseholderQR<Eigen::MatrixXd>;
 
 // The nearest orthogonal matrix (Procrustes: U V^T of the SVD) when asked, else c itself.
 Eigen::MatrixXd orthogonalised(Eigen::MatrixXd c, bool orthogonal) {
-  return orthogonal ? procrustes::nearest_orthogonal(c) : c;
+  if (!orthogonal) return c;
+  return procrustes::nearest_orthogonal(c);
 }
 
 // C from a factored design matrix and the target rows, orthogonalised when asked.

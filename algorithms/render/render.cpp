@@ -71,8 +71,7 @@ const UnitSphere& unit_sphere() {
   return sphere;
 }
 
-void set_lights() {
-  const OsMesaApi& gl = osmesa();
+void set_lights(const OsMesaApi& gl) {
   gl.glEnable(GL_LIGHTING);
   gl.glLightModeli(GL_LIGHT_MODEL_TWO_SIDE, GL_TRUE);  // faces of either orientation are lit
   const GLfloat ambient[] = {0.25f, 0.25f, 0.25f, 1};
@@ -91,8 +90,7 @@ void set_lights() {
   gl.glEnable(GL_NORMALIZE);
 }
 
-void draw_mesh(const MeshLayer& m) {
-  const OsMesaApi& gl = osmesa();
+void draw_mesh(const OsMesaApi& gl, const MeshLayer& m) {
   if (m.faces.empty()) return;
   std::vector<Eigen::Vector3f> positions(m.positions.size());
   for (size_t i = 0; i < positions.size(); ++i) positions[i] = m.positions[i].cast<float>();
@@ -114,8 +112,7 @@ void draw_mesh(const MeshLayer& m) {
   gl.glDisableClientState(GL_VERTEX_ARRAY);
 }
 
-void draw_spheres(const std::vector<Sphere>& spheres) {
-  const OsMesaApi& gl = osmesa();
+void draw_spheres(const OsMesaApi& gl, const std::vector<Sphere>& spheres) {
   const UnitSphere& u = unit_sphere();
   gl.glEnableClientState(GL_VERTEX_ARRAY);
   gl.glEnableClientState(GL_NORMAL_ARRAY);
@@ -133,8 +130,7 @@ void draw_spheres(const std::vector<Sphere>& spheres) {
   gl.glDisableClientState(GL_VERTEX_ARRAY);
 }
 
-void draw_segments(const std::vector<Segment>& segments, double width) {
-  const OsMesaApi& gl = osmesa();
+void draw_segments(const OsMesaApi& gl, const std::vector<Segment>& segments, double width) {
   if (segments.empty()) return;
   gl.glDisable(GL_LIGHTING);
   gl.glDisable(GL_DEPTH_TEST);
@@ -221,10 +217,10 @@ Image render(const Scene& scene, const RenderOptions& options) {
   gl.glMatrixMode(GL_MODELVIEW);
   gl.glLoadIdentity();
   gl.glEnable(GL_DEPTH_TEST);
-  set_lights();
-  for (const auto& m : scene.meshes) draw_mesh(m);
-  draw_spheres(scene.spheres);
-  draw_segments(scene.segments, options.line_width * options.supersample);
+  set_lights(gl);
+  for (const auto& m : scene.meshes) draw_mesh(gl, m);
+  draw_spheres(gl, scene.spheres);
+  draw_segments(gl, scene.segments, options.line_width * options.supersample);
   gl.glFinish();
   gl.OSMesaMakeCurrent(nullptr, nullptr, GL_UNSIGNED_BYTE, 0, 0);
   for (size_t i = 3; i < big.rgba.size(); i += 4) big.rgba[i] = 255;  // opaque, whatever alpha blending left
