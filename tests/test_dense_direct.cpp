@@ -122,6 +122,36 @@ TEST_CASE("kd_tree::Index: the same nearest rows as brute force, in a high-dimen
   CHECK_THROWS_AS(kd_tree::Index(Eigen::MatrixXd(0, 5)), std::invalid_argument);
 }
 
+TEST_CASE("functional_map: the wave kernel signature by blocks of rows is the whole product, to the bit") {
+  // More rows than one block, and a remainder that is not a multiple of the product kernel's rows.
+  std::mt19937 rng(3);
+  std::normal_distribution<double> g;
+  const Eigen::Index n = 7001, k = 25;
+  Eigen::MatrixXd vectors(n, k);
+  for (Eigen::Index i = 0; i < vectors.size(); ++i) vectors.data()[i] = g(rng);
+  Eigen::VectorXd eigenvalues(k);
+  for (Eigen::Index j = 0; j < k; ++j) eigenvalues[j] = j * (j + 1.5);
+  const Eigen::MatrixXd got = functional_map::wave_kernel_signature(eigenvalues, vectors, 12);
+  // One product of every squared non-constant function (the first eigenvalue, 0, is the constant's) with
+  // the energies' weights, built as the function builds them.
+  const Eigen::MatrixXd squares = vectors.rightCols(k - 1).array().square();
+  const double lo = std::log(eigenvalues[1]), hi = std::log(eigenvalues[k - 1]);
+  const double sigma = 6.0 * (hi - lo) / 12, first = lo + 2 * sigma, last = hi - 2 * sigma;
+  Eigen::MatrixXd w(k - 1, 12);
+  for (int j = 0; j < 12; ++j) {
+    const double e = first + (last - first) * j / 11;
+    double total = 0;
+    for (Eigen::Index i = 0; i < k - 1; ++i) {
+      const double d = e - std::log(eigenvalues[i + 1]);
+      w(i, j) = std::exp(-d * d / (2 * sigma * sigma));
+      total += w(i, j);
+    }
+    w.col(j) /= total;
+  }
+  const Eigen::MatrixXd exact = squares * w;
+  CHECK(exact == got);
+}
+
 TEST_CASE("functional_map: the wave kernel signature ignores rigid motion and is positive") {
   if (testing::skipped_without_spectra()) return;
   const Surface a = procedural::creature({32, 16, 0.0, 0.0});

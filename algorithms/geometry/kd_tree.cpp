@@ -56,7 +56,7 @@ struct Index::Tree {
   std::unique_ptr<kd_tree::Tree> tree;
 };
 
-Index::Index(const Eigen::MatrixXd& sites) : tree_(std::make_unique<Tree>()) {
+Index::Index(const Eigen::Ref<const Eigen::MatrixXd>& sites) : tree_(std::make_unique<Tree>()) {
   if (sites.rows() == 0) throw std::invalid_argument("kd_tree: no sites");
   tree_->cloud.dims = static_cast<size_t>(sites.cols());
   tree_->cloud.coords.resize(static_cast<size_t>(sites.size()));

@@ -13,8 +13,9 @@ namespace isoring::kd_tree {
 
 class Index {
  public:
-  // sites: one point per row. The rows are copied; the index owns them.
-  explicit Index(const Eigen::MatrixXd& sites);
+  // sites: one point per row (a view such as leftCols needs no copy of its own). The rows are copied; the
+  // index owns them.
+  explicit Index(const Eigen::Ref<const Eigen::MatrixXd>& sites);
   ~Index();
   Index(const Index&) = delete;
   Index& operator=(const Index&) = delete;

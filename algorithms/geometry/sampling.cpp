@@ -12,11 +12,12 @@ std::vector<int> poisson_sample(const Surface& s, double spacing) {
   std::vector<char> covered(n, 0);
   std::vector<int> samples;
   using Item = std::pair<double, int>;
+  // One heap for every sample's search (each ends empty): its storage is allocated once.
+  std::priority_queue<Item, std::vector<Item>, std::greater<>> heap;
   for (int v = 0; v < n; ++v) {
     if (covered[v] || s.vertex_neighbors.size(v) == 0) continue;
     samples.push_back(v);
     // Cover everything within `spacing` of the new sample (bounded Dijkstra).
-    std::priority_queue<Item, std::vector<Item>, std::greater<>> heap;
     dist[v] = 0;
     touched.assign(1, v);
     heap.push({0.0, v});

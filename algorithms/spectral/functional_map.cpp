@@ -10,6 +10,7 @@
 #include <Eigen/SparseCore>
 #include <oneapi/tbb/parallel_for.h>
 
+#include <algorithm>
 #include <cmath>
 #include <stdexcept>
 #include <string>
@@ -41,10 +42,19 @@ Eigen::MatrixXd wave_kernel_signature(const Eigen::Ref<const Eigen::VectorXd>& e
     }
     weights.col(j) /= total;
   }
-  Eigen::MatrixXd squares(vectors.rows(), static_cast<Eigen::Index>(used.size()));
-  for (size_t i = 0; i < used.size(); ++i)
-    squares.col(static_cast<Eigen::Index>(i)) = vectors.col(used[i]).array().square();
-  return squares * weights;
+  // The squared eigenfunctions by blocks of rows: a #V x k copy of them all would be fresh pages to clear.
+  // Blocks are a multiple of the product kernel's rows, so every row is summed as in one product.
+  constexpr Eigen::Index kRows = 24 * 128;
+  const Eigen::Index n = vectors.rows(), used_count = static_cast<Eigen::Index>(used.size());
+  Eigen::MatrixXd out(n, count);
+  Eigen::MatrixXd squares(std::min(n, kRows), used_count);
+  for (Eigen::Index first = 0; first < n; first += kRows) {
+    const Eigen::Index rows = std::min(kRows, n - first);
+    for (Eigen::Index i = 0; i < used_count; ++i)
+      squares.col(i).head(rows) = vectors.col(used[static_cast<size_t>(i)]).segment(first, rows).array().square();
+    out.middleRows(first, rows).noalias() = squares.topRows(rows) * weights;
+  }
+  return out;
 }
 
 Eigen::VectorXd unit_area_mass(const Surface& surface) {
@@ -55,7 +65,7 @@ Eigen::VectorXd unit_area_mass(const Surface& surface) {
   return mass;
 }
 
-Eigen::MatrixXd multiplication_operator(const Eigen::MatrixXd& phi, const Eigen::VectorXd& mass,
+Eigen::MatrixXd multiplication_operator(const Eigen::Ref<const Eigen::MatrixXd>& phi, const Eigen::VectorXd& mass,
                                         const Eigen::VectorXd& f) {
   return phi.transpose() * (mass.cwiseProduct(f).asDiagonal() * phi);
 }
@@ -120,8 +130,8 @@ Prepared prepare(const Shape& shape, const Options& o) {
     throw std::invalid_argument("functional map: the basis and the surface differ in vertex count");
   Prepared p;
   p.eigenvalues = shape.eigenvalues.head(o.k);
-  // The first k functions, and transposed for the orientation operators: copies for this call only.
-  const Eigen::MatrixXd phi = shape.vectors.leftCols(o.k);
+  // The first k functions (a view: they are contiguous), and transposed for the orientation operators.
+  const Eigen::Ref<const Eigen::MatrixXd> phi = shape.vectors.leftCols(o.k);
   const Eigen::MatrixXd phi_t = phi.transpose();
   p.mass = unit_area_mass(*shape.surface);
   p.descriptors = normalised(wave_kernel_signature(shape.eigenvalues, shape.vectors, o.descriptors), p.mass);

@@ -34,7 +34,7 @@ Eigen::VectorXd unit_area_mass(const Surface& surface);
 
 // Reduced operators (k x k) on the first k basis functions:
 // multiplication by f: Phi^T M diag(f) Phi;
-Eigen::MatrixXd multiplication_operator(const Eigen::MatrixXd& phi, const Eigen::VectorXd& mass,
+Eigen::MatrixXd multiplication_operator(const Eigen::Ref<const Eigen::MatrixXd>& phi, const Eigen::VectorXd& mass,
                                         const Eigen::VectorXd& f);
 // g -> <n x grad f, grad g> per face, carried to the vertices by area: Phi^T K Phi. The face normals
 // follow the face order, so the surface must be consistently oriented.

@@ -8,6 +8,7 @@
 #include <numeric>
 #include <stdexcept>
 #include <string>
+#include <utility>
 #include <vector>
 
 #ifdef ISORING_HAVE_SPECTRA
@@ -115,18 +116,21 @@ Basis smallest_eigenpairs(const Surface& surface, int k, double tolerance, const
   for (int i = 0; i < n; ++i) mass[i] = op.mass[active[i]];
 
   if (check) check();
-  ShiftInvert shift_invert(w, mass, check);
-  const int ncv = std::min(n, std::max(k + 20, 2 * k));
-  // sigma below the spectrum's bottom (0) keeps W - sigma M definite; -1 is far below the first non-zero
-  // eigenvalue of a unit-area shape (about 4 pi / (its elongation)) and far from 0 in floating point.
-  Spectra::SymEigsShiftSolver<ShiftInvert> eigs(shift_invert, k, ncv, -1.0);
-  eigs.init();
-  eigs.compute(Spectra::SortRule::LargestMagn, 1000, tolerance);
-  if (eigs.info() != Spectra::CompInfo::Successful)
-    throw std::runtime_error("laplace: the eigen solver did not converge for " + std::to_string(k) + " eigenpairs");
-  if (check) check();  // the vectors below cost about one restart
-  const Eigen::VectorXd values = eigs.eigenvalues();
-  const Eigen::MatrixXd y = eigs.eigenvectors();
+  // The solver (its factor and Lanczos vectors) is gone before the basis is made, which then reuses its
+  // memory rather than fresh pages.
+  const auto [values, y] = [&] {
+    ShiftInvert shift_invert(w, mass, check);
+    const int ncv = std::min(n, std::max(k + 20, 2 * k));
+    // sigma below the spectrum's bottom (0) keeps W - sigma M definite; -1 is far below the first non-zero
+    // eigenvalue of a unit-area shape (about 4 pi / (its elongation)) and far from 0 in floating point.
+    Spectra::SymEigsShiftSolver<ShiftInvert> eigs(shift_invert, k, ncv, -1.0);
+    eigs.init();
+    eigs.compute(Spectra::SortRule::LargestMagn, 1000, tolerance);
+    if (eigs.info() != Spectra::CompInfo::Successful)
+      throw std::runtime_error("laplace: the eigen solver did not converge for " + std::to_string(k) + " eigenpairs");
+    if (check) check();  // the vectors below cost about one restart
+    return std::pair<Eigen::VectorXd, Eigen::MatrixXd>{eigs.eigenvalues(), eigs.eigenvectors()};
+  }();
   std::vector<int> order(k);
   std::iota(order.begin(), order.end(), 0);
   std::sort(order.begin(), order.end(), [&](int a, int b) { return values[a] < values[b]; });
