@@ -75,6 +75,10 @@ NodeType error_node_type() {
                  "errors up to this many sqrt(target area) are measured; larger ones come from landmark bounds (the "
                  "middle of them), so a dense map's far errors cost no propagation each (0: every error measured)",
                  0.0),
+      choice_param("worse_side", "bounded", {"bounded", "measured"},
+                   "with truth_sym: bounded, when 24 landmark fields show which truth the map is nearer, the other "
+                   "side's errors are the middle of their bounds (best_error, its side and the hit rates as measured; "
+                   "the farther side's mean an estimate, counted in errors_estimated); measured: both sides measured"),
   };
   // Each name gets the `prefix` param in front.
   for (const auto* list : {&map_error::benchmark_columns(), &map_error::other_metrics()})
@@ -117,15 +121,19 @@ NodeType error_node_type() {
       on.area = target.surface.area;
       on.oracle = g->oracle.get();
       on.distance = [&](int a, int b) { return g->between(a, b); };
+      // Shared by the error nodes on these geodesics (a sparse and a dense map's): made once.
+      on.landmarks = [&]() -> const pair_distances::Landmarks& { return g->landmarks(); };
       on.vertex_of_file =
           map_error::vertex_of_file(target.surface.n_vertices(), target.original_index, target.original_surface.get());
       map_error::Options o;
       o.listed_only = ctx.params().boolean("listed_only");
       o.exact_within = ctx.params().real("exact_within");
+      o.bound_worse_side = ctx.params().string("worse_side") == "bounded";
       const auto r =
           map_error::evaluate(matches, source.original_index, direct, flipped, on, o, [&] { ctx.check_stop(); });
       const double best_mean = (r.best_is_flipped ? r.flipped : r.direct).mean / r.scale;
-      if (o.exact_within > 0) m["errors_estimated"] = r.direct.estimated + r.flipped.estimated;
+      if (o.exact_within > 0 || (o.bound_worse_side && !flipped.empty()))
+        m["errors_estimated"] = r.direct.estimated + r.flipped.estimated;
       m["mean_error"] = r.direct.mean / r.scale;
       m["mean_error_units"] = r.direct.mean;
       if (std::isfinite(r.flipped.mean)) m["mean_error_sym"] = r.flipped.mean / r.scale;

@@ -1,5 +1,7 @@
 #include "nodes/types.h"
 
+#include "algorithms/evaluation/map_error.h"
+
 #include <oneapi/tbb/parallel_for.h>
 
 #include <cmath>
@@ -47,6 +49,13 @@ double Geodesics::between(int a, int b) const {
   if (memo->between.size() >= GeodesicsMemo::kBetweenEntries) memo->between.clear();
   memo->between.emplace(key, d);
   return d;
+}
+
+const pair_distances::Landmarks& Geodesics::landmarks() const {
+  tbb::collaborative_call_once(memo->landmarks_once, [this] {
+    memo->landmarks = pair_distances::make_landmarks(*oracle, mesh->surface.positions, map_error::kLandmarks);
+  });
+  return memo->landmarks;
 }
 
 double Geodesics::diameter() const {

@@ -4,12 +4,14 @@
 
 #include "algorithms/matching/affinity.h"
 #include "algorithms/geodesic/distance_oracle.h"
+#include "algorithms/geodesic/pair_distances.h"
 #include "algorithms/geometry/surface.h"
 #include "engine/registry.h"
 
 #include <Eigen/Core>
 #include <Eigen/SparseCore>
 #include <nlohmann/json.hpp>
+#include <oneapi/tbb/collaborative_call_once.h>
 
 #include <map>
 #include <memory>
@@ -44,6 +46,10 @@ struct GeodesicsMemo {
   std::unordered_map<std::uint64_t, double> between;  // cleared past kBetweenEntries
   std::once_flag diameter_once;
   double diameter = 0;
+  // The error nodes' landmark fields on this mesh, made once for all of them (the threads of those that
+  // ask while they are made help to make them).
+  tbb::collaborative_once_flag landmarks_once;
+  pair_distances::Landmarks landmarks;
   static constexpr size_t kAmongEntries = 64;
   static constexpr size_t kBetweenEntries = 1 << 22;
 };
@@ -62,6 +68,9 @@ struct Geodesics {
   Eigen::MatrixXd among(const std::vector<int>& vertices) const;
   // The distance from a to b as the oracle measures it (early-stopping where it can).
   double between(int a, int b) const;
+  // The fields from map_error::kLandmarks landmarks spread over the mesh (pair_distances.h), made at the
+  // first call.
+  const pair_distances::Landmarks& landmarks() const;
   // The longest geodesic, by two sweeps (farthest from vertex 0, then farthest from that): a lower
   // bound that is tight on elongated shapes, as the thesis's e_max is used.
   double diameter() const;

@@ -79,3 +79,47 @@ TEST_CASE("the benchmark columns of the engine's tables are the evaluation's, in
   CHECK(names.front() == "n_matches");
   CHECK(names[1] == "best_error");
 }
+
+TEST_CASE("map_error::evaluate: the worse side bounded leaves the best error, its side and the hit rates as measured") {
+  const Grid g;
+  const int n = g.surface.n_vertices();
+  const int side = static_cast<int>(std::lround(std::sqrt(n)));
+  REQUIRE(side * side == n);
+  // Flipped truth: the grid mirrored left to right, far from a map near the identity.
+  ground_truth::Map mirror = identity(n);
+  for (int v = 0; v < n; ++v) mirror.target_of[v] = (v / side) * side + (side - 1 - v % side);
+  std::vector<VertexPair> near_identity;
+  for (int v = 0; v < n; v += 2) near_identity.push_back({v, v % side + 1 < side ? v + 1 : v});
+  map_error::Options exact, bounded;
+  bounded.bound_worse_side = true;
+  const auto e = map_error::evaluate(near_identity, {}, identity(n), mirror, g.target(), exact);
+  const auto b = map_error::evaluate(near_identity, {}, identity(n), mirror, g.target(), bounded);
+  CHECK_FALSE(e.best_is_flipped);
+  CHECK(b.best_is_flipped == e.best_is_flipped);
+  CHECK(b.direct.errors == e.direct.errors);
+  CHECK(b.best == e.best);
+  CHECK(b.share_within(0.1) == e.share_within(0.1));
+  CHECK(b.direct.estimated == 0);
+  CHECK(e.flipped.estimated == 0);
+  // Every flipped error is the middle of its bounds: an estimate of the farther side, known to be farther.
+  CHECK(b.flipped.estimated == static_cast<int>(near_identity.size()));
+  CHECK(b.flipped.mean > b.direct.mean);
+  CHECK(std::abs(b.flipped.mean - e.flipped.mean) < 0.5 * e.flipped.mean);
+
+  // A map halfway between the two truths: the bounds cannot rule out either side, so both are measured.
+  std::vector<VertexPair> between;
+  for (int v = 0; v < n; ++v)
+    if (v % side == side / 2) between.push_back({v, v});
+  const auto tie = map_error::evaluate(between, {}, identity(n), mirror, g.target(), bounded);
+  const auto tie_exact = map_error::evaluate(between, {}, identity(n), mirror, g.target(), exact);
+  CHECK(tie.direct.estimated + tie.flipped.estimated == 0);
+  CHECK(tie.flipped.errors == tie_exact.flipped.errors);
+  CHECK(tie.direct.errors == tie_exact.direct.errors);
+
+  // Landmarks handed in (shared by several evaluations) give the same as those made inside.
+  map_error::Target shared = g.target();
+  const auto landmarks = pair_distances::make_landmarks(*g.oracle, g.surface.positions, map_error::kLandmarks);
+  shared.landmarks = [&]() -> const pair_distances::Landmarks& { return landmarks; };
+  const auto s = map_error::evaluate(near_identity, {}, identity(n), mirror, shared, bounded);
+  CHECK(s.flipped.errors == b.flipped.errors);
+}

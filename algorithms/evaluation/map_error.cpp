@@ -13,9 +13,6 @@ namespace isoring::map_error {
 
 namespace {
 
-// Each pair's landmark bounds' middle beyond this many landmarks' fields does not get much tighter.
-constexpr int kLandmarks = 24;
-
 // The (image, true image) pairs of a map, and the match each belongs to.
 struct TruthPairs {
   std::vector<VertexPair> pairs;  // (image, true image), both on the target
@@ -64,20 +61,23 @@ Errors measured_errors(size_t n_matches, const Target& target, const TruthPairs&
   return assemble(n_matches, t, d, 0);
 }
 
-// Both sides bounded by landmarks first; the side that cannot be the better one keeps its estimates, the
-// other is measured up to exact_within (mesh units).
+// Landmark bounds first. With bound_worse and flipped truth, a side that cannot be the better one keeps
+// the bounds' estimates; each other side is measured, up to exact_within (mesh units) by propagations, or,
+// with exact_within 0, every error through the target's own distances (as without landmarks).
 std::pair<Errors, Errors> bounded_errors(size_t n_matches, const Target& target, const TruthPairs& direct,
-                                         const TruthPairs* flipped, double exact_within,
+                                         const TruthPairs* flipped, double exact_within, bool bound_worse,
                                          const std::function<void()>& poll) {
   const geodesic::DistanceOracle& oracle = *target.oracle;
-  const auto landmarks = pair_distances::make_landmarks(oracle, target.surface->positions, kLandmarks);
+  pair_distances::Landmarks own;
+  if (!target.landmarks) own = pair_distances::make_landmarks(oracle, target.surface->positions, kLandmarks);
+  const pair_distances::Landmarks& landmarks = target.landmarks ? target.landmarks() : own;
   pair_distances::Options bounds_only{exact_within, false}, measured{exact_within, true};
   auto mean = [](double sum, const TruthPairs& t) {
     return t.pairs.empty() ? 0.0 : sum / static_cast<double>(t.pairs.size());
   };
   bool measure_direct = true, measure_flipped = flipped != nullptr;
   pair_distances::Result bd, bf;
-  if (flipped) {
+  if (flipped && bound_worse) {
     bd = pair_distances::measure(oracle, landmarks, direct.pairs, bounds_only, poll);
     bf = pair_distances::measure(oracle, landmarks, flipped->pairs, bounds_only, poll);
     if (mean(bd.upper_sum, direct) < mean(bf.lower_sum, *flipped))
@@ -85,10 +85,13 @@ std::pair<Errors, Errors> bounded_errors(size_t n_matches, const Target& target,
     else if (mean(bf.upper_sum, *flipped) < mean(bd.lower_sum, direct))
       measure_direct = false;
   }
-  if (measure_direct) bd = pair_distances::measure(oracle, landmarks, direct.pairs, measured, poll);
-  if (measure_flipped) bf = pair_distances::measure(oracle, landmarks, flipped->pairs, measured, poll);
-  Errors d = assemble(n_matches, direct, bd.distances, bd.n_estimated);
-  Errors s = flipped ? assemble(n_matches, *flipped, bf.distances, bf.n_estimated) : Errors{};
+  auto side = [&](const TruthPairs& t, bool measure, pair_distances::Result& r) {
+    if (measure && exact_within <= 0) return measured_errors(n_matches, target, t);
+    if (measure) r = pair_distances::measure(oracle, landmarks, t.pairs, measured, poll);
+    return assemble(n_matches, t, r.distances, r.n_estimated);
+  };
+  Errors d = side(direct, measure_direct, bd);
+  Errors s = flipped ? side(*flipped, measure_flipped, bf) : Errors{};
   return {std::move(d), std::move(s)};
 }
 
@@ -137,9 +140,10 @@ Result evaluate(const std::vector<VertexPair>& matches, const std::vector<int>& 
   const TruthPairs flipped_pairs =
       flipped.empty() ? TruthPairs{}
                       : truth_pairs(matches, source_file_index, flipped, target.vertex_of_file, options.listed_only);
-  if (exact_within > 0) {
-    std::tie(r.direct, r.flipped) = bounded_errors(matches.size(), target, direct_pairs,
-                                                   flipped.empty() ? nullptr : &flipped_pairs, exact_within, poll);
+  if (exact_within > 0 || (options.bound_worse_side && !flipped.empty())) {
+    std::tie(r.direct, r.flipped) =
+        bounded_errors(matches.size(), target, direct_pairs, flipped.empty() ? nullptr : &flipped_pairs, exact_within,
+                       options.bound_worse_side, poll);
   } else {
     r.direct = measured_errors(matches.size(), target, direct_pairs);
     if (!flipped.empty()) r.flipped = measured_errors(matches.size(), target, flipped_pairs);
@@ -158,8 +162,10 @@ const std::vector<Metric>& benchmark_columns() {
   static const std::vector<Metric> columns = {
       {"n_matches", "matches scored (a dense map: one per source vertex)"},
       {"best_error", "the lower of mean_error and mean_error_sym"},
-      {"mean_error", "mean geodesic error against the direct ground truth, over sqrt(target area)"},
-      {"mean_error_sym", "mean error against the left-right flipped ground truth"},
+      {"mean_error",
+       "mean geodesic error against the direct ground truth, over sqrt(target area) (from landmark bounds when it is "
+       "the farther side and worse_side is bounded: errors_estimated)"},
+      {"mean_error_sym", "mean error against the left-right flipped ground truth (the same)"},
       {"hit_0.05", "share of matches with error at or under 0.05 (of best_error's truth)"},
       {"hit_0.10", "share at or under 0.10"},
       {"hit_0.25", "share at or under 0.25"},
@@ -173,7 +179,9 @@ const std::vector<Metric>& other_metrics() {
   static const std::vector<Metric> others = {
       {"curve", "the cumulative error curve: share at or under each threshold 0, 0.01, ..., 0.25"},
       {"n_with_truth", "matches whose source vertex has ground truth"},
-      {"errors_estimated", "exact_within > 0: errors taken from landmark bounds rather than measured"}};
+      {"errors_estimated",
+       "errors taken from landmark bounds rather than measured (beyond exact_within, or of the side bounded as the "
+       "worse one)"}};
   return others;
 }
 

@@ -8,6 +8,7 @@
 
 #include "algorithms/evaluation/ground_truth.h"
 #include "algorithms/geodesic/distance_oracle.h"
+#include "algorithms/geodesic/pair_distances.h"
 #include "algorithms/geometry/vertex_pair.h"
 
 #include <cmath>
@@ -17,20 +18,32 @@
 
 namespace isoring::map_error {
 
+// The landmark fields the bounds come from (pair_distances.h): beyond this many a pair's bounds do not get
+// much tighter.
+inline constexpr int kLandmarks = 24;
+
 struct Options {
   bool listed_only = false;  // only the source vertices a .vts file names, not those filled (the dense protocol)
   // Errors up to this many sqrt(target area) are measured; larger ones come from landmark bounds
   // (pair_distances.h), so a dense map's far errors cost no propagation each. 0: every error measured.
   double exact_within = 0;
+  // With flipped truth: when the landmark bounds show which truth the map is nearer, the other side's
+  // errors are the middle of their bounds, not measured. The nearer side is measured as without it, so
+  // the best error, its side and the hit rates are the same; only the farther side's mean is an estimate.
+  // Its errors are the costly ones: each is a propagation across much of the shape.
+  bool bound_worse_side = false;
 };
 
 // Where the errors are measured.
 struct Target {
   const Surface* surface = nullptr;                  // the mesh of the distances: its positions spread the landmarks
   double area = 0;                                   // the target's: errors are reported over its square root
-  const geodesic::DistanceOracle* oracle = nullptr;  // for the landmark bounds (exact_within > 0)
+  const geodesic::DistanceOracle* oracle = nullptr;  // for the landmark bounds
   std::function<double(int, int)> distance;          // between two of its vertices, in mesh units
   std::vector<int> vertex_of_file;                   // per vertex of its file, its vertex (vertex_of_file())
+  // The target's kLandmarks landmark fields when they are shared (made once for every evaluation on the
+  // target); empty: each evaluation makes its own.
+  std::function<const pair_distances::Landmarks&()> landmarks;
 };
 
 // Per vertex of a mesh's file, the mesh vertex it is: `original_index` (per mesh vertex, its file vertex)
@@ -41,7 +54,7 @@ std::vector<int> vertex_of_file(int n, const std::vector<int>& original_index, c
 struct Errors {
   std::vector<double> errors;  // per match, mesh units; NaN where the source vertex has no ground truth
   double mean = NAN;
-  int estimated = 0;  // errors beyond exact_within taken from the landmark bounds
+  int estimated = 0;  // errors taken from the landmark bounds (beyond exact_within, or of the worse side)
 };
 
 struct Result {
