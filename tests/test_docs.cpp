@@ -134,9 +134,9 @@ TEST_CASE("graph files: each ablation is graphs/paper.yaml with one change") {
   struct Ablation {
     std::string stem;
     std::vector<std::string> overrides;
-    std::set<std::string> dropped_nodes;
-    std::map<std::string, std::string> rewired;  // an input as paper.yaml has it -> as the ablation has it
-    std::set<std::string> dropped_vars;
+    std::set<std::string> dropped_nodes = {};
+    std::map<std::string, std::string> rewired = {};  // an input as paper.yaml has it -> as the ablation has it
+    std::set<std::string> dropped_vars = {};
   };
   const fs::path root = testing::source_dir();
   const std::set<std::string> wide_radius = {"desc_w_src", "desc_w_tgt", "feat_w_src", "feat_w_tgt", "affinity_w",
