@@ -118,7 +118,7 @@ Basis smallest_eigenpairs(const Surface& surface, int k, double tolerance, const
   if (check) check();
   // The solver (its factor and Lanczos vectors) is gone before the basis is made, which then reuses its
   // memory rather than fresh pages.
-  const auto [values, y] = [&] {
+  const auto solved = [&] {
     ShiftInvert shift_invert(w, mass, check);
     const int ncv = std::min(n, std::max(k + 20, 2 * k));
     // sigma below the spectrum's bottom (0) keeps W - sigma M definite; -1 is far below the first non-zero
@@ -131,6 +131,10 @@ Basis smallest_eigenpairs(const Surface& surface, int k, double tolerance, const
     if (check) check();  // the vectors below cost about one restart
     return std::pair<Eigen::VectorXd, Eigen::MatrixXd>{eigs.eigenvalues(), eigs.eigenvectors()};
   }();
+  // Named references, not a structured binding: lambdas below may not capture those before C++20 compilers
+  // caught up (the sanitized build's clang).
+  const Eigen::VectorXd& values = solved.first;
+  const Eigen::MatrixXd& y = solved.second;
   std::vector<int> order(k);
   std::iota(order.begin(), order.end(), 0);
   std::sort(order.begin(), order.end(), [&](int a, int b) { return values[a] < values[b]; });
