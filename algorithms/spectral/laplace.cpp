@@ -131,8 +131,8 @@ Basis smallest_eigenpairs(const Surface& surface, int k, double tolerance, const
     if (check) check();  // the vectors below cost about one restart
     return std::pair<Eigen::VectorXd, Eigen::MatrixXd>{eigs.eigenvalues(), eigs.eigenvectors()};
   }();
-  // Named references, not a structured binding: lambdas below may not capture those before C++20 compilers
-  // caught up (the sanitized build's clang).
+  // Named references rather than a structured binding: clang 14 (the sanitized build) cannot capture a
+  // binding in the lambda below.
   const Eigen::VectorXd& values = solved.first;
   const Eigen::MatrixXd& y = solved.second;
   std::vector<int> order(k);
