@@ -75,10 +75,12 @@ NodeType error_node_type() {
                  "errors up to this many sqrt(target area) are measured; larger ones come from landmark bounds (the "
                  "middle of them), so a dense map's far errors cost no propagation each (0: every error measured)",
                  0.0),
-      choice_param("worse_side", "bounded", {"bounded", "measured"},
-                   "with truth_sym: bounded, when 24 landmark fields show which truth the map is nearer, the other "
-                   "side's errors are the middle of their bounds (best_error, its side and the hit rates as measured; "
-                   "the farther side's mean an estimate, counted in errors_estimated); measured: both sides measured"),
+      choice_param(
+          "worse_side", "bounded", {"bounded", "measured"},
+          "with truth_sym: bounded, when " + std::to_string(map_error::kLandmarks) +
+              " landmark fields show which truth the map is nearer, the other side's errors are the middle of their "
+              "bounds (best_error, its side and the hit rates as measured; "
+              "the farther side's mean an estimate, counted in errors_estimated); measured: both sides measured"),
   };
   // Each name gets the `prefix` param in front.
   for (const auto* list : {&map_error::benchmark_columns(), &map_error::other_metrics()})
@@ -132,8 +134,7 @@ NodeType error_node_type() {
       const auto r =
           map_error::evaluate(matches, source.original_index, direct, flipped, on, o, [&] { ctx.check_stop(); });
       const double best_mean = (r.best_is_flipped ? r.flipped : r.direct).mean / r.scale;
-      if (o.exact_within > 0 || (o.bound_worse_side && !flipped.empty()))
-        m["errors_estimated"] = r.direct.estimated + r.flipped.estimated;
+      if (r.bounded) m["errors_estimated"] = r.direct.estimated + r.flipped.estimated;
       m["mean_error"] = r.direct.mean / r.scale;
       m["mean_error_units"] = r.direct.mean;
       if (std::isfinite(r.flipped.mean)) m["mean_error_sym"] = r.flipped.mean / r.scale;

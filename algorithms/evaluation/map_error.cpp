@@ -140,7 +140,8 @@ Result evaluate(const std::vector<VertexPair>& matches, const std::vector<int>& 
   const TruthPairs flipped_pairs =
       flipped.empty() ? TruthPairs{}
                       : truth_pairs(matches, source_file_index, flipped, target.vertex_of_file, options.listed_only);
-  if (exact_within > 0 || (options.bound_worse_side && !flipped.empty())) {
+  r.bounded = exact_within > 0 || (options.bound_worse_side && !flipped.empty());
+  if (r.bounded) {
     std::tie(r.direct, r.flipped) =
         bounded_errors(matches.size(), target, direct_pairs, flipped.empty() ? nullptr : &flipped_pairs, exact_within,
                        options.bound_worse_side, poll);

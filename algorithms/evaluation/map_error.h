@@ -64,6 +64,7 @@ struct Result {
   bool best_is_flipped = false;
   std::vector<double> best;  // the better truth's errors over scale; NaN where none
   int with_truth = 0;        // matches whose source vertex has ground truth
+  bool bounded = false;      // landmark bounds were made (exact_within, or the worse side bounded)
   // The share of the matches with ground truth whose error (best, over scale) is at most `threshold`.
   double share_within(double threshold) const;
 };

@@ -27,7 +27,7 @@ Eigen::MatrixXd rows_of(const Eigen::MatrixXd& m, const std::vector<int>& rows, 
 
 using Design = Eigen::ColPivHouseholderQR<Eigen::MatrixXd>;
 
-// The nearest orthogonal matrix (Procrustes: U V^T of the SVD) when asked, else c itself.
+// The nearest orthogonal matrix (Procrustes, procrustes.h) when asked, else c itself.
 Eigen::MatrixXd orthogonalised(Eigen::MatrixXd c, bool orthogonal) {
   if (!orthogonal) return c;
   return procrustes::nearest_orthogonal(c);
