@@ -301,6 +301,13 @@ if(ISORING_BUILD_TESTS)
   add_test(NAME install_and_consume
            COMMAND ${CMAKE_COMMAND} -DBUILD_DIR=${CMAKE_BINARY_DIR} -DSOURCE_DIR=${CMAKE_CURRENT_SOURCE_DIR}
                    -DPREFIX=${CMAKE_BINARY_DIR}/install-test -P ${CMAKE_CURRENT_SOURCE_DIR}/tests/install_and_consume.cmake)
+  # The scripts that write graphs need only the interpreter, not the module.
+  find_package(Python3 COMPONENTS Interpreter QUIET)
+  if(Python3_Interpreter_FOUND)
+    add_test(NAME graph_scripts COMMAND ${Python3_EXECUTABLE} -m unittest -v tests/python/test_graph_scripts.py
+             WORKING_DIRECTORY ${CMAKE_CURRENT_SOURCE_DIR})
+    set_tests_properties(graph_scripts PROPERTIES ENVIRONMENT "ISORING_BINARY=$<TARGET_FILE:isoring>")
+  endif()
   if(ISORING_HAVE_PYTHON)
     add_test(NAME python_module COMMAND ${Python_EXECUTABLE} -m unittest -v tests/python/test_isoring.py
              WORKING_DIRECTORY ${CMAKE_CURRENT_SOURCE_DIR})

@@ -12,6 +12,7 @@ void register_builtin_nodes(engine::Registry& registry);
 // Each built-in type's definition, in the file of the same name.
 engine::NodeType load_node_type();
 engine::NodeType decimate_node_type();
+engine::NodeType perturb_node_type();
 engine::NodeType geodesic_node_type();
 engine::NodeType descriptor_node_type();
 engine::NodeType nms_node_type();

@@ -14,10 +14,11 @@ their place, so every other node is the graph's own.
 import argparse
 import json
 import os
-import re
 import subprocess
 import sys
 import tempfile
+
+from graph_edit import insert_after_loads
 
 ROOT = os.path.dirname(os.path.dirname(os.path.abspath(__file__)))
 PAIRS = [("cat0", "cat2", "cat"), ("michael1", "michael2", "michael"), ("victoria0", "victoria4", "victoria")]
@@ -26,21 +27,10 @@ COUNTS = [(3000, 3000), (5000, 8000), (8000, 4000)]
 
 def decimated_graph(text):
     """The graph with decimate nodes between its loads and everything that read them."""
-    out, found = [], 0
-    for line in text.splitlines():
-        m = re.match(r"^  (src|tgt):(\s+)\{type: load,(.*)$", line)
-        if m:
-            name, count = m.group(1), "${verts}" if m.group(1) == "src" else "${verts_t}"
-            out.append(f"  raw_{name}:{m.group(2)[:-4] or ' '}{{type: load,{m.group(3)}")
-            out.append(f'  {name}: {{type: decimate, in: {{mesh: raw_{name}.mesh}}, params: {{vertices: "{count}"}}}}')
-            found += 1
-        elif line == "vars:":
-            out += [line, "  verts: 5000", "  verts_t: 5000"]
-        else:
-            out.append(line)
-    if found != 2:
-        sys.exit("decimated_pairs.py: the graph needs load nodes named src and tgt, one per line")
-    return "\n".join(out) + "\n"
+    def node_of(name):
+        count = "${verts}" if name == "src" else "${verts_t}"
+        return f'{{type: decimate, in: {{mesh: raw_{name}.mesh}}, params: {{vertices: "{count}"}}}}'
+    return insert_after_loads(text, node_of, ["  verts: 5000", "  verts_t: 5000"], "decimated_pairs.py")
 
 
 def main():
