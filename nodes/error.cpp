@@ -148,6 +148,12 @@ NodeType error_node_type() {
         curve.push_back({{"threshold", t}, {"fraction", r.share_within(t)}});
       m["curve"] = curve;
       m["n_with_truth"] = r.with_truth;
+      m["n_unreachable"] = r.unreachable;
+      if (r.unreachable > 0)
+        ctx.warn(
+            fmt::format("{} of {} matches lie where no path on {} reaches their true image (another component): "
+                        "left out of the mean errors, misses in the hit rates",
+                        r.unreachable, r.with_truth, target.name));
       metrics->errors.assign(c->matches.size(), NAN);
       for (size_t k = 0; k < slot.size(); ++k) metrics->errors[slot[k]] = r.best[k];
       ctx.info(fmt::format("{} matches: mean_error {:.4f}, best_error {:.4f}{}, hit@0.10 {:.2f}", c->matches.size(),

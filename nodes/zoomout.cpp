@@ -5,7 +5,6 @@
 #include "algorithms/matching/zoomout_starts.h"
 #include "algorithms/spectral/functional_map.h"
 #include "algorithms/spectral/intrinsic_symmetry.h"
-#include "algorithms/geometry/kd_tree.h"
 #include "algorithms/matching/map_coverage.h"
 #include "algorithms/matching/map_margin.h"
 #include "algorithms/matching/orientation.h"
@@ -393,7 +392,7 @@ NodeType zoomout_node_type() {
     if (!r.admissible_found)
       ctx.warn(fmt::format("no run gave a {} map (by the orientation votes); the best-fitting of all is kept",
                            p.string("direction")));
-    // The dense map: every source vertex's row of PhiS C, nearest among all target vertices' rows.
+    // The dense map: every source vertex's row of PhiS C, nearest among the target vertices' rows.
     // In the first dense_k target functions: nearest-neighbour search in 60 dimensions costs ten times
     // that in 40 on these embeddings.
     // Each vertex's search starts bounded by the image of its nearest sample, which prunes most of the
@@ -409,8 +408,8 @@ NodeType zoomout_node_type() {
     for (int nearest : sampling::nearest_labelled(ss, is_sample))
       guesses.push_back(nearest < 0 ? -1
                                     : r.sample_targets[static_cast<size_t>(sample_slot[static_cast<size_t>(nearest)])]);
-    r.targets = kd_tree::Index(bt->vectors.leftCols(dense_k))
-                    .nearest(bs->vectors.leftCols(o.k_end) * r.map.leftCols(dense_k), guesses);
+    r.targets = zoomout::dense_targets(bs->vectors.leftCols(o.k_end) * r.map.leftCols(dense_k),
+                                       bt->vectors.leftCols(dense_k), ss, ts, guesses);
     auto out = std::make_shared<Correspondences>();
     out->source = c->source;
     out->target = c->target;

@@ -123,3 +123,41 @@ TEST_CASE("map_error::evaluate: the worse side bounded leaves the best error, it
   const auto s = map_error::evaluate(near_identity, {}, identity(n), mirror, shared, bounded);
   CHECK(s.flipped.errors == b.flipped.errors);
 }
+
+TEST_CASE("map_error::evaluate: a true image in no face is not scored, a match into another component is a miss") {
+  // Two unit squares side by side but apart (two components), and one vertex in no face.
+  const Surface left = primitives::grid(4, 4, 1.0, 1.0);
+  std::vector<Vec3> positions = left.positions;
+  std::vector<Face> faces = left.faces;
+  const int n = left.n_vertices();
+  for (const Vec3& p : left.positions) positions.push_back(p + Vec3(3.0, 0.0, 0.0));
+  for (const Face& f : left.faces) faces.push_back({f[0] + n, f[1] + n, f[2] + n});
+  positions.push_back(Vec3(1.5, 0.5, 0.0));
+  const int stray = 2 * n;
+  struct Two {
+    Surface surface;
+    std::unique_ptr<geodesic::DistanceOracle> oracle;
+  } two{Surface::build(positions, faces), nullptr};
+  two.oracle = geodesic::make_propagation_oracle(two.surface, geodesic::Method::dijkstra);
+  map_error::Target t;
+  t.surface = &two.surface;
+  t.area = two.surface.area;
+  t.oracle = two.oracle.get();
+  t.distance = [&](int a, int b) { return two.oracle->between(a, b); };
+  t.vertex_of_file = map_error::vertex_of_file(two.surface.n_vertices(), {}, nullptr);
+
+  // Vertex 0 to itself (0 error), vertex 1 into the other square (no path), the stray to itself.
+  const std::vector<VertexPair> matches = {{0, 0}, {1, n + 1}, {stray, stray}};
+  for (const bool bounded : {false, true}) {
+    CAPTURE(bounded);
+    map_error::Options o;
+    if (bounded) o.exact_within = 0.1;
+    const auto r = map_error::evaluate(matches, {}, identity(two.surface.n_vertices()), {}, t, o);
+    CHECK(r.with_truth == 2);   // the stray's true image lies in no face: no ground truth on the surface
+    CHECK(r.unreachable == 1);  // vertex 1's image: no path to its true image
+    CHECK(r.direct.mean == 0.0);
+    CHECK(r.share_within(0.25) == 0.5);  // the unreachable match is a miss
+    CHECK(std::isinf(r.best[1]));
+    CHECK(std::isnan(r.best[2]));
+  }
+}

@@ -3,6 +3,7 @@
 #include "algorithms/spectral/laplace.h"
 #include "algorithms/geometry/primitives.h"
 #include "algorithms/geometry/procedural.h"
+#include "algorithms/geometry/kd_tree.h"
 #include "algorithms/geometry/sampling.h"
 #include "algorithms/matching/zoomout.h"
 #include "nodes/types.h"
@@ -443,4 +444,31 @@ TEST_CASE("laplacian and zoomout nodes refuse bad params, naming the problem") {
   auto run = testing::run_snippet(swapped);
   CHECK_FALSE(run.result.ok);
   CHECK(run.result.error.find("must be those of the correspondences'") != std::string::npos);
+}
+
+TEST_CASE(
+    "zoomout::dense_targets: no target vertex in no face is an answer, a source vertex in none takes its nearest's") {
+  // Positions as the embedding: each sphere vertex's nearest row is itself. A vertex in no face has a zero
+  // row, as in the Laplace-Beltrami bases.
+  const Surface sphere = primitives::icosphere(1.0, 2);
+  const int n = sphere.n_vertices();
+  std::vector<Vec3> positions = sphere.positions;
+  positions.push_back(1.01 * sphere.positions[5]);  // in no face, beside vertex 5
+  const Surface with_stray = Surface::build(positions, sphere.faces);
+  Eigen::MatrixXd rows(n + 1, 3);
+  for (int v = 0; v < n; ++v) rows.row(v) = sphere.positions[v].transpose();
+  rows.row(n).setZero();
+  Eigen::MatrixXd moved = rows;
+  moved.row(7) *= 0.1;  // nearest to the stray's zero row, were that a site
+  const std::vector<int> no_guesses(n + 1, -1);
+  const std::vector<int> targets = zoomout::dense_targets(moved, rows, with_stray, with_stray, no_guesses);
+  REQUIRE(targets.size() == static_cast<size_t>(n + 1));
+  for (int v = 0; v < n; ++v) CHECK(targets[v] == v);
+  CHECK(targets[n] == targets[5]);  // the stray source vertex: its nearest vertex in a face's answer
+  // Every vertex in a face: the plain nearest rows, guesses or not.
+  const Eigen::MatrixXd sphere_rows = rows.topRows(n);
+  std::vector<int> guesses(n, 0);
+  CHECK(zoomout::dense_targets(sphere_rows, sphere_rows, sphere, sphere, guesses) ==
+        kd_tree::Index(sphere_rows).nearest(sphere_rows));
+  CHECK_THROWS_AS(zoomout::dense_targets(sphere_rows, rows, sphere, sphere, guesses), std::invalid_argument);
 }

@@ -19,8 +19,10 @@ struct TruthPairs {
   std::vector<size_t> slot;
 };
 
+// A true image in no face of the target is no ground truth on its surface: that match is not scored.
 TruthPairs truth_pairs(const std::vector<VertexPair>& matches, const std::vector<int>& source_file_index,
-                       const ground_truth::Map& map, const std::vector<int>& target_vertex_of_file, bool listed_only) {
+                       const ground_truth::Map& map, const std::vector<int>& target_vertex_of_file, bool listed_only,
+                       const Surface* target) {
   TruthPairs out;
   for (size_t k = 0; k < matches.size(); ++k) {
     const VertexPair& m = matches[k];
@@ -30,7 +32,7 @@ TruthPairs truth_pairs(const std::vector<VertexPair>& matches, const std::vector
     const int file_target = map.target_of[file_source];
     if (file_target < 0 || file_target >= static_cast<int>(target_vertex_of_file.size())) continue;
     const int truth = target_vertex_of_file[file_target];
-    if (truth < 0) continue;
+    if (truth < 0 || (target && target->vertex_faces.size(truth) == 0)) continue;
     out.pairs.push_back({m.target, truth});
     out.slot.push_back(k);
   }
@@ -136,10 +138,11 @@ Result evaluate(const std::vector<VertexPair>& matches, const std::vector<int>& 
   r.scale = std::sqrt(target.area);
   const double exact_within = options.exact_within * r.scale;
   const TruthPairs direct_pairs =
-      truth_pairs(matches, source_file_index, direct, target.vertex_of_file, options.listed_only);
-  const TruthPairs flipped_pairs =
-      flipped.empty() ? TruthPairs{}
-                      : truth_pairs(matches, source_file_index, flipped, target.vertex_of_file, options.listed_only);
+      truth_pairs(matches, source_file_index, direct, target.vertex_of_file, options.listed_only, target.surface);
+  const TruthPairs flipped_pairs = flipped.empty()
+                                       ? TruthPairs{}
+                                       : truth_pairs(matches, source_file_index, flipped, target.vertex_of_file,
+                                                     options.listed_only, target.surface);
   r.bounded = exact_within > 0 || (options.bound_worse_side && !flipped.empty());
   if (r.bounded) {
     std::tie(r.direct, r.flipped) =
@@ -154,7 +157,8 @@ Result evaluate(const std::vector<VertexPair>& matches, const std::vector<int>& 
   r.best.assign(best.errors.size(), NAN);
   for (size_t k = 0; k < best.errors.size(); ++k) {
     r.best[k] = best.errors[k] / r.scale;
-    r.with_truth += std::isfinite(best.errors[k]);
+    r.with_truth += !std::isnan(best.errors[k]);
+    r.unreachable += std::isinf(best.errors[k]);
   }
   return r;
 }
@@ -179,7 +183,10 @@ const std::vector<Metric>& benchmark_columns() {
 const std::vector<Metric>& other_metrics() {
   static const std::vector<Metric> others = {
       {"curve", "the cumulative error curve: share at or under each threshold 0, 0.01, ..., 0.25"},
-      {"n_with_truth", "matches whose source vertex has ground truth"},
+      {"n_with_truth", "matches whose source vertex has ground truth on the target's surface"},
+      {"n_unreachable",
+       "of those, matches no path on the target joins to their true image (another component): left out of the "
+       "means, misses in the hit rates"},
       {"errors_estimated",
        "errors taken from landmark bounds rather than measured (beyond exact_within, or of the side bounded as the "
        "worse one)"}};

@@ -63,9 +63,11 @@ struct Result {
   Errors flipped;  // empty without flipped ground truth
   bool best_is_flipped = false;
   std::vector<double> best;  // the better truth's errors over scale; NaN where none
-  int with_truth = 0;        // matches whose source vertex has ground truth
+  int with_truth = 0;        // matches whose source vertex has ground truth on the target's surface
+  int unreachable = 0;       // of those, matches with no path to their true image: misses, out of the means
   bool bounded = false;      // landmark bounds were made (exact_within, or the worse side bounded)
-  // The share of the matches with ground truth whose error (best, over scale) is at most `threshold`.
+  // The share of the matches with ground truth whose error (best, over scale) is at most `threshold` (the
+  // unreachable ones count as beyond it).
   double share_within(double threshold) const;
 };
 

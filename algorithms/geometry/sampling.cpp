@@ -1,5 +1,7 @@
 #include "algorithms/geometry/sampling.h"
 
+#include "algorithms/geometry/kd_tree.h"
+
 #include <limits>
 #include <queue>
 
@@ -68,6 +70,28 @@ std::vector<int> nearest_labelled(const Surface& s, const std::vector<char>& lab
     }
   }
   return label;
+}
+
+std::vector<int> nearest_in_faces(const Surface& s) {
+  const int n = s.n_vertices();
+  std::vector<int> in_faces, out(n, -1);
+  for (int v = 0; v < n; ++v)
+    if (s.vertex_faces.size(v) > 0) {
+      in_faces.push_back(v);
+      out[v] = v;
+    }
+  if (in_faces.empty() || static_cast<int>(in_faces.size()) == n) return out;
+  Eigen::MatrixXd sites(in_faces.size(), 3), strays(n - in_faces.size(), 3);
+  for (size_t i = 0; i < in_faces.size(); ++i) sites.row(static_cast<Eigen::Index>(i)) = s.positions[in_faces[i]];
+  std::vector<int> stray;
+  for (int v = 0; v < n; ++v)
+    if (out[v] < 0) {
+      strays.row(static_cast<Eigen::Index>(stray.size())) = s.positions[v];
+      stray.push_back(v);
+    }
+  const std::vector<int> nearest = kd_tree::Index(sites).nearest(strays);
+  for (size_t i = 0; i < stray.size(); ++i) out[stray[i]] = in_faces[nearest[i]];
+  return out;
 }
 
 }  // namespace isoring::sampling

@@ -1,6 +1,7 @@
 #include "algorithms/matching/zoomout.h"
 
 #include "algorithms/geometry/kd_tree.h"
+#include "algorithms/geometry/sampling.h"
 #include "algorithms/spectral/commuting_normal.h"
 #include "algorithms/spectral/procrustes.h"
 
@@ -161,6 +162,36 @@ std::vector<int> nearest_rows(const Eigen::MatrixXd& points, const Eigen::Matrix
       },
       own);
   return nearest;
+}
+
+std::vector<int> dense_targets(const Eigen::MatrixXd& moved, const Eigen::Ref<const Eigen::MatrixXd>& phi_t,
+                               const Surface& source, const Surface& target, const std::vector<int>& guesses) {
+  if (moved.rows() != source.n_vertices() || phi_t.rows() != target.n_vertices() || moved.cols() != phi_t.cols() ||
+      guesses.size() != static_cast<size_t>(source.n_vertices()))
+    throw std::invalid_argument("zoomout: the dense read-out's rows do not match the meshes");
+  std::vector<int> sites;  // the target vertices in a face
+  std::vector<int> slot(static_cast<size_t>(target.n_vertices()), -1);
+  for (int v = 0; v < target.n_vertices(); ++v)
+    if (target.vertex_faces.size(v) > 0) {
+      slot[static_cast<size_t>(v)] = static_cast<int>(sites.size());
+      sites.push_back(v);
+    }
+  if (sites.empty()) throw std::invalid_argument("zoomout: the target has no vertex in a face");
+  std::vector<int> targets;
+  if (sites.size() == slot.size()) {
+    targets = kd_tree::Index(phi_t).nearest(moved, guesses);
+  } else {
+    Eigen::MatrixXd site_rows(static_cast<Eigen::Index>(sites.size()), phi_t.cols());
+    for (size_t i = 0; i < sites.size(); ++i) site_rows.row(static_cast<Eigen::Index>(i)) = phi_t.row(sites[i]);
+    std::vector<int> site_guesses;
+    for (int g : guesses) site_guesses.push_back(g < 0 ? -1 : slot[static_cast<size_t>(g)]);
+    targets = kd_tree::Index(site_rows).nearest(moved, site_guesses);
+    for (int& t : targets) t = sites[static_cast<size_t>(t)];
+  }
+  const std::vector<int> in_faces = sampling::nearest_in_faces(source);
+  for (size_t v = 0; v < targets.size(); ++v)
+    if (in_faces[v] >= 0 && in_faces[v] != static_cast<int>(v)) targets[v] = targets[static_cast<size_t>(in_faces[v])];
+  return targets;
 }
 
 Nearest nearest_both_ways(const Eigen::MatrixXd& points, const Eigen::MatrixXd& sites) {

@@ -16,6 +16,7 @@
 // everywhere.
 #pragma once
 
+#include "algorithms/geometry/surface.h"
 #include "algorithms/geometry/vertex_pair.h"
 
 #include <Eigen/Core>
@@ -100,6 +101,14 @@ Result refine(const Eigen::MatrixXd& phi_s, const Eigen::MatrixXd& phi_t,
               const std::vector<std::vector<VertexPair>>& hypotheses, const std::vector<int>& samples,
               const std::vector<int>& candidates, const std::vector<int>& queries, const Options& options,
               const std::function<void()>& stop = {}, const std::vector<int>& starts = {});
+
+// The dense map's read-out: for each source vertex, the target vertex whose row of phi_t is nearest to
+// its row of `moved` (the source basis times the map), searched from `guesses` (a target vertex per
+// source vertex, or -1) as kd_tree::Index::nearest is. Vertices in no face have zero rows in the bases:
+// no target vertex in none is an answer, and a source vertex in none takes the answer of its nearest
+// vertex in a face (sampling::nearest_in_faces).
+std::vector<int> dense_targets(const Eigen::MatrixXd& moved, const Eigen::Ref<const Eigen::MatrixXd>& phi_t,
+                               const Surface& source, const Surface& target, const std::vector<int>& guesses);
 
 // For each row of `points`, the index of the nearest row of `sites` (Euclidean; ties: the lower index).
 std::vector<int> nearest_rows(const Eigen::MatrixXd& points, const Eigen::MatrixXd& sites);
