@@ -153,7 +153,11 @@ TEST_CASE("zoomout node: orientation agreeing starts from the majority part and 
       "descriptor_start: false, flipped_starts: false, direction: either}}\n"
       "  zo_error: {type: error, in: {correspondences: zoomout.correspondences, geodesics: geo_tgt.geodesics}, "
       "params: {truth: identity}}\n";
-  auto run = testing::run_snippet(graph);
+  // Centres 0.025 apart: with the small graph's own 0.03 the trilaterated map is closer (0.17) and votes
+  // 94% one way, a start whose agreeing part ends in a wrong basin (0.19); the map as given, which
+  // `both` adds, then recovers it (0.008).
+  const std::vector<std::string> poor = {"geo_src.spacing=0.025", "geo_tgt.spacing=0.025"};
+  auto run = testing::run_snippet(graph, poor);
   REQUIRE_MESSAGE(run.result.ok, run.result.error);
   const auto& metrics = zoomout_metrics(run);
   REQUIRE(metrics.contains("orientation_agreeing"));
@@ -167,10 +171,13 @@ TEST_CASE("zoomout node: orientation agreeing starts from the majority part and 
   CHECK(metrics["zoomout_runs"].get<int>() == 3);
   CHECK(metrics["zoomout_oriented"].get<int>() == 1);
   CHECK(metrics["zoomout_hypothesis"].get<int>() == 0);
-  auto both = testing::run_snippet(graph, {"zoomout.orientation=both"});
+  std::vector<std::string> with_both = poor, with_any = poor;
+  with_both.push_back("zoomout.orientation=both");
+  with_any.push_back("zoomout.orientation=any");
+  auto both = testing::run_snippet(graph, with_both);
   REQUIRE_MESSAGE(both.result.ok, both.result.error);
   CHECK(zoomout_metrics(both)["zoomout_runs"].get<int>() == 6);
-  auto any = testing::run_snippet(graph, {"zoomout.orientation=any"});
+  auto any = testing::run_snippet(graph, with_any);
   REQUIRE_MESSAGE(any.result.ok, any.result.error);
   const auto& a = zoomout_metrics(any);
   CHECK(a["zoomout_runs"].get<int>() == 3);

@@ -2,10 +2,70 @@
 
 #include "algorithms/geometry/kd_tree.h"
 
+#include <algorithm>
 #include <limits>
 #include <queue>
+#include <tuple>
 
 namespace isoring::sampling {
+
+std::vector<int> front_order(const Surface& s) {
+  const int n = s.n_vertices();
+  std::vector<int> in_faces;
+  Vec3 centroid = Vec3::Zero();
+  for (int v = 0; v < n; ++v)
+    if (s.vertex_neighbors.size(v) > 0) {
+      in_faces.push_back(v);
+      centroid += s.positions[v];
+    }
+  if (in_faces.empty()) return {};
+  centroid /= static_cast<double>(in_faces.size());
+  // Ties (equal distances, common on regular meshes) go by position, not by index: rank[v] is v's place
+  // in the lexicographic order of the positions.
+  std::vector<int> by_position = in_faces;
+  auto position_less = [&](int a, int b) {
+    const Vec3 &p = s.positions[a], &q = s.positions[b];
+    return std::tie(p.x(), p.y(), p.z()) < std::tie(q.x(), q.y(), q.z());
+  };
+  std::sort(by_position.begin(), by_position.end(), position_less);
+  std::vector<int> rank(n, -1);
+  for (size_t i = 0; i < by_position.size(); ++i) rank[by_position[i]] = static_cast<int>(i);
+  // Seeds: the farthest vertex from the centroid first, then, for each component not reached yet, its
+  // farthest one.
+  std::vector<double> reach(n, 0.0);
+  for (int v : in_faces) reach[v] = (s.positions[v] - centroid).squaredNorm();
+  std::vector<int> seeds = in_faces;
+  std::sort(seeds.begin(), seeds.end(),
+            [&](int a, int b) { return reach[a] != reach[b] ? reach[a] > reach[b] : rank[a] < rank[b]; });
+  std::vector<double> dist(n, std::numeric_limits<double>::infinity());
+  std::vector<char> done(n, 0);
+  std::vector<int> order;
+  order.reserve(in_faces.size());
+  using Item = std::pair<double, int>;  // (distance, rank)
+  std::priority_queue<Item, std::vector<Item>, std::greater<>> heap;
+  for (int seed : seeds) {
+    if (done[seed]) continue;
+    dist[seed] = 0;
+    heap.push({0.0, rank[seed]});
+    while (!heap.empty()) {
+      const auto [d, r] = heap.top();
+      heap.pop();
+      const int u = by_position[static_cast<size_t>(r)];
+      if (done[u] || d > dist[u]) continue;
+      done[u] = 1;
+      order.push_back(u);
+      for (int e = s.vertex_neighbors.begin(u); e < s.vertex_neighbors.end(u); ++e) {
+        const int w = s.vertex_neighbors.items[e];
+        const double nd = d + (s.positions[u] - s.positions[w]).norm();
+        if (nd < dist[w]) {
+          dist[w] = nd;
+          heap.push({nd, rank[w]});
+        }
+      }
+    }
+  }
+  return order;
+}
 
 std::vector<int> poisson_sample(const Surface& s, double spacing) {
   const int n = s.n_vertices();
@@ -16,8 +76,8 @@ std::vector<int> poisson_sample(const Surface& s, double spacing) {
   using Item = std::pair<double, int>;
   // One heap for every sample's search (each ends empty): its storage is allocated once.
   std::priority_queue<Item, std::vector<Item>, std::greater<>> heap;
-  for (int v = 0; v < n; ++v) {
-    if (covered[v] || s.vertex_neighbors.size(v) == 0) continue;
+  for (int v : front_order(s)) {
+    if (covered[v]) continue;
     samples.push_back(v);
     // Cover everything within `spacing` of the new sample (bounded Dijkstra).
     dist[v] = 0;

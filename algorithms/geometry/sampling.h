@@ -8,8 +8,13 @@
 
 namespace isoring::sampling {
 
-// Vertices at least `spacing` apart along edges, greedily in index order: a cheap, even sample.
-// Vertices in no face are skipped.
+// The vertices in a face in the order an advancing front meets them: Dijkstra along edges from the
+// vertex farthest from the centroid, then from the farthest of each component not reached yet. It does
+// not depend on the file's vertex order.
+std::vector<int> front_order(const Surface& surface);
+
+// Vertices at least `spacing` apart along edges, greedily in front_order: a cheap, even sample, the
+// same whatever the file's vertex order (up to ties). Vertices in no face are skipped.
 std::vector<int> poisson_sample(const Surface& surface, double spacing);
 
 // For every vertex, the nearest (along edges) vertex with labelled[v] true; -1 in components with none.
