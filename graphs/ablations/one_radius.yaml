@@ -1,5 +1,5 @@
 graph: one_radius
-description: graphs/paper.yaml with one feature radius (0.05), as it was before the second one (no _w nodes); the second radius costs 3% of the wall time on the full-resolution cat and 8% on michael; 144 rather than 147 of the 151 tosca5k pairs at or under 0.10
+description: graphs/paper.yaml with one feature radius (0.05), as it was before the second one (no _w nodes); the second radius costs 3% of the wall time on the full-resolution cat and 8% on michael; 144 rather than 147 of the 151 tosca5k pairs at or under 0.10 (2026-12-21, with file-order samples)
 vars:
   source: builtin:creature         # mesh files, or builtin:NAME (the default pair is procedural, identity ground truth)
   target: builtin:creature-bent
