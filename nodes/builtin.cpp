@@ -7,6 +7,7 @@ void register_builtin_nodes(engine::Registry& registry) {
   registry.add(load_node_type());
   registry.add(decimate_node_type());
   registry.add(perturb_node_type());
+  registry.add(cut_holes_node_type());
   // The thesis's method: geodesic vicinities, the vicinity area descriptor, its local maxima, the
   // double-order affinity among them, its leading eigenvector, and one-to-one matches from it.
   registry.add(geodesic_node_type());

@@ -13,6 +13,7 @@ void register_builtin_nodes(engine::Registry& registry);
 engine::NodeType load_node_type();
 engine::NodeType decimate_node_type();
 engine::NodeType perturb_node_type();
+engine::NodeType cut_holes_node_type();
 engine::NodeType geodesic_node_type();
 engine::NodeType descriptor_node_type();
 engine::NodeType nms_node_type();

@@ -11,12 +11,7 @@ other:
 Vars of the written graph: noise (0.3), direction (any or normal), seed (1, the source's) and
 seed_t (2, the target's).
 """
-import argparse
-import os
-
-from graph_edit import insert_after_loads
-
-ROOT = os.path.dirname(os.path.dirname(os.path.abspath(__file__)))
+from graph_edit import insert_after_loads, write_graph_main
 
 
 def perturbed_graph(text):
@@ -34,14 +29,5 @@ def perturbed_graph(text):
         "perturbed_graph.py")
 
 
-def main():
-    ap = argparse.ArgumentParser(description=__doc__, formatter_class=argparse.RawDescriptionHelpFormatter)
-    ap.add_argument("--graph", default=os.path.join(ROOT, "graphs", "paper.yaml"))
-    ap.add_argument("out", help="the graph file to write")
-    args = ap.parse_args()
-    with open(args.graph) as f, open(args.out, "w") as g:
-        g.write(perturbed_graph(f.read()))
-
-
 if __name__ == "__main__":
-    main()
+    write_graph_main(__doc__, perturbed_graph)
