@@ -9,6 +9,17 @@
 
 namespace isoring::sampling {
 
+std::vector<int> by_position(const Surface& s) {
+  std::vector<int> out;
+  for (int v = 0; v < s.n_vertices(); ++v)
+    if (s.vertex_faces.size(v) > 0) out.push_back(v);
+  std::sort(out.begin(), out.end(), [&](int a, int b) {
+    const Vec3 &p = s.positions[a], &q = s.positions[b];
+    return std::tie(p.x(), p.y(), p.z()) < std::tie(q.x(), q.y(), q.z());
+  });
+  return out;
+}
+
 std::vector<int> front_order(const Surface& s) {
   const int n = s.n_vertices();
   std::vector<int> in_faces;
@@ -22,14 +33,9 @@ std::vector<int> front_order(const Surface& s) {
   centroid /= static_cast<double>(in_faces.size());
   // Ties (equal distances, common on regular meshes) go by position, not by index: rank[v] is v's place
   // in the lexicographic order of the positions.
-  std::vector<int> by_position = in_faces;
-  auto position_less = [&](int a, int b) {
-    const Vec3 &p = s.positions[a], &q = s.positions[b];
-    return std::tie(p.x(), p.y(), p.z()) < std::tie(q.x(), q.y(), q.z());
-  };
-  std::sort(by_position.begin(), by_position.end(), position_less);
+  const std::vector<int> positioned = by_position(s);
   std::vector<int> rank(n, -1);
-  for (size_t i = 0; i < by_position.size(); ++i) rank[by_position[i]] = static_cast<int>(i);
+  for (size_t i = 0; i < positioned.size(); ++i) rank[positioned[i]] = static_cast<int>(i);
   // Seeds: the farthest vertex from the centroid first, then, for each component not reached yet, its
   // farthest one.
   std::vector<double> reach(n, 0.0);
@@ -50,7 +56,7 @@ std::vector<int> front_order(const Surface& s) {
     while (!heap.empty()) {
       const auto [d, r] = heap.top();
       heap.pop();
-      const int u = by_position[static_cast<size_t>(r)];
+      const int u = positioned[static_cast<size_t>(r)];
       if (done[u] || d > dist[u]) continue;
       done[u] = 1;
       order.push_back(u);

@@ -8,6 +8,10 @@
 
 namespace isoring::sampling {
 
+// The vertices in a face, ordered by position (x, then y, then z): an order no renumbering of the file
+// changes, for draws and tie-breaks.
+std::vector<int> by_position(const Surface& surface);
+
 // The vertices in a face in the order an advancing front meets them: Dijkstra along edges from the
 // vertex farthest from the centroid, then from the farthest of each component not reached yet. It does
 // not depend on the file's vertex order.
