@@ -16,6 +16,11 @@ constexpr Input<Geodesics> kGeodesics{"geodesics",
                                       "geodesics in local mode (or all_pairs) reaching at least the radius"};
 constexpr Output<Descriptor> kDescriptor{"descriptor", "#V by R normalized ring areas"};
 
+// Below this many mean edges in the base radius the descriptor is coarse. Full-resolution TOSCA
+// decimated: at 3,000 vertices radius 0.065 spans 2.6-2.8 mean edges and every run held; at 2,000 (2.2
+// on michael) and fewer the humans fell into wrong basins in 5 of 16 runs. tosca5k: 3.5.
+constexpr double kCoarseEdges = 2.5;
+
 }  // namespace
 
 NodeType descriptor_node_type() {
@@ -33,7 +38,10 @@ NodeType descriptor_node_type() {
       choice_param("area", "whole", {"whole", "partial"},
                    "whole triangles only (thesis), or also the part of a triangle inside the isoline"),
   };
-  t.metrics = {{"base_score_mean", "mean of the base ring's normalized area over the vicinities"}};
+  t.metrics = {{"base_score_mean", "mean of the base ring's normalized area over the vicinities"},
+               {"radius_edges", "the base radius rho_B in mean edge lengths of the mesh: below " +
+                                    fmt::format("{:g}", kCoarseEdges) +
+                                    " the rings hold few triangles and the matching is doubtful (a warning says so)"}};
   t.run = [](NodeContext& ctx) {
     auto geo = ctx.in(kGeodesics);
     const Surface& s = geo->mesh->surface;
@@ -56,6 +64,16 @@ NodeType descriptor_node_type() {
     d->area = ctx.params().string("area");
     d->scores = descriptor::vicinity_areas(s, geo->balls, options);
     ctx.metric("base_score_mean", d->scores.col(d->scores.cols() - 1).mean());
+    if (s.mean_edge_length > 0) {
+      const double edges = radius / s.mean_edge_length;
+      ctx.metric("radius_edges", edges);
+      if (edges < kCoarseEdges)
+        ctx.warn(
+            fmt::format("the descriptor radius spans {:.1f} mean edges of {} ({} vertices): the rings hold few "
+                        "triangles, and maps of meshes this coarse are doubtful (docs/results.md, Coarse "
+                        "triangulations: the humans' wrong basins at 2,000 vertices and below)",
+                        edges, geo->mesh->name, s.n_vertices()));
+    }
     ctx.out(kDescriptor, std::move(d));
   };
   t.persistence =

@@ -132,3 +132,18 @@ TEST_CASE("single node: bad params, missing or mistyped inputs and broken contra
   REQUIRE(decimate.param("vertices", "500").run().ok);
   CHECK(decimate.output<Mesh>("mesh")->surface.n_vertices() <= 500);
 }
+
+TEST_CASE("single node: descriptor, the base radius in mean edge lengths, a metric (coarse meshes are warned of)") {
+  const auto mesh = procedural("creature");
+  SingleNode geodesic("geodesic");
+  REQUIRE(geodesic.param("radius", "0.08").input<Mesh>("mesh", mesh).run().ok);
+  const auto geodesics = geodesic.output<Geodesics>("geodesics");
+  const Surface& s = mesh->surface;
+  for (const double radius : {0.08, 0.02}) {
+    SingleNode descriptor("descriptor");
+    descriptor.param("radius", std::to_string(radius)).input<Geodesics>("geodesics", geodesics);
+    REQUIRE(descriptor.run().ok);
+    const double edges = descriptor.metrics()["radius_edges"].get<double>();
+    CHECK(edges == doctest::Approx(radius * std::sqrt(s.area) / s.mean_edge_length));
+  }
+}
