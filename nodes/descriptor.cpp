@@ -18,7 +18,7 @@ constexpr Output<Descriptor> kDescriptor{"descriptor", "#V by R normalized ring 
 
 // Below this many mean edges in the base radius the descriptor is coarse. Full-resolution TOSCA
 // decimated: at 3,000 vertices radius 0.065 spans 2.6-2.8 mean edges and every run held; at 2,000 (2.2
-// on michael) and fewer the humans fell into wrong basins in 5 of 16 runs. tosca5k: 3.5.
+// on michael) and fewer the humans fell into wrong basins in 4-5 of 16 runs. tosca5k: 3.5.
 constexpr double kCoarseEdges = 2.5;
 
 }  // namespace
