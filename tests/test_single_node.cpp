@@ -6,6 +6,11 @@
 
 #include <doctest/doctest.h>
 
+#include <cmath>
+#include <fstream>
+#include <iterator>
+#include <utility>
+
 using namespace isoring;
 using isoring::testing::SingleNode;
 
@@ -133,17 +138,27 @@ TEST_CASE("single node: bad params, missing or mistyped inputs and broken contra
   CHECK(decimate.output<Mesh>("mesh")->surface.n_vertices() <= 500);
 }
 
-TEST_CASE("single node: descriptor, the base radius in mean edge lengths, a metric (coarse meshes are warned of)") {
+TEST_CASE("single node: descriptor, the base radius in mean edge lengths, with a warning on a coarse mesh") {
+  // Through the engine, for the run log: radius 0.08 spans about 5 mean edges of the creature, 0.02
+  // about 1.
+  const auto dir = isoring::testing::fresh_dir("radius-edges");
+  const auto run = isoring::testing::run_snippet(
+      "  mesh:   {type: load, params: {path: builtin:creature}}\n"
+      "  geo:    {type: geodesic, in: {mesh: mesh.mesh}, params: {radius: 0.08, centres: sample, spacing: 0.03}}\n"
+      "  wide:   {type: descriptor, in: {geodesics: geo.geodesics}, params: {radius: 0.08, rings: 3}}\n"
+      "  narrow: {type: descriptor, in: {geodesics: geo.geodesics}, params: {radius: 0.02, rings: 3}}\n",
+      {}, 0, dir / "run");
+  REQUIRE(run.result.ok);
   const auto mesh = procedural("creature");
-  SingleNode geodesic("geodesic");
-  REQUIRE(geodesic.param("radius", "0.08").input<Mesh>("mesh", mesh).run().ok);
-  const auto geodesics = geodesic.output<Geodesics>("geodesics");
   const Surface& s = mesh->surface;
-  for (const double radius : {0.08, 0.02}) {
-    SingleNode descriptor("descriptor");
-    descriptor.param("radius", std::to_string(radius)).input<Geodesics>("geodesics", geodesics);
-    REQUIRE(descriptor.run().ok);
-    const double edges = descriptor.metrics()["radius_edges"].get<double>();
-    CHECK(edges == doctest::Approx(radius * std::sqrt(s.area) / s.mean_edge_length));
+  for (const auto& [id, radius] : {std::pair{"wide", 0.08}, std::pair{"narrow", 0.02}}) {
+    CAPTURE(id);
+    const auto& node = run.result.nodes[static_cast<size_t>(run.graph.index_of(id))];
+    CHECK(node.metrics["radius_edges"].get<double>() ==
+          doctest::Approx(radius * std::sqrt(s.area) / s.mean_edge_length));
   }
+  std::ifstream in(dir / "run" / "run.log");
+  const std::string log((std::istreambuf_iterator<char>(in)), std::istreambuf_iterator<char>());
+  CHECK(log.find("[narrow] warning: the descriptor radius spans") != std::string::npos);
+  CHECK(log.find("[wide] warning") == std::string::npos);
 }
