@@ -151,7 +151,10 @@ TEST_CASE("single node: descriptor, the base radius in mean edge lengths, with a
   REQUIRE(run.result.ok);
   const auto mesh = procedural("creature");
   const Surface& s = mesh->surface;
-  for (const auto& [id, radius] : {std::pair{"wide", 0.08}, std::pair{"narrow", 0.02}}) {
+  for (const auto& id_radius : {std::pair{"wide", 0.08}, std::pair{"narrow", 0.02}}) {
+    // Not a structured binding: CAPTURE's lambda cannot name one before C++20 on clang.
+    const char* id = id_radius.first;
+    const double radius = id_radius.second;
     CAPTURE(id);
     const auto& node = run.result.nodes[static_cast<size_t>(run.graph.index_of(id))];
     CHECK(node.metrics["radius_edges"].get<double>() ==
