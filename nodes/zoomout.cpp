@@ -63,6 +63,11 @@ NodeType zoomout_node_type() {
                 100),
       bool_param("orthogonal", true,
                  "project each functional map onto the orthogonal matrices (false: plain least squares, as ZoomOut)"),
+      real_param("follow_agreement", 1.0,
+                 "two runs of the same basis sizes whose maps of the samples agree on this share after an iteration "
+                 "go on as one (1: only equal maps, which would go on identically; below 1 saves the iterations of "
+                 "runs about to end alike)",
+                 0.5, 1.0),
       bool_param("bijective", false,
                  "fit each map to the point map both ways (every target vertex paired with its nearest sample too)"),
       real_param("spacing", 0.04, "distance between the source vertices the iterations map, in `units`", 0.0,
@@ -176,6 +181,7 @@ NodeType zoomout_node_type() {
     o.starts = static_cast<int>(p.integer("starts"));
     o.orthogonal = p.boolean("orthogonal");
     o.bijective = p.boolean("bijective");
+    o.follow_agreement = p.real("follow_agreement");
     const int k_have = static_cast<int>(std::min(bs->vectors.cols(), bt->vectors.cols()));
     if (o.k_end > k_have)
       throw NodeError(

@@ -339,6 +339,34 @@ TEST_CASE(
       "stopped", std::runtime_error);
 }
 
+TEST_CASE("zoomout::refine: a run whose map nearly agrees with an earlier one's follows it, below follow_agreement 1") {
+  if (testing::skipped_without_spectra()) return;
+  const BentPair pair;
+  const TwoStarts t(pair, 5);
+  // Two starts that differ on one match in 20 (sent at random): their point maps agree on most samples
+  // from the first fit on, but not on all.
+  std::vector<VertexPair> nearer = t.near;
+  for (size_t i = 0; i < nearer.size(); i += 20) nearer[i].target = t.noise[i].target;
+  zoomout::Options o;
+  o.k_end = 30;
+  auto run = [&](double agreement) {
+    o.follow_agreement = agreement;
+    return zoomout::refine(pair.ba.vectors, pair.bb.vectors, {t.near, nearer}, t.samples, t.candidates, t.queries, o);
+  };
+  const auto exact = run(1.0), close = run(0.5);
+  MESSAGE("iterations: " << exact.iterations << " with equal maps only, " << close.iterations << " at 0.5");
+  CHECK(close.iterations < exact.iterations);
+  // With equal maps only, the second start's runs are its own: one of them at least ends apart.
+  bool apart = false;
+  for (int i = 0; i < o.starts; ++i) apart |= exact.start_residuals[o.starts + i] != exact.start_residuals[i];
+  CHECK(apart);
+  // Each run of the second start ended where the first start's run of its basis sizes did.
+  REQUIRE(close.start_residuals.size() == static_cast<size_t>(2 * o.starts));
+  for (int i = 0; i < o.starts; ++i) CHECK(close.start_residuals[o.starts + i] == close.start_residuals[i]);
+  CHECK(hit_rate(pair.b, t.queries, close.targets, 0.05) >= 0.95);
+  CHECK(hit_rate(pair.b, t.queries, exact.targets, 0.05) >= 0.95);
+}
+
 TEST_CASE("zoomout::refine validates its input") {
   const Eigen::MatrixXd phi = Eigen::MatrixXd::Random(50, 10);
   std::vector<VertexPair> pairs;

@@ -308,7 +308,8 @@ Result refine(const Eigen::MatrixXd& phi_s, const Eigen::MatrixXd& phi_t,
   auto design_of = [&](int k) -> const Design& { return designs[slot_of(k)]; };
   // The runs advance together, one iteration each per pass. Two runs of the same schedule that reach
   // the same point map at the same pass go on identically from there (each fit depends only on that
-  // map and the basis size), so the later one follows the earlier and is not computed again.
+  // map and the basis size), so the later one follows the earlier and is not computed again; with
+  // follow_agreement below 1, so does one that reaches nearly the same map.
   struct State {
     std::vector<int> ks;
     Eigen::MatrixXd c;
@@ -322,6 +323,15 @@ Result refine(const Eigen::MatrixXd& phi_s, const Eigen::MatrixXd& phi_t,
     states[r].ks = schedule(runs[r].first, options);
     states[r].c = fit_map(phi_s, phi_t, sources_of(pairs), targets_of(pairs), states[r].ks.front(), options.orthogonal);
   });
+  // Whether two point maps of the samples agree closely enough for one run to follow the other.
+  auto agree = [&](const std::vector<int>& a, const std::vector<int>& b) {
+    if (a.size() != b.size()) return false;
+    if (options.follow_agreement >= 1.0) return a == b;
+    const auto needed = static_cast<size_t>(std::ceil(options.follow_agreement * static_cast<double>(a.size())));
+    size_t same = 0;
+    for (size_t j = 0; j < a.size(); ++j) same += a[j] == b[j];
+    return same >= needed;
+  };
   std::vector<size_t> active;
   for (size_t r = 0; r < runs.size(); ++r)
     if (states[r].ks.size() > 1) active.push_back(r);
@@ -361,8 +371,8 @@ Result refine(const Eigen::MatrixXd& phi_s, const Eigen::MatrixXd& phi_t,
     for (size_t r : active) {
       State& st = states[r];
       for (size_t l : leaders)
-        if (runs[l].first == runs[r].first && states[l].side == st.side && states[l].to == st.to &&
-            states[l].from == st.from) {
+        if (runs[l].first == runs[r].first && states[l].side == st.side && states[l].from == st.from &&
+            agree(states[l].to, st.to)) {
           st.leader = static_cast<int>(l);
           break;
         }

@@ -35,6 +35,11 @@ struct Options {
   // Also fit C to the map back: each candidate paired with its nearest sample, so that a map folding
   // many samples onto one part of the target is pulled back by the parts it misses.
   bool bijective = false;
+  // Two runs of the same schedule whose point maps agree on at least this share of the samples after
+  // the same iteration go on as one: the later follows the earlier. 1: only maps equal at every sample,
+  // which go on identically; below 1, maps that nearly agree, which end within a few samples of each
+  // other (the iterations they would repeat are most of the cost of many starts).
+  double follow_agreement = 1.0;
   // When set, the winner is the best-fitting run whose final map of the samples (one target vertex per
   // sample) it accepts, such as a map of the asked-for orientation; the best of all when it accepts none.
   std::function<bool(const std::vector<int>& sample_targets)> admissible;
