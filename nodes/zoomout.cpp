@@ -7,6 +7,7 @@
 #include "algorithms/spectral/intrinsic_symmetry.h"
 #include "algorithms/matching/map_coverage.h"
 #include "algorithms/matching/map_margin.h"
+#include "algorithms/matching/mirror_repair.h"
 #include "algorithms/matching/orientation.h"
 #include "algorithms/geometry/sampling.h"
 #include "engine/context.h"
@@ -99,6 +100,14 @@ NodeType zoomout_node_type() {
       bool_param("refine_symmetry", true,
                  "refine each symmetry by ZoomOut onto its own shape, from 12 and from 20 functions, keeping the "
                  "refined map that votes most clearly for a reflection (below -0.3), else the unrefined one"),
+      int_param("repair_rounds", 0,
+                "after the runs, up to this many mirror repairs: the winner's samples whose nearest samples vote, on "
+                "average, against the asked-for side are sent to the target's mirror image of their image (a limb "
+                "mapped onto its twin), and ZoomOut runs again from that map, which wins when it scores better "
+                "(0: none; not with direction either)",
+                0, 10),
+      int_param("repair_neighbours", 16, "the samples a sample's vote is averaged over, for the mirror repairs", 1,
+                1000),
       real_param("min_vote", 0.3,
                  "a run counts for the direction when its mean orientation vote (+1 direct, -1 mirrored) is beyond "
                  "this on that side; maps mixing a direct and a mirrored part vote near 0",
@@ -140,6 +149,7 @@ NodeType zoomout_node_type() {
       {"zoomout_descriptors", "1 when the winning start was the descriptor functional map"},
       {"zoomout_flipped", "1 when the winning start was a mirror twin"},
       {"zoomout_runs", "runs tried (starts x first basis sizes)"},
+      {"zoomout_repairs", "mirror repairs that won (each one a part of the winner sent to its mirror image)"},
       {"zoomout_orthogonality", "|| C^T C - I ||_F / sqrt(k_end) of the winning map: near 0 when area-preserving"},
       {"map_residual", "the same fit as zoomout_residual, readable without ground truth"},
       {"map_score",
@@ -395,6 +405,42 @@ NodeType zoomout_node_type() {
         }
       }
     }
+    // Mirror repairs: the winner's part that votes against the asked-for side, sent to the target's
+    // mirror image of its image (a limb swapped with its twin), and ZoomOut again from that map; kept
+    // when it scores better, then tried again on the new winner.
+    int repairs = 0;
+    const int repair_rounds = static_cast<int>(p.integer("repair_rounds"));
+    mirror_repair::Options ro;
+    ro.neighbours = static_cast<int>(p.integer("repair_neighbours"));
+    for (int round = 0;
+         round < repair_rounds && !target_sym.empty() && direction != Direction::either && r.admissible_found;
+         ++round) {
+      const auto repaired =
+          mirror_repair::repair(ss, samples, r.sample_targets, votes.votes(r.sample_targets), want, target_sym, ro);
+      if (repaired.pairs.empty()) {
+        ctx.info(fmt::format("mirror repair: {:.0f}% of the samples vote against the winner's side: none made",
+                             100 * repaired.share));
+        break;
+      }
+      zoomout::Options o3 = o;
+      if (!o3.orientation.sides.empty()) o3.orientation.sides.assign(1, static_cast<int>(want));
+      auto r3 = zoomout::refine(bs->vectors, bt->vectors, {repaired.pairs}, samples, candidates, {}, o3,
+                                [&] { ctx.check_stop(); });
+      const bool better = r3.admissible_found && r3.score < r.score;
+      ctx.info(
+          fmt::format("mirror repair {}: {:.0f}% of the samples sent to their mirror image; score {:.3f} against "
+                      "{:.3f}{}",
+                      round + 1, 100 * repaired.share, r3.score, r.score, better ? ": it wins" : ""));
+      if (!better) {
+        zoomout::merge_runs(r, r3, false);
+        break;
+      }
+      zoomout::merge_runs(r3, r, true);
+      r = std::move(r3);
+      winner_part = Part::repaired;
+      ++repairs;
+    }
+    ctx.metric("zoomout_repairs", repairs);
     if (!r.admissible_found)
       ctx.warn(fmt::format("no run gave a {} map (by the orientation votes); the best-fitting of all is kept",
                            p.string("direction")));

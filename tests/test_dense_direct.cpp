@@ -428,6 +428,10 @@ TEST_CASE(
     const double vote = run.metrics_of("zoomout")["map_orientation"].get<double>();
     CHECK((direction == "direct" ? vote > 0.5 : vote < -0.5));
     CHECK(run.metrics_of("zoomout")["direction_met"].get<int>() == 1);
+    // The paper graph tries up to 3 mirror repairs; a map right as a whole keeps what it had or better.
+    const int repairs = run.metrics_of("zoomout")["zoomout_repairs"].get<int>();
+    CHECK(repairs >= 0);
+    CHECK(repairs <= 3);
     // The winner ranks first among the runs that could win, so no competitor scored better.
     const auto& zm = run.metrics_of("zoomout");
     CHECK(zm["map_competitors"].get<int>() >= 0);

@@ -84,6 +84,8 @@ const char* part_note(Part part) {
       return " (composed with the source's symmetry)";
     case Part::twice_flipped:
       return " (a mirrored run composed with the source's symmetry)";
+    case Part::repaired:
+      return " (its part voting against the direction sent to the mirror image)";
   }
   return "";
 }

@@ -19,7 +19,7 @@
 namespace isoring::zoomout_starts {
 
 // Which part of which given map a start is, or a start of its own.
-enum class Part { whole, agreeing, region, descriptors, flipped, twice_flipped };
+enum class Part { whole, agreeing, region, descriptors, flipped, twice_flipped, repaired };
 
 // What the part adds to "the run from hypothesis H" in a log line ("" for a given map as it is).
 const char* part_note(Part part);

@@ -34,7 +34,7 @@ nodes:
   all_starts: {type: join, in: {first: starts.hypotheses, second: starts_w.hypotheses}}
   lap_src:  {type: laplacian, in: {mesh: src.mesh}, params: {eigenpairs: 60}}
   lap_tgt:  {type: laplacian, in: {mesh: tgt.mesh}, params: {eigenpairs: 60}}
-  zoomout:  {type: zoomout, in: {hypotheses: all_starts.hypotheses, source: lap_src.basis, target: lap_tgt.basis}, params: {k_end: 60, orientation: any, follow_agreement: 0.9}}
+  zoomout:  {type: zoomout, in: {hypotheses: all_starts.hypotheses, source: lap_src.basis, target: lap_tgt.basis}, params: {k_end: 60, orientation: any, follow_agreement: 0.9, repair_rounds: 3}}
   error:    {type: error, in: {correspondences: zoomout.correspondences, geodesics: geo_tgt.geodesics}, params: {truth: "${truth}", truth_sym: "${truth_sym}"}}
   dense_error: {type: error, in: {correspondences: zoomout.dense_map, geodesics: geo_tgt.geodesics}, params: {truth: "${truth}", truth_sym: "${truth_sym}", prefix: dense_, listed_only: true, exact_within: 0.1}}
   dense_export: {type: export_dense_map, in: {map: zoomout.dense_map}}
