@@ -412,6 +412,8 @@ NodeType zoomout_node_type() {
     const int repair_rounds = static_cast<int>(p.integer("repair_rounds"));
     mirror_repair::Options ro;
     ro.neighbours = static_cast<int>(p.integer("repair_neighbours"));
+    if (repair_rounds > 0 && target_sym.empty() && direction != Direction::either)
+      ctx.info("mirror repairs need the target's symmetry, which flipped_starts finds: none made");
     for (int round = 0;
          round < repair_rounds && !target_sym.empty() && direction != Direction::either && r.admissible_found;
          ++round) {
