@@ -103,7 +103,8 @@ NodeType zoomout_node_type() {
       int_param("repair_rounds", 0,
                 "after the runs, up to this many mirror repairs: the winner's samples whose nearest samples vote, on "
                 "average, against the asked-for side are sent to the target's mirror image of their image (a limb "
-                "mapped onto its twin), and ZoomOut runs again from that map, which wins when it scores better "
+                "mapped onto its twin), or take the source's mirror image as their source, and ZoomOut runs again "
+                "from those two maps; the result wins when it scores better "
                 "(0: none; not with direction either)",
                 0, 10),
       int_param("repair_neighbours", 16, "the samples a sample's vote is averaged over, for the mirror repairs", 1,
@@ -406,8 +407,8 @@ NodeType zoomout_node_type() {
       }
     }
     // Mirror repairs: the winner's part that votes against the asked-for side, sent to the target's
-    // mirror image of its image (a limb swapped with its twin), and ZoomOut again from that map; kept
-    // when it scores better, then tried again on the new winner.
+    // mirror image of its image (a limb swapped with its twin), or sourced at the source's mirror image,
+    // and ZoomOut again from those maps; kept when one scores better, then tried again on the new winner.
     int repairs = 0;
     const int repair_rounds = static_cast<int>(p.integer("repair_rounds"));
     mirror_repair::Options ro;
@@ -417,21 +418,21 @@ NodeType zoomout_node_type() {
     for (int round = 0;
          round < repair_rounds && !target_sym.empty() && direction != Direction::either && r.admissible_found;
          ++round) {
-      const auto repaired =
-          mirror_repair::repair(ss, samples, r.sample_targets, votes.votes(r.sample_targets), want, target_sym, ro);
-      if (repaired.pairs.empty()) {
+      const auto repaired = mirror_repair::repair(ss, samples, r.sample_targets, votes.votes(r.sample_targets), want,
+                                                  target_sym, sym, ro);
+      if (repaired.maps.empty()) {
         ctx.info(fmt::format("mirror repair: {:.0f}% of the samples vote against the winner's side: none made",
                              100 * repaired.share));
         break;
       }
       zoomout::Options o3 = o;
-      if (!o3.orientation.sides.empty()) o3.orientation.sides.assign(1, static_cast<int>(want));
-      auto r3 = zoomout::refine(bs->vectors, bt->vectors, {repaired.pairs}, samples, candidates, {}, o3,
+      if (!o3.orientation.sides.empty()) o3.orientation.sides.assign(repaired.maps.size(), static_cast<int>(want));
+      auto r3 = zoomout::refine(bs->vectors, bt->vectors, repaired.maps, samples, candidates, {}, o3,
                                 [&] { ctx.check_stop(); });
       const bool better = r3.admissible_found && r3.score < r.score;
       ctx.info(
-          fmt::format("mirror repair {}: {:.0f}% of the samples sent to their mirror image; score {:.3f} against "
-                      "{:.3f}{}",
+          fmt::format("mirror repair {}: {:.0f}% of the samples sent to their mirror image (through either shape's "
+                      "symmetry); score {:.3f} against {:.3f}{}",
                       round + 1, 100 * repaired.share, r3.score, r.score, better ? ": it wins" : ""));
       if (!better) {
         zoomout::merge_runs(r, r3, false);

@@ -54,34 +54,44 @@ TEST_CASE("mirror_repair::repair sends a part mapped onto its mirror twin back, 
   REQUIRE(swapped > 0.05 * c.samples.size());
   REQUIRE(swapped < 0.4 * c.samples.size());
 
-  const auto r = mirror_repair::repair(c.s, c.samples, mixed, votes, 1.0, c.mirror);
-  MESSAGE("share on the wrong side " << r.share << "; right after the repair " << share_right(r.pairs));
-  REQUIRE_FALSE(r.pairs.empty());
+  const auto r = mirror_repair::repair(c.s, c.samples, mixed, votes, 1.0, c.mirror, c.mirror);
+  REQUIRE(r.maps.size() == 2);
+  MESSAGE("share on the wrong side " << r.share << "; right after the repair " << share_right(r.maps[0])
+                                     << " through the target's symmetry, " << share_right(r.maps[1])
+                                     << " through the source's");
   CHECK(r.share == doctest::Approx(static_cast<double>(swapped) / c.samples.size()).epsilon(0.3));
-  CHECK(share_right(r.pairs) >= 0.95);
+  // Through the target's symmetry, (s, mirror(t)); through the source's, (mirror(s), t): the shape is
+  // its own target here, so a right pair is (v, v) either way.
+  CHECK(share_right(r.maps[0]) >= 0.95);
+  CHECK(share_right(r.maps[1]) >= 0.95);
+  // Without the source's symmetry, the first map only.
+  CHECK(mirror_repair::repair(c.s, c.samples, mixed, votes, 1.0, c.mirror, {}).maps.size() == 1);
   // Asked for the mirrored side, the same map's larger part is the wrong one: too much to repair.
-  CHECK(mirror_repair::repair(c.s, c.samples, mixed, votes, -1.0, c.mirror).pairs.empty());
+  CHECK(mirror_repair::repair(c.s, c.samples, mixed, votes, -1.0, c.mirror, c.mirror).maps.empty());
 
   // The identity and the mirror symmetry as wholes: nothing, or everything, votes against.
   const auto direct_votes = orientation::votes(c.s, c.s, c.samples, c.samples);
-  const auto direct = mirror_repair::repair(c.s, c.samples, c.samples, direct_votes, 1.0, c.mirror);
-  CHECK(direct.pairs.empty());
+  const auto direct = mirror_repair::repair(c.s, c.samples, c.samples, direct_votes, 1.0, c.mirror, c.mirror);
+  CHECK(direct.maps.empty());
   CHECK(direct.share < 0.03);
   std::vector<int> mirrored;
   for (int v : c.samples) mirrored.push_back(c.mirror[v]);
   const auto mirrored_votes = orientation::votes(c.s, c.s, c.samples, mirrored);
-  const auto whole = mirror_repair::repair(c.s, c.samples, mirrored, mirrored_votes, 1.0, c.mirror);
-  CHECK(whole.pairs.empty());
+  const auto whole = mirror_repair::repair(c.s, c.samples, mirrored, mirrored_votes, 1.0, c.mirror, c.mirror);
+  CHECK(whole.maps.empty());
   CHECK(whole.share > 0.9);
 }
 
 TEST_CASE("mirror_repair::repair refuses mismatched sizes and vertices without a mirror image") {
   const Symmetric c;
   const std::vector<double> votes(c.samples.size(), 1.0);
-  CHECK_THROWS_AS(mirror_repair::repair(c.s, c.samples, {0}, votes, 1.0, c.mirror), std::invalid_argument);
-  CHECK_THROWS_AS(mirror_repair::repair(c.s, c.samples, c.samples, votes, 1.0, {0, 1}), std::invalid_argument);
-  CHECK_THROWS_AS(mirror_repair::repair(c.s, {-1}, {0}, {1.0}, 1.0, c.mirror), std::invalid_argument);
+  CHECK_THROWS_AS(mirror_repair::repair(c.s, c.samples, {0}, votes, 1.0, c.mirror, {}), std::invalid_argument);
+  CHECK_THROWS_AS(mirror_repair::repair(c.s, c.samples, c.samples, votes, 1.0, {0, 1}, {}), std::invalid_argument);
+  CHECK_THROWS_AS(mirror_repair::repair(c.s, c.samples, c.samples, votes, 1.0, c.mirror, {0, 1}),
+                  std::invalid_argument);
+  CHECK_THROWS_AS(mirror_repair::repair(c.s, {-1}, {0}, {1.0}, 1.0, c.mirror, {}), std::invalid_argument);
   mirror_repair::Options none;
   none.neighbours = 0;
-  CHECK_THROWS_AS(mirror_repair::repair(c.s, c.samples, c.samples, votes, 1.0, c.mirror, none), std::invalid_argument);
+  CHECK_THROWS_AS(mirror_repair::repair(c.s, c.samples, c.samples, votes, 1.0, c.mirror, {}, none),
+                  std::invalid_argument);
 }

@@ -11,14 +11,18 @@ namespace isoring::mirror_repair {
 
 Result repair(const Surface& source, const std::vector<int>& samples, const std::vector<int>& sample_targets,
               const std::vector<double>& votes, double want, const std::vector<int>& target_mirror,
-              const Options& options) {
+              const std::vector<int>& source_mirror, const Options& options) {
   const size_t n = samples.size();
   if (sample_targets.size() != n || votes.size() != n)
     throw std::invalid_argument("mirror_repair: the samples, their targets and their votes differ in number");
   if (options.neighbours < 1) throw std::invalid_argument("mirror_repair: at least one neighbour");
-  for (int s : samples)
+  for (int s : samples) {
     if (s < 0 || s >= source.n_vertices())
       throw std::invalid_argument("mirror_repair: sample vertex " + std::to_string(s) + " out of range");
+    if (!source_mirror.empty() &&
+        (static_cast<size_t>(s) >= source_mirror.size() || source_mirror[static_cast<size_t>(s)] < 0))
+      throw std::invalid_argument("mirror_repair: sample vertex " + std::to_string(s) + " has no mirror image");
+  }
   for (int t : sample_targets)
     if (t < 0 || static_cast<size_t>(t) >= target_mirror.size() || target_mirror[static_cast<size_t>(t)] < 0)
       throw std::invalid_argument("mirror_repair: target vertex " + std::to_string(t) + " has no mirror image");
@@ -40,11 +44,14 @@ Result repair(const Surface& source, const std::vector<int>& samples, const std:
   for (char w : wrong) flagged += static_cast<size_t>(w);
   r.share = static_cast<double>(flagged) / static_cast<double>(n);
   if (!(r.share > options.min_share && r.share < options.max_share)) return r;
-  r.pairs.reserve(n);
+  std::vector<VertexPair> through_target, through_source;
   for (size_t i = 0; i < n; ++i) {
-    const int t = sample_targets[i];
-    r.pairs.push_back({samples[i], wrong[i] ? target_mirror[static_cast<size_t>(t)] : t});
+    const int s = samples[i], t = sample_targets[i];
+    through_target.push_back({s, wrong[i] ? target_mirror[static_cast<size_t>(t)] : t});
+    if (!source_mirror.empty()) through_source.push_back({wrong[i] ? source_mirror[static_cast<size_t>(s)] : s, t});
   }
+  r.maps.push_back(std::move(through_target));
+  if (!source_mirror.empty()) r.maps.push_back(std::move(through_source));
   return r;
 }
 
