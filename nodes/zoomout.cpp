@@ -396,13 +396,9 @@ NodeType zoomout_node_type() {
         ctx.info(fmt::format("second round: {} mirrored runs composed with either symmetry; best residual {:.3f}{}",
                              twins.size() / 2, r2.residual,
                              r2.admissible_found ? "" : " (none on the asked-for side)"));
-        if (r2.admissible_found && (!r.admissible_found || r2.score < r.score)) {
-          zoomout::merge_runs(r2, r, true);
-          r = std::move(r2);
+        if (zoomout::keep_better(r, std::move(r2))) {
           winner_part = Part::twice_flipped;
           winner_origin = first_round;
-        } else {
-          zoomout::merge_runs(r, r2, false);
         }
       }
     }
@@ -429,17 +425,13 @@ NodeType zoomout_node_type() {
       if (!o3.orientation.sides.empty()) o3.orientation.sides.assign(repaired.maps.size(), static_cast<int>(want));
       auto r3 = zoomout::refine(bs->vectors, bt->vectors, repaired.maps, samples, candidates, {}, o3,
                                 [&] { ctx.check_stop(); });
-      const bool better = r3.admissible_found && r3.score < r.score;
+      const double before = r.score, after = r3.score;
+      const bool better = zoomout::keep_better(r, std::move(r3));
       ctx.info(
           fmt::format("mirror repair {}: {:.0f}% of the samples sent to their mirror image (through either shape's "
                       "symmetry); score {:.3f} against {:.3f}{}",
-                      round + 1, 100 * repaired.share, r3.score, r.score, better ? ": it wins" : ""));
-      if (!better) {
-        zoomout::merge_runs(r, r3, false);
-        break;
-      }
-      zoomout::merge_runs(r3, r, true);
-      r = std::move(r3);
+                      round + 1, 100 * repaired.share, after, before, better ? ": it wins" : ""));
+      if (!better) break;
       winner_part = Part::repaired;
       ++repairs;
     }

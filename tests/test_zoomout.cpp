@@ -367,6 +367,34 @@ TEST_CASE("zoomout::refine: a run whose map nearly agrees with an earlier one's 
   CHECK(hit_rate(pair.b, t.queries, exact.targets, 0.05) >= 0.95);
 }
 
+TEST_CASE("zoomout::keep_better keeps the admissible, lower-scoring winner and every run of both") {
+  auto result = [](double score, bool admissible, int hypothesis) {
+    zoomout::Result r;
+    r.score = score;
+    r.admissible_found = admissible;
+    r.winning_hypothesis = hypothesis;
+    r.start_scores = {score};
+    r.start_residuals = {score};
+    r.start_hypothesis = {hypothesis};
+    r.start_sample_targets = {{hypothesis}};
+    r.start_admissible = {static_cast<char>(admissible)};
+    r.iterations = 1;
+    return r;
+  };
+  auto into = result(2.0, true, 0);
+  CHECK(zoomout::keep_better(into, result(1.0, true, 1)));  // lower score
+  CHECK(into.winning_hypothesis == 1);
+  CHECK(into.start_scores == std::vector<double>{2.0, 1.0});  // in the order the runs were made
+  CHECK(into.iterations == 2);
+  CHECK_FALSE(zoomout::keep_better(into, result(0.5, false, 2)));  // lower, but not admissible
+  CHECK(into.winning_hypothesis == 1);
+  CHECK(into.start_scores == std::vector<double>{2.0, 1.0, 0.5});
+  CHECK_FALSE(zoomout::keep_better(into, result(3.0, true, 3)));  // higher
+  auto none = result(1.0, false, 0);
+  CHECK(zoomout::keep_better(none, result(5.0, true, 4)));  // admissible beats inadmissible at any score
+  CHECK(none.winning_hypothesis == 4);
+}
+
 TEST_CASE("zoomout::refine validates its input") {
   const Eigen::MatrixXd phi = Eigen::MatrixXd::Random(50, 10);
   std::vector<VertexPair> pairs;

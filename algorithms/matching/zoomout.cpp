@@ -431,6 +431,17 @@ Result refine(const Eigen::MatrixXd& phi_s, const Eigen::MatrixXd& phi_t,
   return result;
 }
 
+bool keep_better(Result& into, Result&& other) {
+  const bool better = other.admissible_found && (!into.admissible_found || other.score < into.score);
+  if (!better) {
+    merge_runs(into, other, false);
+    return false;
+  }
+  merge_runs(other, into, true);
+  into = std::move(other);
+  return true;
+}
+
 void merge_runs(Result& into, const Result& other, bool other_first) {
   into.iterations += other.iterations;
   auto join = [other_first](auto& mine, const auto& theirs) {

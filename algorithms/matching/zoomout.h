@@ -88,6 +88,11 @@ struct Result {
 // `into`'s.
 void merge_runs(Result& into, const Result& other, bool other_first);
 
+// Of two refinements of the same samples, the better winner is kept in `into`: `other`'s when it is
+// admissible and `into`'s is not, or both are and it scores lower. The runs of both are merged
+// (merge_runs), `into`'s first, in the order they were made. Returns true when `other`'s winner was kept.
+bool keep_better(Result& into, Result&& other);
+
 // The basis sizes one run uses: first, first + step, ..., k_end.
 std::vector<int> schedule(int first, const Options& options);
 
