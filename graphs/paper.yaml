@@ -37,9 +37,12 @@ nodes:
   # orientation: any - the maps' orientation-agreeing parts as extra starts changed no pair since the twins and the orientation term;
   # follow_agreement: 0.9 - a run whose samples' map agrees with an earlier one's on 90% goes on as it (a fifth fewer iterations; docs/results.md)
   # repair_rounds: 3 - the winner's part voting against the direct side sent to its mirror image (a limb on its twin), kept when it fits better
-  zoomout:  {type: zoomout, in: {hypotheses: all_starts.hypotheses, source: lap_src.basis, target: lap_tgt.basis}, params: {k_end: 60, orientation: any, follow_agreement: 0.9, repair_rounds: 3}}
-  error:    {type: error, in: {correspondences: zoomout.correspondences, geodesics: geo_tgt.geodesics}, params: {truth: "${truth}", truth_sym: "${truth_sym}"}}
-  dense_error: {type: error, in: {correspondences: zoomout.dense_map, geodesics: geo_tgt.geodesics}, params: {truth: "${truth}", truth_sym: "${truth_sym}", prefix: dense_, listed_only: true, exact_within: 0.1}}
+  # distortion_weight: 10 - last, every run ranked again with its diffusion-distance distortion over sample pairs added (a limb on the wrong part keeps distances worse)
+  zoomout:  {type: zoomout, in: {hypotheses: all_starts.hypotheses, source: lap_src.basis, target: lap_tgt.basis}, params: {k_end: 60, orientation: any, follow_agreement: 0.9, repair_rounds: 3, distortion_weight: 10}}
+  # landmarks: the error nodes' landmark fields, made while a core waits for the Laplacians rather than after the map
+  marks:    {type: landmarks, in: {geodesics: geo_tgt.geodesics}, params: {truth: "${truth}"}}
+  error:    {type: error, in: {correspondences: zoomout.correspondences, geodesics: marks.geodesics}, params: {truth: "${truth}", truth_sym: "${truth_sym}"}}
+  dense_error: {type: error, in: {correspondences: zoomout.dense_map, geodesics: marks.geodesics}, params: {truth: "${truth}", truth_sym: "${truth_sym}", prefix: dense_, listed_only: true, exact_within: 0.1}}
   dense_export: {type: export_dense_map, in: {map: zoomout.dense_map}}
   export:   {type: export_correspondences, in: {correspondences: zoomout.correspondences, metrics: error.metrics}}
   picture:  {type: picture_matches, in: {correspondences: zoomout.correspondences, source: feat_src.features, target: feat_tgt.features}, params: {draw: "${pictures}"}}

@@ -23,6 +23,7 @@ void register_builtin_nodes(engine::Registry& registry) {
   registry.add(laplacian_node_type());
   registry.add(zoomout_node_type());
   // Scoring against ground truth.
+  registry.add(landmarks_node_type());
   registry.add(error_node_type());
   // Files and pictures out.
   registry.add(export_correspondences_node_type());

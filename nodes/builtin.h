@@ -25,6 +25,7 @@ engine::NodeType alternatives_node_type();
 engine::NodeType join_node_type();
 engine::NodeType laplacian_node_type();
 engine::NodeType zoomout_node_type();
+engine::NodeType landmarks_node_type();
 engine::NodeType error_node_type();
 engine::NodeType export_correspondences_node_type();
 engine::NodeType export_dense_map_node_type();

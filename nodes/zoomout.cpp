@@ -6,6 +6,7 @@
 #include "algorithms/spectral/functional_map.h"
 #include "algorithms/spectral/intrinsic_symmetry.h"
 #include "algorithms/matching/map_coverage.h"
+#include "algorithms/matching/map_distortion.h"
 #include "algorithms/matching/map_margin.h"
 #include "algorithms/matching/mirror_repair.h"
 #include "algorithms/matching/orientation.h"
@@ -34,6 +35,10 @@ using zoomout_starts::Orientation;
 using zoomout_starts::Part;
 
 functional_map::Shape shape_of(const LaplaceBasis& b) { return {&b.mesh->surface, b.eigenvalues, b.vectors}; }
+
+// Sample pairs the distortion is read on: its spread between draws is well under the gaps between
+// basins.
+constexpr int kDistortionPairs = 20000;
 
 constexpr Input<Hypotheses> kHypotheses{
     "hypotheses",
@@ -126,6 +131,11 @@ NodeType zoomout_node_type() {
                  "runs are ranked by their residual less this times their orientation vote on the asked-for side "
                  "(its size for either): of two maps that fit alike, the one oriented more clearly wins",
                  0.0),
+      real_param("distortion_weight", 0.0,
+                 "runs are ranked by their residual plus this times their map's diffusion distortion over sample "
+                 "pairs (map_distortion): of two maps that fit alike pointwise, the one that keeps distances better "
+                 "wins (0: the residual and vote alone)",
+                 0.0),
       real_param("margin_apart", 0.05,
                  "for map_margin: a run ended elsewhere when its samples' images lie farther than this from the "
                  "winner's on average (in `units`, straight-line on the target)",
@@ -155,7 +165,10 @@ NodeType zoomout_node_type() {
       {"map_residual", "the same fit as zoomout_residual, readable without ground truth"},
       {"map_score",
        "the criterion the winner is chosen by: map_residual less vote_weight times its orientation vote on the "
-       "asked-for side (lower is better)"},
+       "asked-for side, plus distortion_weight times map_distortion (lower is better)"},
+      {"map_distortion",
+       "the winner's diffusion distortion: mean |d_S - d_T| over mean d_S on sample pairs, in the bases (0: "
+       "distances kept; blind to left and right)"},
       {"map_margin",
        "how clearly the winner won: the best map_score of the runs that ended elsewhere (margin_apart) less the "
        "winner's; small (below about 0.2 on TOSCA): another basin scored nearly as well, a doubtful map. Absent when "
@@ -363,6 +376,12 @@ NodeType zoomout_node_type() {
       o.orientation.max_k = std::min(static_cast<int>(p.integer("orientation_term_k")), fo.k);
       o.orientation.vote = [&](const std::vector<int>& t) { return votes.mean_vote(t); };
     }
+    // A fixed draw of sample pairs: every run's distortion is read on the same ones.
+    // (None of a single sample, whose map has no distances.)
+    std::optional<map_distortion::Distortion> distortion;
+    if (samples.size() >= 2 && o.k_end >= 2)
+      distortion.emplace(bs->vectors, bs->eigenvalues, bt->vectors, bt->eigenvalues, samples, o.k_end,
+                         kDistortionPairs);
     if (const double weight = p.real("vote_weight"); weight > 0)
       o.preference = [&, weight, direction](const std::vector<int>& t) {
         const double v = votes.mean_vote(t);
@@ -383,6 +402,18 @@ NodeType zoomout_node_type() {
         bs->vectors, bt->vectors, runs.hypotheses, samples, candidates, {}, o, [&] { ctx.check_stop(); }, runs.counts);
     Part winner_part = starts[static_cast<size_t>(r.winning_hypothesis)].part;
     int winner_origin = starts[static_cast<size_t>(r.winning_hypothesis)].origin;
+    // Per run, in the order the runs are merged (each later round's after the earlier ones): what it
+    // started from, for the final ranking's winner.
+    std::vector<Part> run_part;
+    std::vector<int> run_origin;
+    for (int h : r.start_hypothesis) {
+      run_part.push_back(starts[static_cast<size_t>(h)].part);
+      run_origin.push_back(starts[static_cast<size_t>(h)].origin);
+    }
+    auto later_round = [&](size_t runs, Part part, int origin) {
+      run_part.insert(run_part.end(), runs, part);
+      run_origin.insert(run_origin.end(), runs, origin);
+    };
     // Second round: the best-fitting runs that ended on the other side are refined maps of the mirror
     // image; composed with the symmetry, they start direct runs far closer than any input map.
     if (!sym.empty() && direction != Direction::either) {
@@ -396,6 +427,7 @@ NodeType zoomout_node_type() {
         ctx.info(fmt::format("second round: {} mirrored runs composed with either symmetry; best residual {:.3f}{}",
                              twins.size() / 2, r2.residual,
                              r2.admissible_found ? "" : " (none on the asked-for side)"));
+        later_round(r2.start_scores.size(), Part::twice_flipped, first_round);
         if (zoomout::keep_better(r, std::move(r2))) {
           winner_part = Part::twice_flipped;
           winner_origin = first_round;
@@ -426,6 +458,7 @@ NodeType zoomout_node_type() {
       auto r3 = zoomout::refine(bs->vectors, bt->vectors, repaired.maps, samples, candidates, {}, o3,
                                 [&] { ctx.check_stop(); });
       const double before = r.score, after = r3.score;
+      later_round(r3.start_scores.size(), Part::repaired, winner_origin);
       const bool better = zoomout::keep_better(r, std::move(r3));
       ctx.info(
           fmt::format("mirror repair {}: {:.0f}% of the samples sent to their mirror image (through either shape's "
@@ -436,6 +469,15 @@ NodeType zoomout_node_type() {
       ++repairs;
     }
     ctx.metric("zoomout_repairs", repairs);
+    // Last, every run ranked again with its distortion: a map that fits as well pointwise but keeps
+    // distances worse (a limb placed on the wrong part) loses. After the rounds, which each start from
+    // the winner by fit and vote, so that they are made as without it.
+    if (const double weight = p.real("distortion_weight"); weight > 0 && distortion) {
+      if (run_part.size() != r.start_scores.size()) throw std::logic_error("zoomout: a round's runs were not counted");
+      const size_t w = zoomout::rerank(r, [&](const std::vector<int>& t) { return weight * (*distortion)(t); });
+      winner_part = run_part[w];
+      winner_origin = run_origin[w];
+    }
     if (!r.admissible_found)
       ctx.warn(fmt::format("no run gave a {} map (by the orientation votes); the best-fitting of all is kept",
                            p.string("direction")));
@@ -492,6 +534,7 @@ NodeType zoomout_node_type() {
     ctx.metric("map_residual", r.residual);
     ctx.metric("map_orientation", orientation_vote);
     ctx.metric("map_score", r.score);
+    if (distortion) ctx.metric("map_distortion", (*distortion)(r.sample_targets));
     ctx.metric("map_residual_any", *std::min_element(r.start_residuals.begin(), r.start_residuals.end()));
     const auto contest = map_margin::margin({&r.start_scores, &r.start_admissible, &r.start_sample_targets}, r.score,
                                             r.sample_targets, ts, to_absolute(p, "margin_apart", ts));

@@ -2,6 +2,7 @@
 // of nodes to build for what a test wants of one node.
 #include "tests/node_runner.h"
 
+#include "algorithms/evaluation/map_error.h"
 #include "nodes/types.h"
 
 #include <doctest/doctest.h>
@@ -120,6 +121,42 @@ TEST_CASE("single node: the error node scores a hand-made map against the identi
   REQUIRE(shifted.input<Geodesics>("geodesics", geodesics).run().ok);
   CHECK(shifted.metrics()["best_error"].get<double>() >= 0.999 * mean_edge);
   CHECK(shifted.metrics()["best_error"].get<double>() <= 1.2 * mean_edge);
+}
+
+TEST_CASE("single node: landmarks makes the error nodes' fields ahead, passes the geodesics on, and changes no error") {
+  const auto mesh = procedural("creature");
+  auto geodesics_of = [&] {
+    SingleNode geodesic("geodesic");
+    REQUIRE(geodesic.param("radius", "0.1").input<Mesh>("mesh", mesh).run().ok);
+    return geodesic.output<Geodesics>("geodesics");
+  };
+  const auto ahead = geodesics_of();
+  CHECK(ahead->memo->landmarks.fields.empty());
+  SingleNode marks("landmarks");
+  REQUIRE(marks.param("truth", "identity").input<Geodesics>("geodesics", ahead).run().ok);
+  CHECK(marks.output<Geodesics>("geodesics") == ahead);
+  CHECK(ahead->memo->landmarks.fields.size() == static_cast<size_t>(map_error::kLandmarks));
+
+  // Without ground truth the error nodes measure nothing: no fields are made.
+  const auto idle = geodesics_of();
+  SingleNode no_truth("landmarks");
+  REQUIRE(no_truth.input<Geodesics>("geodesics", idle).run().ok);
+  CHECK(idle->memo->landmarks.fields.empty());
+
+  // The same errors from geodesics whose fields were made ahead and from those that make them on demand.
+  auto dense_error = [&](const std::shared_ptr<const Geodesics>& g) {
+    SingleNode error("error");
+    error.param("truth", "identity").param("exact_within", "0.02");
+    REQUIRE(error.input<Correspondences>("correspondences", map_of(mesh, mesh->surface.n_vertices() - 40, 40))
+                .input<Geodesics>("geodesics", g)
+                .run()
+                .ok);
+    return error.metrics();
+  };
+  const auto made_ahead = dense_error(ahead), on_demand = dense_error(geodesics_of());
+  CHECK(made_ahead["errors_estimated"].get<int>() > 0);
+  CHECK(made_ahead["mean_error"].get<double>() == on_demand["mean_error"].get<double>());
+  CHECK(made_ahead["e_max"].get<double>() == on_demand["e_max"].get<double>());
 }
 
 TEST_CASE("single node: bad params, missing or mistyped inputs and broken contracts are refused before running") {

@@ -378,6 +378,8 @@ TEST_CASE("zoomout::keep_better keeps the admissible, lower-scoring winner and e
     r.start_hypothesis = {hypothesis};
     r.start_sample_targets = {{hypothesis}};
     r.start_admissible = {static_cast<char>(admissible)};
+    r.start_first = {4};
+    r.start_maps = {Eigen::MatrixXd::Constant(2, 2, hypothesis)};
     r.iterations = 1;
     return r;
   };
@@ -393,6 +395,35 @@ TEST_CASE("zoomout::keep_better keeps the admissible, lower-scoring winner and e
   auto none = result(1.0, false, 0);
   CHECK(zoomout::keep_better(none, result(5.0, true, 4)));  // admissible beats inadmissible at any score
   CHECK(none.winning_hypothesis == 4);
+}
+
+TEST_CASE("zoomout::rerank adds to every run's score and makes the best admissible run the winner, with its map") {
+  zoomout::Result r;
+  r.start_scores = {1.0, 1.2, 0.5, 1.1};
+  r.start_residuals = {1.5, 1.7, 0.9, 1.6};
+  r.start_hypothesis = {0, 1, 2, 3};
+  r.start_sample_targets = {{0}, {1}, {2}, {3}};
+  r.start_admissible = {1, 1, 0, 1};
+  r.start_first = {4, 6, 4, 8};
+  for (int i = 0; i < 4; ++i) r.start_maps.push_back(Eigen::MatrixXd::Identity(3, 3) * (i + 1));
+  // The extra is 0.5 for the first run's map, nothing for the others: the fourth (1.1) now beats it
+  // (1.5); the third scores lowest but is not admissible.
+  const size_t w = zoomout::rerank(r, [](const std::vector<int>& t) { return t[0] == 0 ? 0.5 : 0.0; });
+  CHECK(w == 3);
+  CHECK(r.start_scores == std::vector<double>{1.5, 1.2, 0.5, 1.1});
+  CHECK(r.score == 1.1);
+  CHECK(r.residual == 1.6);
+  CHECK(r.winning_start == 8);
+  CHECK(r.winning_hypothesis == 3);
+  CHECK(r.sample_targets == std::vector<int>{3});
+  CHECK(r.map.isApprox(Eigen::MatrixXd::Identity(3, 3) * 4));
+  CHECK(r.orthogonality > 0);
+  // When no run is admissible, the best of all wins.
+  r.admissible_found = false;
+  r.start_admissible.assign(4, 0);
+  CHECK(zoomout::rerank(r, [](const std::vector<int>&) { return 0.0; }) == 2);
+  zoomout::Result empty;
+  CHECK_THROWS_AS(zoomout::rerank(empty, [](const std::vector<int>&) { return 0.0; }), std::invalid_argument);
 }
 
 TEST_CASE("zoomout::refine validates its input") {

@@ -412,6 +412,8 @@ Result refine(const Eigen::MatrixXd& phi_s, const Eigen::MatrixXd& phi_t,
     const double score = options.preference ? run.residual - options.preference(run.sample_targets) : run.residual;
     result.start_scores.push_back(score);
     result.start_admissible.push_back(static_cast<char>(run.admissible));
+    result.start_first.push_back(run.first);
+    result.start_maps.push_back(run.map);
     if ((run.admissible || !result.admissible_found) && score < best) {
       best = score;
       result.score = score;
@@ -452,6 +454,30 @@ void merge_runs(Result& into, const Result& other, bool other_first) {
   join(into.start_sample_targets, other.start_sample_targets);
   join(into.start_scores, other.start_scores);
   join(into.start_admissible, other.start_admissible);
+  join(into.start_first, other.start_first);
+  join(into.start_maps, other.start_maps);
+}
+
+size_t rerank(Result& result, const std::function<double(const std::vector<int>& sample_targets)>& extra) {
+  const size_t n = result.start_scores.size();
+  if (n == 0 || result.start_maps.size() != n || result.start_sample_targets.size() != n)
+    throw std::invalid_argument("zoomout::rerank: a result with its runs is needed");
+  tbb::parallel_for(size_t{0}, n, [&](size_t i) { result.start_scores[i] += extra(result.start_sample_targets[i]); });
+  size_t best = n;
+  for (size_t i = 0; i < n; ++i)
+    if ((result.start_admissible[i] || !result.admissible_found) &&
+        (best == n || result.start_scores[i] < result.start_scores[best]))
+      best = i;
+  result.score = result.start_scores[best];
+  result.residual = result.start_residuals[best];
+  result.winning_start = result.start_first[best];
+  result.winning_hypothesis = result.start_hypothesis[best];
+  result.map = result.start_maps[best];
+  result.sample_targets = result.start_sample_targets[best];
+  const auto k = result.map.cols();
+  result.orthogonality = (result.map.transpose() * result.map - Eigen::MatrixXd::Identity(k, k)).norm() /
+                         std::sqrt(static_cast<double>(k));
+  return best;
 }
 
 }  // namespace isoring::zoomout

@@ -77,6 +77,8 @@ struct Result {
   std::vector<std::vector<int>> start_sample_targets;  // per run, its final map of the samples
   std::vector<double> start_scores;                    // per run, its ranking (as `score`)
   std::vector<char> start_admissible;                  // per run, 1 when `admissible` accepts it (or is unset)
+  std::vector<int> start_first;                        // per run, its first basis size
+  std::vector<Eigen::MatrixXd> start_maps;             // per run, its last C
   bool admissible_found = true;                        // false: no run was admissible, the best of all won
   std::vector<int> sample_targets;                     // the winner's final map of the samples (target vertex ids)
   // || C^T C - I ||_F / sqrt(k_end) of the winner: near 0 for an area-preserving map.
@@ -92,6 +94,11 @@ void merge_runs(Result& into, const Result& other, bool other_first);
 // admissible and `into`'s is not, or both are and it scores lower. The runs of both are merged
 // (merge_runs), `into`'s first, in the order they were made. Returns true when `other`'s winner was kept.
 bool keep_better(Result& into, Result&& other);
+
+// The runs ranked again with `extra` (of each run's final map of the samples) added to their scores;
+// the best of the admissible ones (of all when none is) becomes the winner, its C the map. Returns the
+// winner's run index. Throws std::invalid_argument on a result without runs.
+size_t rerank(Result& result, const std::function<double(const std::vector<int>& sample_targets)>& extra);
 
 // The basis sizes one run uses: first, first + step, ..., k_end.
 std::vector<int> schedule(int first, const Options& options);

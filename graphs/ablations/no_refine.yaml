@@ -30,9 +30,12 @@ nodes:
   all_starts: {type: join, in: {first: match.hypotheses, second: match_w.hypotheses}}
   lap_src:  {type: laplacian, in: {mesh: src.mesh}, params: {eigenpairs: 60}}
   lap_tgt:  {type: laplacian, in: {mesh: tgt.mesh}, params: {eigenpairs: 60}}
-  zoomout:  {type: zoomout, in: {hypotheses: all_starts.hypotheses, source: lap_src.basis, target: lap_tgt.basis}, params: {k_end: 60, orientation: any, follow_agreement: 0.9, repair_rounds: 3}}
-  error:    {type: error, in: {correspondences: zoomout.correspondences, geodesics: geo_tgt.geodesics}, params: {truth: "${truth}", truth_sym: "${truth_sym}"}}
-  dense_error: {type: error, in: {correspondences: zoomout.dense_map, geodesics: geo_tgt.geodesics}, params: {truth: "${truth}", truth_sym: "${truth_sym}", prefix: dense_, listed_only: true, exact_within: 0.1}}
+  # distortion_weight: 10 - last, every run ranked again with its diffusion-distance distortion over sample pairs added (a limb on the wrong part keeps distances worse)
+  zoomout:  {type: zoomout, in: {hypotheses: all_starts.hypotheses, source: lap_src.basis, target: lap_tgt.basis}, params: {k_end: 60, orientation: any, follow_agreement: 0.9, repair_rounds: 3, distortion_weight: 10}}
+  # landmarks: the error nodes' landmark fields, made while a core waits for the Laplacians rather than after the map
+  marks:    {type: landmarks, in: {geodesics: geo_tgt.geodesics}, params: {truth: "${truth}"}}
+  error:    {type: error, in: {correspondences: zoomout.correspondences, geodesics: marks.geodesics}, params: {truth: "${truth}", truth_sym: "${truth_sym}"}}
+  dense_error: {type: error, in: {correspondences: zoomout.dense_map, geodesics: marks.geodesics}, params: {truth: "${truth}", truth_sym: "${truth_sym}", prefix: dense_, listed_only: true, exact_within: 0.1}}
   dense_export: {type: export_dense_map, in: {map: zoomout.dense_map}}
   export:   {type: export_correspondences, in: {correspondences: zoomout.correspondences, metrics: error.metrics}}
   picture:  {type: picture_matches, in: {correspondences: zoomout.correspondences, source: feat_src.features, target: feat_tgt.features}, params: {draw: "${pictures}"}}

@@ -20,7 +20,9 @@ nodes:
   spectral: {type: spectral, in: {affinity: affinity.affinity}}
   match:    {type: discretize, in: {scores: spectral.scores}, params: {method: hungarian, refine: ipfp}}
   refine:   {type: refine, in: {correspondences: match.correspondences, source: geo_src.geodesics, target: geo_tgt.geodesics}}
-  error:    {type: error, in: {correspondences: refine.correspondences, geodesics: geo_tgt.geodesics}, params: {truth: "${truth}", truth_sym: "${truth_sym}"}}
+  # landmarks: the error nodes' landmark fields, made while a core waits for the Laplacians rather than after the map
+  marks:    {type: landmarks, in: {geodesics: geo_tgt.geodesics}, params: {truth: "${truth}"}}
+  error:    {type: error, in: {correspondences: refine.correspondences, geodesics: marks.geodesics}, params: {truth: "${truth}", truth_sym: "${truth_sym}"}}
   export:   {type: export_correspondences, in: {correspondences: refine.correspondences, metrics: error.metrics}}
   picture:  {type: picture_matches, in: {correspondences: refine.correspondences, source: feat_src.features, target: feat_tgt.features}, params: {draw: "${pictures}"}}
   heatmap:  {type: picture_descriptor, in: {source: desc_src.descriptor, target: desc_tgt.descriptor}, params: {draw: "${pictures}"}}

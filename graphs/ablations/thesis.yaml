@@ -27,7 +27,9 @@ nodes:
   affinity: {type: affinity, in: {source: feat_src.features, target: feat_tgt.features}, params: {order: double, sd1: 0.1, tolerance: absolute, sd2: 0.05, cutoff: 0.001, conflicts: zero}}
   spectral: {type: spectral, in: {affinity: affinity.affinity}}
   match:    {type: discretize, in: {scores: spectral.scores}, params: {method: hungarian, refine: none}}
-  error:    {type: error, in: {correspondences: match.correspondences, geodesics: geo_tgt.geodesics}, params: {truth: "${truth}", truth_sym: "${truth_sym}"}}
+  # landmarks: the error nodes' landmark fields, made while a core waits for the Laplacians rather than after the map
+  marks:    {type: landmarks, in: {geodesics: geo_tgt.geodesics}, params: {truth: "${truth}"}}
+  error:    {type: error, in: {correspondences: match.correspondences, geodesics: marks.geodesics}, params: {truth: "${truth}", truth_sym: "${truth_sym}"}}
   export:   {type: export_correspondences, in: {correspondences: match.correspondences, metrics: error.metrics}}
   picture:  {type: picture_matches, in: {correspondences: match.correspondences, source: feat_src.features, target: feat_tgt.features}, params: {draw: "${pictures}"}}
   heatmap:  {type: picture_descriptor, in: {source: desc_src.descriptor, target: desc_tgt.descriptor}, params: {draw: "${pictures}"}}
