@@ -132,9 +132,9 @@ NodeType zoomout_node_type() {
                  "(its size for either): of two maps that fit alike, the one oriented more clearly wins",
                  0.0),
       real_param("distortion_weight", 0.0,
-                 "runs are ranked by their residual plus this times their map's diffusion distortion over sample "
-                 "pairs (map_distortion): of two maps that fit alike pointwise, the one that keeps distances better "
-                 "wins (0: the residual and vote alone)",
+                 "after the second round and the mirror repairs, every run is ranked again by its score plus this "
+                 "times its map's diffusion distortion over sample pairs (map_distortion): of two maps that fit "
+                 "alike pointwise, the one that keeps distances better wins (0: no second ranking)",
                  0.0),
       real_param("margin_apart", 0.05,
                  "for map_margin: a run ended elsewhere when its samples' images lie farther than this from the "
@@ -167,8 +167,8 @@ NodeType zoomout_node_type() {
        "the criterion the winner is chosen by: map_residual less vote_weight times its orientation vote on the "
        "asked-for side, plus distortion_weight times map_distortion (lower is better)"},
       {"map_distortion",
-       "the winner's diffusion distortion: mean |d_S - d_T| over mean d_S on sample pairs, in the bases (0: "
-       "distances kept; blind to left and right)"},
+       "the winner's diffusion distortion: the mean absolute difference of the two shapes' diffusion distances "
+       "over sample pairs, over their mean on the source (0: distances kept; blind to left and right)"},
       {"map_margin",
        "how clearly the winner won: the best map_score of the runs that ended elsewhere (margin_apart) less the "
        "winner's; small (below about 0.2 on TOSCA): another basin scored nearly as well, a doubtful map. Absent when "

@@ -436,6 +436,10 @@ TEST_CASE(
     const auto& zm = run.metrics_of("zoomout");
     CHECK(zm["map_competitors"].get<int>() >= 0);
     if (zm.contains("map_margin")) CHECK(zm["map_margin"].get<double>() >= 0);
+    // The paper graph ranks the runs last with their distortion: the map right as a whole (the
+    // identity, or the mirror, which keeps distances as well) keeps them nearly.
+    CHECK(zm["map_distortion"].get<double>() >= 0);
+    CHECK(zm["map_distortion"].get<double>() < 0.05);
     const auto map = run.output<Correspondences>("zoomout", "dense_map");
     const auto src = run.output<Mesh>("src", "mesh");
     REQUIRE(static_cast<int>(map->matches.size()) == src->surface.n_vertices());

@@ -422,6 +422,22 @@ TEST_CASE("zoomout::rerank adds to every run's score and makes the best admissib
   r.admissible_found = false;
   r.start_admissible.assign(4, 0);
   CHECK(zoomout::rerank(r, [](const std::vector<int>&) { return 0.0; }) == 2);
+  // Runs that ended on one map (a follower and its leader) are read once, and both take the addition.
+  zoomout::Result twins;
+  twins.start_scores = {1.0, 1.0, 2.0};
+  twins.start_residuals = {1.0, 1.0, 2.0};
+  twins.start_hypothesis = {0, 1, 2};
+  twins.start_sample_targets = {{5}, {5}, {6}};
+  twins.start_admissible = {1, 1, 1};
+  twins.start_first = {4, 4, 4};
+  twins.start_maps.assign(3, Eigen::MatrixXd::Identity(2, 2));
+  std::atomic<int> reads{0};
+  CHECK(zoomout::rerank(twins, [&](const std::vector<int>& t) {
+          ++reads;
+          return t[0] == 5 ? 2.0 : 0.0;
+        }) == 2);
+  CHECK(reads == 2);
+  CHECK(twins.start_scores == std::vector<double>{3.0, 3.0, 2.0});
   zoomout::Result empty;
   CHECK_THROWS_AS(zoomout::rerank(empty, [](const std::vector<int>&) { return 0.0; }), std::invalid_argument);
 }

@@ -20,7 +20,8 @@ class Distortion {
   // phi_s, phi_t: the bases (one row per vertex), eigenvalues ascending on unit-area shapes (the first,
   // the constant function's, is skipped, as is any of eigenvalue ~0); the first `k` functions are used.
   // `pairs` pairs of distinct samples are drawn with `seed`. Throws std::invalid_argument on bad sizes,
-  // k < 2, fewer than two samples or a sample out of range.
+  // k < 2, fewer than two samples or a sample out of range. phi_t must outlive the Distortion (its rows
+  // are read per map; only the samples' rows of phi_s are kept).
   Distortion(const Eigen::MatrixXd& phi_s, const Eigen::VectorXd& lambda_s, const Eigen::MatrixXd& phi_t,
              const Eigen::VectorXd& lambda_t, const std::vector<int>& samples, int k, int pairs, unsigned seed = 1);
 
@@ -28,7 +29,8 @@ class Distortion {
   double operator()(const std::vector<int>& sample_targets) const;
 
  private:
-  Eigen::MatrixXd target_rows_;             // every target vertex's diffusion embedding
+  const Eigen::MatrixXd* phi_t_ = nullptr;  // the target's basis (held by the caller)
+  Eigen::RowVectorXd target_weights_;       // per function 1 .. k-1
   Eigen::MatrixXd source_rows_;             // the samples' embedding
   std::vector<std::pair<int, int>> pairs_;  // sample slots
   std::vector<double> source_distances_;    // d_S per pair

@@ -462,7 +462,22 @@ size_t rerank(Result& result, const std::function<double(const std::vector<int>&
   const size_t n = result.start_scores.size();
   if (n == 0 || result.start_maps.size() != n || result.start_sample_targets.size() != n)
     throw std::invalid_argument("zoomout::rerank: a result with its runs is needed");
-  tbb::parallel_for(size_t{0}, n, [&](size_t i) { result.start_scores[i] += extra(result.start_sample_targets[i]); });
+  // Runs that ended on the same map (a follower and its leader) are read once.
+  std::vector<size_t> first_with(n);
+  std::vector<size_t> distinct;
+  for (size_t i = 0; i < n; ++i) {
+    first_with[i] = i;
+    for (size_t j : distinct)
+      if (result.start_sample_targets[j] == result.start_sample_targets[i]) {
+        first_with[i] = j;
+        break;
+      }
+    if (first_with[i] == i) distinct.push_back(i);
+  }
+  std::vector<double> added(n, 0);
+  tbb::parallel_for(size_t{0}, distinct.size(),
+                    [&](size_t d) { added[distinct[d]] = extra(result.start_sample_targets[distinct[d]]); });
+  for (size_t i = 0; i < n; ++i) result.start_scores[i] += added[first_with[i]];
   size_t best = n;
   for (size_t i = 0; i < n; ++i)
     if ((result.start_admissible[i] || !result.admissible_found) &&
