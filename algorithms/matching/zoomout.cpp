@@ -20,6 +20,32 @@ namespace isoring::zoomout {
 
 namespace {
 
+// The winner among a result's runs: the lowest score of the admissible ones (of all when none is), the
+// first of equals; a run whose score is not finite never wins. Returns the run count when none can.
+size_t best_run(const Result& r) {
+  size_t best = r.start_scores.size();
+  double best_score = std::numeric_limits<double>::infinity();
+  for (size_t i = 0; i < r.start_scores.size(); ++i)
+    if ((r.start_admissible[i] || !r.admissible_found) && r.start_scores[i] < best_score) {
+      best = i;
+      best_score = r.start_scores[i];
+    }
+  return best;
+}
+
+// Makes run `i` the result's winner: its score, fit, start, map of the samples and C.
+void crown(Result& r, size_t i) {
+  r.score = r.start_scores[i];
+  r.residual = r.start_residuals[i];
+  r.winning_start = r.start_first[i];
+  r.winning_hypothesis = r.start_hypothesis[i];
+  r.map = r.start_maps[i];
+  r.sample_targets = r.start_sample_targets[i];
+  const auto k = r.map.cols();
+  r.orthogonality =
+      (r.map.transpose() * r.map - Eigen::MatrixXd::Identity(k, k)).norm() / std::sqrt(static_cast<double>(k));
+}
+
 Eigen::MatrixXd rows_of(const Eigen::MatrixXd& m, const std::vector<int>& rows, int k) {
   Eigen::MatrixXd out(static_cast<Eigen::Index>(rows.size()), k);
   for (size_t i = 0; i < rows.size(); ++i) out.row(static_cast<Eigen::Index>(i)) = m.row(rows[i]).head(k);
@@ -403,7 +429,6 @@ Result refine(const Eigen::MatrixXd& phi_s, const Eigen::MatrixXd& phi_t,
   }
   Result result;
   result.admissible_found = std::any_of(runs.begin(), runs.end(), [](const Run& r) { return r.admissible; });
-  double best = std::numeric_limits<double>::infinity();
   for (Run& run : runs) {
     result.iterations += run.iterations;
     result.start_residuals.push_back(run.residual);
@@ -413,23 +438,14 @@ Result refine(const Eigen::MatrixXd& phi_s, const Eigen::MatrixXd& phi_t,
     result.start_scores.push_back(score);
     result.start_admissible.push_back(static_cast<char>(run.admissible));
     result.start_first.push_back(run.first);
-    result.start_maps.push_back(run.map);
-    if ((run.admissible || !result.admissible_found) && score < best) {
-      best = score;
-      result.score = score;
-      result.residual = run.residual;
-      result.winning_start = run.first;
-      result.winning_hypothesis = static_cast<int>(run.hypothesis);
-      result.map = run.map;
-      result.sample_targets = run.sample_targets;
-    }
+    result.start_maps.push_back(std::move(run.map));
   }
   if (stop) stop();
-  if (result.map.size() == 0) throw std::runtime_error("zoomout: no run gave a finite residual (a basis with NaN?)");
+  const size_t winner = best_run(result);
+  if (winner == runs.size()) throw std::runtime_error("zoomout: no run gave a finite residual (a basis with NaN?)");
+  crown(result, winner);
   if (!queries.empty())
     result.targets = kd_tree::Index(phi_t.leftCols(k)).nearest(rows_of(phi_s, queries, k) * result.map);
-  result.orthogonality = (result.map.transpose() * result.map - Eigen::MatrixXd::Identity(k, k)).norm() /
-                         std::sqrt(static_cast<double>(k));
   return result;
 }
 
@@ -478,21 +494,10 @@ size_t rerank(Result& result, const std::function<double(const std::vector<int>&
   tbb::parallel_for(size_t{0}, distinct.size(),
                     [&](size_t d) { added[distinct[d]] = extra(result.start_sample_targets[distinct[d]]); });
   for (size_t i = 0; i < n; ++i) result.start_scores[i] += added[first_with[i]];
-  size_t best = n;
-  for (size_t i = 0; i < n; ++i)
-    if ((result.start_admissible[i] || !result.admissible_found) &&
-        (best == n || result.start_scores[i] < result.start_scores[best]))
-      best = i;
-  result.score = result.start_scores[best];
-  result.residual = result.start_residuals[best];
-  result.winning_start = result.start_first[best];
-  result.winning_hypothesis = result.start_hypothesis[best];
-  result.map = result.start_maps[best];
-  result.sample_targets = result.start_sample_targets[best];
-  const auto k = result.map.cols();
-  result.orthogonality = (result.map.transpose() * result.map - Eigen::MatrixXd::Identity(k, k)).norm() /
-                         std::sqrt(static_cast<double>(k));
-  return best;
+  const size_t winner = best_run(result);
+  if (winner == n) throw std::invalid_argument("zoomout::rerank: no run has a finite score");
+  crown(result, winner);
+  return winner;
 }
 
 }  // namespace isoring::zoomout
