@@ -263,8 +263,18 @@ NodeType zoomout_node_type() {
         if (s.vertex_faces.size(v) > 0) out.push_back(v);
       return out;
     };
-    const std::vector<int> samples = samples_on(ss);
-    const std::vector<int> candidates = candidates_on(ts);
+    // The symmetries' refinements fit each shape onto itself: the target's samples, the source's candidates.
+    const bool want_symmetry = p.boolean("flipped_starts") && trusted;
+    const bool refine_symmetry = want_symmetry && p.boolean("refine_symmetry");
+    // Four independent samplings (a pass over each whole mesh): side by side.
+    std::vector<int> samples, candidates, target_samples, source_candidates;
+    tbb::parallel_invoke([&] { samples = samples_on(ss); }, [&] { candidates = candidates_on(ts); },
+                         [&] {
+                           if (refine_symmetry) target_samples = samples_on(ts);
+                         },
+                         [&] {
+                           if (refine_symmetry) source_candidates = candidates_on(ss);
+                         });
     if (static_cast<int>(samples.size()) < o.k_end)
       throw NodeError(
           fmt::format("{} source samples at this spacing cannot fit k_end = {} functions; lower the spacing",
@@ -308,11 +318,10 @@ NodeType zoomout_node_type() {
     // The target's symmetry too, for the second round: where one shape's symmetry is poorly found,
     // the other's may not be.
     std::optional<intrinsic_symmetry::Result> found, found_t;
-    const bool want_symmetry = p.boolean("flipped_starts") && trusted;
     // Each symmetry refined by ZoomOut onto the shape itself, as the maps are (none when refine_symmetry is off).
     auto symmetry_refinement = [&](std::vector<int> fitted, std::vector<int> onto) {
       intrinsic_symmetry::Refinement refinement;
-      if (!p.boolean("refine_symmetry")) return refinement;
+      if (!refine_symmetry) return refinement;
       refinement.samples = std::move(fitted);
       refinement.candidates = std::move(onto);
       refinement.k_end = o.k_end;
@@ -333,12 +342,12 @@ NodeType zoomout_node_type() {
           if (want_symmetry)
             found = intrinsic_symmetry::find(ss, source_prepared, bs->vectors, samples,
                                              zoomout_starts::whole_sources(starts), fo,
-                                             symmetry_refinement(samples, candidates_on(ss)));
+                                             symmetry_refinement(samples, std::move(source_candidates)));
         },
         [&] {
           if (want_symmetry)
             found_t = intrinsic_symmetry::find(ts, target_prepared, bt->vectors, candidates, {}, fo,
-                                               symmetry_refinement(samples_on(ts), candidates));
+                                               symmetry_refinement(std::move(target_samples), candidates));
         });
     if (descriptors) {
       ctx.info(fmt::format("descriptors' functional map: descriptor residual {:.3f}, orientation residual {:.3f}",

@@ -3,6 +3,7 @@
 // creature matched to its bent copy, where only the faces' orientation tells the direct map (the
 // identity) from its mirror.
 #include "algorithms/spectral/functional_map.h"
+#include "algorithms/spectral/reduced_operators.h"
 #include "algorithms/spectral/intrinsic_symmetry.h"
 #include "algorithms/geometry/kd_tree.h"
 #include "algorithms/spectral/laplace.h"
@@ -201,6 +202,32 @@ TEST_CASE("functional_map::orientation_operator: the face-by-face integral of ph
   }
   const Eigen::MatrixXd got = functional_map::orientation_operator(s, phi, f);
   CHECK((got - expected).norm() <= 1e-12 * expected.norm());
+}
+
+TEST_CASE("reduced_operators: many fields at once, by blocks of rows, as each field's operator alone") {
+  // More vertices and faces than a block (256), so that the sums run over several.
+  const Surface s = procedural::creature({40, 20, 0.0, 0.0});
+  REQUIRE(s.n_vertices() > 600);
+  std::mt19937 rng(11);
+  std::uniform_real_distribution<double> u(-1, 1);
+  Eigen::MatrixXd phi(s.n_vertices(), 6), fields(s.n_vertices(), 3);
+  for (int v = 0; v < s.n_vertices(); ++v) {
+    for (int j = 0; j < phi.cols(); ++j) phi(v, j) = u(rng);
+    for (int j = 0; j < fields.cols(); ++j) fields(v, j) = u(rng);
+  }
+  const Eigen::VectorXd mass = functional_map::unit_area_mass(s);
+  const auto multiplication = reduced_operators::multiplication(phi, mass, fields);
+  const auto orientation = reduced_operators::orientation(s, phi, fields);
+  REQUIRE(multiplication.size() == 3);
+  REQUIRE(orientation.size() == 3);
+  for (Eigen::Index i = 0; i < fields.cols(); ++i) {
+    const Eigen::MatrixXd expected = phi.transpose() * mass.cwiseProduct(fields.col(i)).asDiagonal() * phi;
+    CHECK((multiplication[static_cast<size_t>(i)] - expected).norm() <= 1e-12 * expected.norm());
+    const Eigen::MatrixXd alone = functional_map::orientation_operator(s, phi, fields.col(i));
+    CHECK((orientation[static_cast<size_t>(i)] - alone).norm() <= 1e-12 * alone.norm());
+  }
+  CHECK_THROWS_AS(reduced_operators::multiplication(phi, mass.head(10), fields), std::invalid_argument);
+  CHECK_THROWS_AS(reduced_operators::orientation(s, phi.topRows(10), fields), std::invalid_argument);
 }
 
 TEST_CASE(

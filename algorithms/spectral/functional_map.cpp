@@ -3,12 +3,13 @@
 #include "algorithms/geometry/kd_tree.h"
 #include "algorithms/spectral/commuting_normal.h"
 #include "algorithms/spectral/procrustes.h"
+#include "algorithms/spectral/reduced_operators.h"
 #include "algorithms/matching/zoomout.h"
 
 #include <Eigen/Cholesky>
 #include <Eigen/Geometry>
 #include <Eigen/SparseCore>
-#include <oneapi/tbb/parallel_for.h>
+#include <oneapi/tbb/parallel_invoke.h>
 
 #include <algorithm>
 #include <cmath>
@@ -67,43 +68,11 @@ Eigen::VectorXd unit_area_mass(const Surface& surface) {
 
 Eigen::MatrixXd multiplication_operator(const Eigen::Ref<const Eigen::MatrixXd>& phi, const Eigen::VectorXd& mass,
                                         const Eigen::VectorXd& f) {
-  return phi.transpose() * (mass.cwiseProduct(f).asDiagonal() * phi);
+  return reduced_operators::multiplication(phi, mass, f).front();
 }
-
-namespace {
-
-// orientation_operator from the basis transposed (k x #V), which the operators of one shape share.
-Eigen::MatrixXd orientation_operator_t(const Surface& surface, const Eigen::MatrixXd& phi_t, const Eigen::VectorXd& f) {
-  // O = mean^T along, where per face `mean` is each basis function's mean over the corners weighted by
-  // the face's area, and `along` its derivative along the field. Both are sparse in the vertices
-  // (mean = M phi, along = G phi), so O = phi^T (M^T G phi). M^T G phi is summed face by face into the
-  // columns of its transpose, which are contiguous, from the columns of phi^T.
-  const Eigen::Index k = phi_t.rows();
-  Eigen::MatrixXd coupled_t = Eigen::MatrixXd::Zero(k, surface.n_vertices());  // (M^T G phi)^T
-  Eigen::VectorXd along(k);
-  for (int fi = 0; fi < surface.n_faces(); ++fi) {
-    const Face& face = surface.faces[fi];
-    const Vec3 p[3] = {surface.positions[face[0]], surface.positions[face[1]], surface.positions[face[2]]};
-    const Vec3 n = (p[1] - p[0]).cross(p[2] - p[0]);
-    const double twice_area = n.norm();
-    if (!(twice_area > 0) || !std::isfinite(twice_area)) continue;
-    const Vec3 unit = n / twice_area;
-    // Gradients of the barycentric coordinates: the opposite edge turned a quarter about the normal.
-    Vec3 grad[3];
-    for (int c = 0; c < 3; ++c) grad[c] = unit.cross(p[(c + 2) % 3] - p[(c + 1) % 3]) / twice_area;
-    const Vec3 grad_f = f[face[0]] * grad[0] + f[face[1]] * grad[1] + f[face[2]] * grad[2];
-    const Vec3 field = unit.cross(grad_f);  // the descriptor's gradient turned a quarter: the orientation's mark
-    along.setZero();
-    for (int c = 0; c < 3; ++c) along += field.dot(grad[c]) * phi_t.col(face[c]);
-    for (int c = 0; c < 3; ++c) coupled_t.col(face[c]) += (twice_area / 6.0) * along;
-  }
-  return phi_t * coupled_t.transpose();
-}
-
-}  // namespace
 
 Eigen::MatrixXd orientation_operator(const Surface& surface, const Eigen::MatrixXd& phi, const Eigen::VectorXd& f) {
-  return orientation_operator_t(surface, phi.transpose(), f);
+  return reduced_operators::orientation(surface, phi, f).front();
 }
 
 namespace {
@@ -130,21 +99,21 @@ Prepared prepare(const Shape& shape, const Options& o) {
     throw std::invalid_argument("functional map: the basis and the surface differ in vertex count");
   Prepared p;
   p.eigenvalues = shape.eigenvalues.head(o.k);
-  // The first k functions (a view: they are contiguous), and transposed for the orientation operators.
+  // The first k functions (a view: they are contiguous).
   const Eigen::Ref<const Eigen::MatrixXd> phi = shape.vectors.leftCols(o.k);
-  const Eigen::MatrixXd phi_t = phi.transpose();
   p.mass = unit_area_mass(*shape.surface);
   p.descriptors = normalised(wave_kernel_signature(shape.eigenvalues, shape.vectors, o.descriptors), p.mass);
-  p.coefficients = phi_t * p.mass.asDiagonal() * p.descriptors;
+  p.coefficients = phi.transpose() * p.mass.asDiagonal() * p.descriptors;
   const int n = o.operator_descriptors;
-  p.multiplication.resize(static_cast<size_t>(n));
-  if (o.orientation > 0) p.orientation.resize(static_cast<size_t>(n));
-  tbb::parallel_for(0, n, [&](int i) {
-    const Eigen::Index col = n == 1 ? o.descriptors / 2 : static_cast<Eigen::Index>(i) * (o.descriptors - 1) / (n - 1);
-    const Eigen::VectorXd f = p.descriptors.col(col);
-    p.multiplication[static_cast<size_t>(i)] = multiplication_operator(phi, p.mass, f);
-    if (o.orientation > 0) p.orientation[static_cast<size_t>(i)] = orientation_operator_t(*shape.surface, phi_t, f);
-  });
+  Eigen::MatrixXd chosen(p.descriptors.rows(), n);
+  for (int i = 0; i < n; ++i)
+    chosen.col(i) =
+        p.descriptors.col(n == 1 ? o.descriptors / 2 : static_cast<Eigen::Index>(i) * (o.descriptors - 1) / (n - 1));
+  tbb::parallel_invoke([&] { p.multiplication = reduced_operators::multiplication(phi, p.mass, chosen); },
+                       [&] {
+                         if (o.orientation > 0)
+                           p.orientation = reduced_operators::orientation(*shape.surface, phi, chosen);
+                       });
   return p;
 }
 

@@ -32,7 +32,8 @@ Eigen::MatrixXd wave_kernel_signature(const Eigen::Ref<const Eigen::VectorXd>& e
 // bases of laplace_basis.h are orthonormal.
 Eigen::VectorXd unit_area_mass(const Surface& surface);
 
-// Reduced operators (k x k) on the first k basis functions:
+// Reduced operators (k x k) on the first k basis functions, of one field (reduced_operators.h makes
+// many at once):
 // multiplication by f: Phi^T M diag(f) Phi;
 Eigen::MatrixXd multiplication_operator(const Eigen::Ref<const Eigen::MatrixXd>& phi, const Eigen::VectorXd& mass,
                                         const Eigen::VectorXd& f);
