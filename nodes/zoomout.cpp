@@ -357,8 +357,8 @@ NodeType zoomout_node_type() {
     std::vector<int> sym, target_sym;
     if (want_symmetry) {
       auto note = [](const intrinsic_symmetry::Result& f) {
-        return f.refined_from > 0 ? fmt::format("{:+.2f} (refined from {} functions; {:+.2f} before)", f.vote,
-                                                f.refined_from, f.unrefined_vote)
+        return f.refined_from > 0 ? fmt::format("{:+.2f} (refined from {} functions; {:+.2f} before, on its samples)",
+                                                f.vote, f.refined_from, f.unrefined_vote)
                                   : fmt::format("{:+.2f}", f.vote);
       };
       ctx.info(fmt::format("left-right symmetries: orientation vote {} on the source, {} on the target", note(*found),

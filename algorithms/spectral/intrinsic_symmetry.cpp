@@ -72,28 +72,42 @@ Result find(const Surface& surface, const functional_map::Prepared& shape, const
   };
   const std::vector<int> asked = sorted_union(at, samples);
   Result r;
-  auto vote_of = [&](const std::vector<int>& read_at, const std::vector<int>& images) {
+  auto partner_of = [&](const std::vector<int>& read_at, const std::vector<int>& images) {
     std::vector<int> partner(static_cast<size_t>(surface.n_vertices()), -1);
     for (size_t i = 0; i < read_at.size(); ++i) partner[static_cast<size_t>(read_at[i])] = images[i];
-    std::vector<int> sample_images;
-    for (int v : samples) sample_images.push_back(partner[static_cast<size_t>(v)]);
-    return std::pair{orientation::mean_vote(surface, surface, samples, sample_images), partner};
+    return partner;
   };
-  // The unrefined map read once, at the refinement's samples too (its start).
-  const bool refine = usable(refinement, vectors);
-  const std::vector<int> read_at = refine ? sorted_union(asked, refinement.samples) : asked;
-  std::vector<int> unrefined;
-  std::tie(r.unrefined_vote, unrefined) =
-      vote_of(read_at, functional_map::pointwise(c, vectors, vectors, read_at, every));
-  r.vote = r.unrefined_vote;
-  // The partner is reported only where it was asked for.
-  r.partner.assign(static_cast<size_t>(surface.n_vertices()), -1);
-  for (int v : asked) r.partner[static_cast<size_t>(v)] = unrefined[static_cast<size_t>(v)];
-  if (const auto better = refine ? refined(surface, vectors, unrefined, refinement, r) : std::nullopt) {
-    const Eigen::Index k = better->rows();
-    std::tie(r.vote, r.partner) =
-        vote_of(asked, zoomout::nearest_rows(rows_of(vectors, asked, k) * *better, vectors.leftCols(k)));
+  auto vote_at = [&](const std::vector<int>& voters, const std::vector<int>& partner) {
+    std::vector<int> images;
+    for (int v : voters) images.push_back(partner[static_cast<size_t>(v)]);
+    return orientation::mean_vote(surface, surface, voters, images);
+  };
+  // The unrefined map, read where it is asked for, votes on the samples.
+  auto unrefined_result = [&] {
+    r.partner = partner_of(asked, functional_map::pointwise(c, vectors, vectors, asked, every));
+    r.vote = vote_at(samples, r.partner);
+    r.unrefined_vote = r.vote;
+  };
+  if (!usable(refinement, vectors)) {
+    unrefined_result();
+    return r;
   }
+  // Refined: the unrefined map is needed only at the refinement's samples (its start, and its vote
+  // there); it is read where it was asked for only when no refinement is kept. A read over every vertex
+  // per asked vertex is most of the cost.
+  const std::vector<int> unrefined =
+      partner_of(refinement.samples, functional_map::pointwise(c, vectors, vectors, refinement.samples, every));
+  r.unrefined_vote = vote_at(refinement.samples, unrefined);
+  const auto better = refined(surface, vectors, unrefined, refinement, r);
+  if (!better) {
+    const double at_refinement_samples = r.unrefined_vote;
+    unrefined_result();
+    r.unrefined_vote = at_refinement_samples;
+    return r;
+  }
+  const Eigen::Index k = better->rows();
+  r.partner = partner_of(asked, zoomout::nearest_rows(rows_of(vectors, asked, k) * *better, vectors.leftCols(k)));
+  r.vote = vote_at(samples, r.partner);
   return r;
 }
 

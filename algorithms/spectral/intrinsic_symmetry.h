@@ -25,7 +25,7 @@ namespace isoring::intrinsic_symmetry {
 struct Result {
   std::vector<int> partner;   // per vertex, its mirror image (-1 for vertices not asked for)
   double vote = 0;            // mean orientation vote over the samples (near -1 for a clean symmetry)
-  double unrefined_vote = 0;  // the same before the refinement
+  double unrefined_vote = 0;  // the unrefined map's, on the refinement's samples when there is one
   int refined_from = 0;       // first basis size of the refinement kept (0: none kept, the unrefined map)
 };
 
