@@ -226,6 +226,18 @@ TEST_CASE("reduced_operators: many fields at once, by blocks of rows, as each fi
     const Eigen::MatrixXd alone = functional_map::orientation_operator(s, phi, fields.col(i));
     CHECK((orientation[static_cast<size_t>(i)] - alone).norm() <= 1e-12 * alone.norm());
   }
+  // The orientation term depends on the faces' orientation alone (the area weight cancels the
+  // gradients' 1 / area): the vertices moved a little, no face turned over, give the same operators.
+  Surface moved = s;
+  std::normal_distribution<double> jitter(0.0, 0.05 * s.mean_edge_length);
+  for (auto& p : moved.positions) p += Vec3(jitter(rng), jitter(rng), jitter(rng));
+  moved.face_areas.clear();
+  for (const Face& t : moved.faces)
+    moved.face_areas.push_back(
+        0.5 *
+        (moved.positions[t[1]] - moved.positions[t[0]]).cross(moved.positions[t[2]] - moved.positions[t[0]]).norm());
+  const auto after = reduced_operators::orientation(moved, phi, fields);
+  for (size_t i = 0; i < after.size(); ++i) CHECK((after[i] - orientation[i]).norm() <= 1e-12 * orientation[i].norm());
   CHECK_THROWS_AS(reduced_operators::multiplication(phi, mass.head(10), fields), std::invalid_argument);
   CHECK_THROWS_AS(reduced_operators::orientation(s, phi.topRows(10), fields), std::invalid_argument);
 }
