@@ -86,10 +86,10 @@ Result find(const Surface& surface, const functional_map::Prepared& shape, const
   auto unrefined_result = [&] {
     r.partner = partner_of(asked, functional_map::pointwise(c, vectors, vectors, asked, every));
     r.vote = vote_at(samples, r.partner);
-    r.unrefined_vote = r.vote;
   };
   if (!usable(refinement, vectors)) {
     unrefined_result();
+    r.unrefined_vote = r.vote;
     return r;
   }
   // Refined: the unrefined map is needed only at the refinement's samples (its start, and its vote
@@ -100,9 +100,7 @@ Result find(const Surface& surface, const functional_map::Prepared& shape, const
   r.unrefined_vote = vote_at(refinement.samples, unrefined);
   const auto better = refined(surface, vectors, unrefined, refinement, r);
   if (!better) {
-    const double at_refinement_samples = r.unrefined_vote;
     unrefined_result();
-    r.unrefined_vote = at_refinement_samples;
     return r;
   }
   const Eigen::Index k = better->rows();
