@@ -6,6 +6,7 @@
 #include "algorithms/spectral/functional_map.h"
 #include "algorithms/spectral/intrinsic_symmetry.h"
 #include "algorithms/matching/map_coverage.h"
+#include "algorithms/matching/geodesic_distortion.h"
 #include "algorithms/matching/map_distortion.h"
 #include "algorithms/matching/map_margin.h"
 #include "algorithms/matching/mirror_repair.h"
@@ -39,6 +40,8 @@ functional_map::Shape shape_of(const LaplaceBasis& b) { return {&b.mesh->surface
 // Sample pairs the distortion is read on: its spread between draws is well under the gaps between
 // basins.
 constexpr int kDistortionPairs = 20000;
+// Anchor samples the geodesic distortion's fields start from (each field reaches every sample).
+constexpr int kGeodesicAnchors = 100;
 
 constexpr Input<Hypotheses> kHypotheses{
     "hypotheses",
@@ -136,6 +139,11 @@ NodeType zoomout_node_type() {
                  "times its map's diffusion distortion over sample pairs (map_distortion): of two maps that fit "
                  "alike pointwise, the one that keeps distances better wins (0: no second ranking)",
                  0.0),
+      real_param("geodesic_distortion_weight", 0.0,
+                 "in that second ranking, plus this times the map's geodesic distortion (map_geodesic_distortion): "
+                 "a limb on the wrong part changes its geodesics to the rest by its length, which the diffusion "
+                 "distance smooths away (0: not read)",
+                 0.0),
       real_param("margin_apart", 0.05,
                  "for map_margin: a run ended elsewhere when its samples' images lie farther than this from the "
                  "winner's on average (in `units`, straight-line on the target)",
@@ -165,10 +173,15 @@ NodeType zoomout_node_type() {
       {"map_residual", "the same fit as zoomout_residual, readable without ground truth"},
       {"map_score",
        "the criterion the winner is chosen by: map_residual less vote_weight times its orientation vote on the "
-       "asked-for side, plus distortion_weight times map_distortion (lower is better)"},
+       "asked-for side, plus distortion_weight times map_distortion and geodesic_distortion_weight times "
+       "map_geodesic_distortion (lower is better)"},
       {"map_distortion",
        "the winner's diffusion distortion: the mean absolute difference of the two shapes' diffusion distances "
        "over sample pairs, over their mean on the source (0: distances kept; blind to left and right)"},
+      {"map_geodesic_distortion",
+       "the winner's geodesic distortion: the mean absolute difference of the two shapes' geodesics (in graphs "
+       "over either shape's even sample) from 100 anchor samples to every sample, over their mean on "
+       "the source (when geodesic_distortion_weight is set)"},
       {"map_margin",
        "how clearly the winner won: the best map_score of the runs that ended elsewhere (margin_apart) less the "
        "winner's; small (below about 0.2 on TOSCA): another basin scored nearly as well, a doubtful map. Absent when "
@@ -266,11 +279,12 @@ NodeType zoomout_node_type() {
     // The symmetries' refinements fit each shape onto itself: the target's samples, the source's candidates.
     const bool want_symmetry = p.boolean("flipped_starts") && trusted;
     const bool refine_symmetry = want_symmetry && p.boolean("refine_symmetry");
+    const double geodesic_weight = p.real("geodesic_distortion_weight");
     // Four independent samplings (a pass over each whole mesh): side by side.
     std::vector<int> samples, candidates, target_samples, source_candidates;
     tbb::parallel_invoke([&] { samples = samples_on(ss); }, [&] { candidates = candidates_on(ts); },
                          [&] {
-                           if (refine_symmetry) target_samples = samples_on(ts);
+                           if (refine_symmetry || geodesic_weight > 0) target_samples = samples_on(ts);
                          },
                          [&] {
                            if (refine_symmetry) source_candidates = candidates_on(ss);
@@ -347,7 +361,7 @@ NodeType zoomout_node_type() {
         [&] {
           if (want_symmetry)
             found_t = intrinsic_symmetry::find(ts, target_prepared, bt->vectors, candidates, {}, fo,
-                                               symmetry_refinement(std::move(target_samples), candidates));
+                                               symmetry_refinement(target_samples, candidates));
         });
     if (descriptors) {
       ctx.info(fmt::format("descriptors' functional map: descriptor residual {:.3f}, orientation residual {:.3f}",
@@ -481,9 +495,17 @@ NodeType zoomout_node_type() {
     // Last, every run ranked again with its distortion: a map that fits as well pointwise but keeps
     // distances worse (a limb placed on the wrong part) loses. After the rounds, which each start from
     // the winner by fit and vote, so that they are made as without it.
-    if (const double weight = p.real("distortion_weight"); weight > 0 && distortion) {
+    // The geodesic distortion adds the distances themselves, read from the samples' graphs.
+    // Its target graph is over the target's own even sample, as the source's is over the samples.
+    std::optional<geodesic_distortion::Distortion> geodesic;
+    if (geodesic_weight > 0 && samples.size() >= 2 && !target_samples.empty())
+      geodesic.emplace(ss, samples, ts, target_samples, kGeodesicAnchors);
+    if (const double weight = p.real("distortion_weight"); (weight > 0 && distortion) || geodesic) {
       if (run_part.size() != r.start_scores.size()) throw std::logic_error("zoomout: a round's runs were not counted");
-      const size_t w = zoomout::rerank(r, [&](const std::vector<int>& t) { return weight * (*distortion)(t); });
+      const size_t w = zoomout::rerank(r, [&](const std::vector<int>& t) {
+        return (distortion && weight > 0 ? weight * (*distortion)(t) : 0.0) +
+               (geodesic ? geodesic_weight * (*geodesic)(t) : 0.0);
+      });
       winner_part = run_part[w];
       winner_origin = run_origin[w];
     }
@@ -544,6 +566,7 @@ NodeType zoomout_node_type() {
     ctx.metric("map_orientation", orientation_vote);
     ctx.metric("map_score", r.score);
     if (distortion) ctx.metric("map_distortion", (*distortion)(r.sample_targets));
+    if (geodesic) ctx.metric("map_geodesic_distortion", (*geodesic)(r.sample_targets));
     ctx.metric("map_residual_any", *std::min_element(r.start_residuals.begin(), r.start_residuals.end()));
     const auto contest = map_margin::margin({&r.start_scores, &r.start_admissible, &r.start_sample_targets}, r.score,
                                             r.sample_targets, ts, to_absolute(p, "margin_apart", ts));

@@ -432,14 +432,25 @@ TEST_CASE("zoomout::refine: with an orientation test, the admissible start wins 
 
 namespace {
 
+// The symmetric creature's mirror partners as a sym: ground-truth file in `dir`.
+std::filesystem::path write_mirror_truth(const std::filesystem::path& dir) {
+  const auto sym = dir / "creature.sym";
+  procedural::CreatureOptions o;
+  o.symmetric = true;
+  std::ofstream out(sym);
+  for (int p : procedural::mirror_partner(o)) out << p + 1 << "\n";
+  return sym;
+}
+
 // graphs/paper.yaml on the symmetric creature and its bent copy, with the mirrored ground truth.
-testing::SnippetRun run_symmetric(const std::string& sym_file, const std::string& direction, int threads) {
+testing::SnippetRun run_symmetric(const std::string& sym_file, const std::string& direction, int threads,
+                                  std::vector<std::string> more = {}) {
   std::ifstream in(std::string(ISORING_SOURCE_DIR) + "/graphs/paper.yaml");
   const std::string text((std::istreambuf_iterator<char>(in)), std::istreambuf_iterator<char>());
-  return testing::run_snippet(text,
-                              {"source=builtin:creature-symmetric", "target=builtin:creature-symmetric-bent",
-                               "truth_sym=sym:" + sym_file, "pictures=false", "zoomout.direction=" + direction},
-                              threads);
+  std::vector<std::string> overrides{"source=builtin:creature-symmetric", "target=builtin:creature-symmetric-bent",
+                                     "truth_sym=sym:" + sym_file, "pictures=false", "zoomout.direction=" + direction};
+  overrides.insert(overrides.end(), more.begin(), more.end());
+  return testing::run_snippet(text, overrides, threads);
 }
 
 }  // namespace
@@ -449,13 +460,7 @@ TEST_CASE(
     "dense map covers every vertex once and is the same at 1 and 2 threads") {
   if (testing::skipped_without_spectra()) return;
   const auto dir = temp_dir("symmetric");
-  const auto sym = dir / "creature.sym";
-  {
-    procedural::CreatureOptions o;
-    o.symmetric = true;
-    std::ofstream out(sym);
-    for (int p : procedural::mirror_partner(o)) out << p + 1 << "\n";
-  }
+  const auto sym = write_mirror_truth(dir);
   for (const std::string direction : {"direct", "mirrored"}) {
     auto run = run_symmetric(sym.string(), direction, 2);
     REQUIRE_MESSAGE(run.result.ok, run.result.error);
@@ -493,6 +498,27 @@ TEST_CASE(
       CHECK_MESSAGE(same, "the dense map is the same at 1 and 2 threads");
     }
   }
+  std::filesystem::remove_all(dir);
+}
+
+TEST_CASE("zoomout node: with the geodesic distortion in the ranking, the map stays direct and reports it") {
+  if (testing::skipped_without_spectra()) return;
+  const auto dir = temp_dir("geodesic");
+  const auto sym = write_mirror_truth(dir);
+  auto run = run_symmetric(sym.string(), "direct", 2, {"zoomout.geodesic_distortion_weight=10"});
+  REQUIRE_MESSAGE(run.result.ok, run.result.error);
+  const auto& zm = run.metrics_of("zoomout");
+  REQUIRE(zm.contains("map_geodesic_distortion"));
+  const double geodesic = zm["map_geodesic_distortion"].get<double>();
+  MESSAGE("geodesic distortion of the winner: " << geodesic);
+  // The bent copy keeps geodesics nearly; the floor of two graphs over different samples stays below 0.2.
+  CHECK(geodesic >= 0);
+  CHECK(geodesic < 0.2);
+  CHECK(run.metrics_of("dense_error")["dense_mean_error"].get<double>() < 0.03);
+  // Off (the graph's setting), it is not read.
+  auto off = run_symmetric(sym.string(), "direct", 2);
+  REQUIRE_MESSAGE(off.result.ok, off.result.error);
+  CHECK_FALSE(off.metrics_of("zoomout").contains("map_geodesic_distortion"));
   std::filesystem::remove_all(dir);
 }
 

@@ -3,6 +3,7 @@
 // copy, more for a part sent to the wrong place, and most for a shuffle.
 #include "algorithms/matching/map_distortion.h"
 #include "algorithms/geometry/procedural.h"
+#include "tests/creature_maps.h"
 #include "tests/spectra_skip.h"
 
 #include <doctest/doctest.h>
@@ -21,7 +22,6 @@ TEST_CASE("map_distortion: none for the identity and the mirror, little for a be
   const Surface rest = procedural::creature(options);
   options.bend = 1.2;
   const Surface bent = procedural::creature(options);
-  const std::vector<int> mirror = procedural::mirror_partner(options);
   const int k = 30;
   const auto basis = laplace::smallest_eigenpairs(rest, k);
   const auto bent_basis = laplace::smallest_eigenpairs(bent, k);
@@ -33,16 +33,7 @@ TEST_CASE("map_distortion: none for the identity and the mirror, little for a be
   const map_distortion::Distortion onto_bent(basis.vectors, basis.eigenvalues, bent_basis.vectors,
                                              bent_basis.eigenvalues, samples, k, 4000);
   CHECK(onto_self(samples) == 0.0);
-  std::vector<int> mirrored, part_swapped, shuffled = samples;
-  // The samples of the first fifth along the axis sent to the last fifth, ring i to ring rings + 1 - i
-  // (vertex 0 and the last are the poles; ring i's step j is vertex 1 + (i - 1) around + j).
-  const int rings = options.segments, around = options.around;
-  for (int v : samples) {
-    mirrored.push_back(mirror[static_cast<size_t>(v)]);
-    const int ring = v == 0 || v > rings * around ? 0 : 1 + (v - 1) / around;
-    part_swapped.push_back(ring >= 1 && ring <= rings / 5 ? v + (rings + 1 - 2 * ring) * around : v);
-  }
-  std::shuffle(shuffled.begin(), shuffled.end(), std::mt19937(3));
+  const auto [mirrored, part_swapped, shuffled] = testing::creature_maps(options, samples);
   const double mirror_d = onto_self(mirrored), bent_d = onto_bent(samples), part_d = onto_self(part_swapped),
                shuffled_d = onto_self(shuffled);
   MESSAGE("distortion: mirror " << mirror_d << ", bent copy " << bent_d << ", an end sent to the other end " << part_d

@@ -61,13 +61,8 @@ TEST_CASE("map_regions::embedding leaves out the constant and scales each eigenf
 
 TEST_CASE("map_regions::embedding leaves out every component's constant") {
   // Two spheres apart: eigenvalue 0 twice.
-  Surface one = primitives::icosphere(1.0, 2);
-  std::vector<Vec3> positions = one.positions;
-  std::vector<Face> faces = one.faces;
-  const int n = one.n_vertices();
-  for (const Vec3& p : one.positions) positions.push_back(p + Vec3(5, 0, 0));
-  for (const Face& f : one.faces) faces.push_back({f[0] + n, f[1] + n, f[2] + n});
-  const Surface two = Surface::build(positions, faces);
+  const Surface two = primitives::two_icospheres(1.0, 2, 5.0);
+  const int n = two.n_vertices() / 2;
   const auto basis = laplace::smallest_eigenpairs(two, 6);
   CHECK(basis.eigenvalues[1] < 1e-6);
   CHECK(map_regions::embedding(basis.vectors, basis.eigenvalues, {0, n}, 20).cols() == 4);

@@ -37,12 +37,10 @@ std::set<std::tuple<double, double, double>> positions_of(const Surface& s, cons
 }  // namespace
 
 TEST_CASE("sampling::front_order: every vertex in a face once, component after component, the strays left out") {
-  const Surface a = primitives::icosphere(1.0, 2);
-  std::vector<Vec3> positions = a.positions;
-  std::vector<Face> faces = a.faces;
-  const int n = a.n_vertices();
-  for (const Vec3& p : a.positions) positions.push_back(p + Vec3(5.0, 0.0, 0.0));
-  for (const Face& f : a.faces) faces.push_back({f[0] + n, f[1] + n, f[2] + n});
+  const Surface spheres = primitives::two_icospheres(1.0, 2, 5.0);
+  std::vector<Vec3> positions = spheres.positions;
+  const std::vector<Face> faces = spheres.faces;
+  const int n = spheres.n_vertices() / 2;
   positions.push_back(Vec3(9.0, 9.0, 9.0));  // in no face
   const Surface two = Surface::build(positions, faces);
   const std::vector<int> order = sampling::front_order(two);
