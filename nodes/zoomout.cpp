@@ -184,7 +184,8 @@ NodeType zoomout_node_type() {
        "the source (when geodesic_distortion_weight is set)"},
       {"map_margin",
        "how clearly the winner won: the best map_score of the runs that ended elsewhere (margin_apart) less the "
-       "winner's; small (below about 0.2 on TOSCA): another basin scored nearly as well, a doubtful map. Absent when "
+       "winner's; small (below 0.25 on TOSCA, which every failure there had): another basin scored nearly as well, a "
+       "doubtful map. Absent when "
        "every run ended with the winner"},
       {"map_competitors", "runs that ended elsewhere and could have won (0: every run agreed with the winner)"},
       {"map_residual_any",
