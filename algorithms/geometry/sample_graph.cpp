@@ -1,5 +1,7 @@
 #include "algorithms/geometry/sample_graph.h"
 
+#include "algorithms/geometry/sampling.h"
+
 #include <algorithm>
 #include <cmath>
 #include <limits>
@@ -21,32 +23,16 @@ using MinHeap = std::priority_queue<Item, std::vector<Item>, std::greater<>>;
 SampleGraph::SampleGraph(const Surface& s, const std::vector<int>& samples) {
   const int n = s.n_vertices();
   if (samples.empty()) throw std::invalid_argument("sample graph: no samples");
-  std::vector<double> dist(static_cast<size_t>(n), kInf);
-  nearest_.assign(static_cast<size_t>(n), -1);
-  MinHeap heap;
-  for (size_t i = 0; i < samples.size(); ++i) {
-    const int v = samples[i];
+  std::vector<char> seen(static_cast<size_t>(n), 0);
+  for (int v : samples) {
     if (v < 0 || v >= n) throw std::invalid_argument("sample graph: a sample is not a vertex of the surface");
-    if (nearest_[v] >= 0) throw std::invalid_argument("sample graph: a sample is given twice");
-    dist[v] = 0;
-    nearest_[v] = static_cast<int>(i);
-    heap.push({0.0, v});
+    if (seen[v]) throw std::invalid_argument("sample graph: a sample is given twice");
+    seen[v] = 1;
   }
+  sampling::Nearest regions = sampling::nearest_of(s, samples);
+  nearest_ = std::move(regions.source);
+  const std::vector<double>& dist = regions.distance;
   auto length = [&](int u, int w) { return (s.positions[u] - s.positions[w]).norm(); };
-  while (!heap.empty()) {
-    const auto [d, u] = heap.top();
-    heap.pop();
-    if (d > dist[u]) continue;
-    for (int e = s.vertex_neighbors.begin(u); e < s.vertex_neighbors.end(u); ++e) {
-      const int w = s.vertex_neighbors.items[e];
-      const double nd = d + length(u, w);
-      if (nd < dist[w]) {
-        dist[w] = nd;
-        nearest_[w] = nearest_[u];
-        heap.push({nd, w});
-      }
-    }
-  }
   // The edges between regions, the shortest path across them kept per pair of samples.
   std::vector<std::tuple<int, int, double>> links;
   for (int u = 0; u < n; ++u)

@@ -109,18 +109,21 @@ std::vector<int> poisson_sample(const Surface& s, double spacing) {
   return samples;
 }
 
-std::vector<int> nearest_labelled(const Surface& s, const std::vector<char>& labelled) {
+Nearest nearest_of(const Surface& s, const std::vector<int>& sources) {
   const int n = s.n_vertices();
-  std::vector<double> dist(n, std::numeric_limits<double>::infinity());
-  std::vector<int> label(n, -1);
+  Nearest out;
+  out.distance.assign(static_cast<size_t>(n), std::numeric_limits<double>::infinity());
+  out.source.assign(static_cast<size_t>(n), -1);
+  std::vector<double>& dist = out.distance;
+  std::vector<int>& label = out.source;
   using Item = std::pair<double, int>;
   std::priority_queue<Item, std::vector<Item>, std::greater<>> heap;
-  for (int v = 0; v < n; ++v)
-    if (labelled[v]) {
-      dist[v] = 0;
-      label[v] = v;
-      heap.push({0.0, v});
-    }
+  for (size_t i = 0; i < sources.size(); ++i) {
+    const int v = sources[i];
+    dist[v] = 0;
+    label[v] = static_cast<int>(i);
+    heap.push({0.0, v});
+  }
   while (!heap.empty()) {
     auto [d, u] = heap.top();
     heap.pop();
@@ -135,7 +138,17 @@ std::vector<int> nearest_labelled(const Surface& s, const std::vector<char>& lab
       }
     }
   }
-  return label;
+  return out;
+}
+
+std::vector<int> nearest_labelled(const Surface& s, const std::vector<char>& labelled) {
+  std::vector<int> sources;
+  for (int v = 0; v < s.n_vertices(); ++v)
+    if (labelled[v]) sources.push_back(v);
+  std::vector<int> nearest = nearest_of(s, sources).source;
+  for (int& v : nearest)
+    if (v >= 0) v = sources[static_cast<size_t>(v)];
+  return nearest;
 }
 
 std::vector<int> nearest_in_faces(const Surface& s) {

@@ -24,6 +24,15 @@ std::vector<int> poisson_sample(const Surface& surface, double spacing);
 // For every vertex, the nearest (along edges) vertex with labelled[v] true; -1 in components with none.
 std::vector<int> nearest_labelled(const Surface& surface, const std::vector<char>& labelled);
 
+// The same from a list: every vertex's nearest source (its index in `sources`, -1 in components with
+// none) and the distance along edges to it (+inf there). Sources must be distinct vertices; ties go as
+// nearest_labelled's do when the list is in increasing vertex order.
+struct Nearest {
+  std::vector<int> source;
+  std::vector<double> distance;
+};
+Nearest nearest_of(const Surface& surface, const std::vector<int>& sources);
+
 // For every vertex, itself when it lies in a face, else the nearest vertex that does (straight-line: a
 // vertex in no face has no edges); all -1 when no vertex lies in a face.
 std::vector<int> nearest_in_faces(const Surface& surface);

@@ -4,6 +4,7 @@
 #include <oneapi/tbb/parallel_invoke.h>
 
 #include <cmath>
+#include <limits>
 #include <stdexcept>
 
 namespace isoring::geodesic_distortion {
@@ -55,7 +56,8 @@ double Distortion::operator()(const std::vector<int>& sample_targets) const {
     const std::vector<double>* dt = from >= 0 ? &target_field(from) : nullptr;
     for (size_t i = 0; i < n; ++i) {
       if (!std::isfinite(ds[i])) continue;
-      const double d = dt && slots[i] >= 0 ? (*dt)[static_cast<size_t>(slots[i])] : INFINITY;
+      const double d =
+          dt && slots[i] >= 0 ? (*dt)[static_cast<size_t>(slots[i])] : std::numeric_limits<double>::infinity();
       sum += std::isfinite(d) ? std::abs(ds[i] - d) : ds[i];
     }
   }
