@@ -46,16 +46,6 @@ Surface bumpy_grid(int n) {
   return with_positions(g, std::move(p));
 }
 
-// Two copies of `s`, the second shifted along x: two connected components in one surface.
-Surface two_copies(const Surface& s, double shift) {
-  std::vector<Vec3> p = s.positions;
-  std::vector<Face> f = s.faces;
-  const int n = s.n_vertices();
-  for (const Vec3& v : s.positions) p.push_back(v + Vec3(shift, 0.0, 0.0));
-  for (const Face& t : s.faces) f.push_back({t[0] + n, t[1] + n, t[2] + n});
-  return Surface::build(std::move(p), std::move(f));
-}
-
 int centre_vertex(int n) { return (n / 2) * n + n / 2; }
 
 double obtuse_fraction(const Surface& s) {
@@ -328,7 +318,7 @@ TEST_CASE("geodesic: propagate returns exactly the ball of distances_from, then 
 TEST_CASE("geodesic: several components and unreachable vertices") {
   // TOSCA meshes can carry stray components: they must stay at +inf, not break the propagation.
   const Surface one = primitives::grid(9, 9, 1.0, 1.0);
-  const Surface s = two_copies(one, 5.0);
+  const Surface s = primitives::two_copies(one, 5.0);
   const int n = one.n_vertices();
   for (const Method m : {Method::fmm, Method::dijkstra}) {
     const Propagator p(s, m);

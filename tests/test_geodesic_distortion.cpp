@@ -71,7 +71,7 @@ TEST_CASE("sample graph: near the great circle on a sphere, infinite between com
   CHECK(worst < 1.35);
 
   // Two spheres apart: no distance between them.
-  const Surface two = primitives::two_icospheres(1.0, 2, 3.0);
+  const Surface two = primitives::two_copies(primitives::icosphere(1.0, 2), 3.0);
   const int n = two.n_vertices() / 2;
   const SampleGraph apart(two, {0, 5, n, n + 5});
   const std::vector<double> d = apart.distances_from(0);

@@ -61,7 +61,7 @@ TEST_CASE("map_regions::embedding leaves out the constant and scales each eigenf
 
 TEST_CASE("map_regions::embedding leaves out every component's constant") {
   // Two spheres apart: eigenvalue 0 twice.
-  const Surface two = primitives::two_icospheres(1.0, 2, 5.0);
+  const Surface two = primitives::two_copies(primitives::icosphere(1.0, 2), 5.0);
   const int n = two.n_vertices() / 2;
   const auto basis = laplace::smallest_eigenpairs(two, 6);
   CHECK(basis.eigenvalues[1] < 1e-6);

@@ -37,7 +37,7 @@ std::set<std::tuple<double, double, double>> positions_of(const Surface& s, cons
 }  // namespace
 
 TEST_CASE("sampling::front_order: every vertex in a face once, component after component, the strays left out") {
-  const Surface spheres = primitives::two_icospheres(1.0, 2, 5.0);
+  const Surface spheres = primitives::two_copies(primitives::icosphere(1.0, 2), 5.0);
   std::vector<Vec3> positions = spheres.positions;
   const std::vector<Face> faces = spheres.faces;
   const int n = spheres.n_vertices() / 2;

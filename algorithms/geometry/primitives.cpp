@@ -84,13 +84,12 @@ Surface disc(double radius, int rings) {
   return Surface::build(std::move(positions), std::move(faces));
 }
 
-Surface two_icospheres(double radius, int subdivisions, double offset) {
-  const Surface one = icosphere(radius, subdivisions);
-  std::vector<Vec3> positions = one.positions;
-  std::vector<Face> faces = one.faces;
-  const int n = one.n_vertices();
-  for (const Vec3& p : one.positions) positions.push_back(p + Vec3(offset, 0.0, 0.0));
-  for (const Face& f : one.faces) faces.push_back({f[0] + n, f[1] + n, f[2] + n});
+Surface two_copies(const Surface& surface, double shift) {
+  std::vector<Vec3> positions = surface.positions;
+  std::vector<Face> faces = surface.faces;
+  const int n = surface.n_vertices();
+  for (const Vec3& p : surface.positions) positions.push_back(p + Vec3(shift, 0.0, 0.0));
+  for (const Face& f : surface.faces) faces.push_back({f[0] + n, f[1] + n, f[2] + n});
   return Surface::build(std::move(positions), std::move(faces));
 }
 

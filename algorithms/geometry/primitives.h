@@ -17,9 +17,9 @@ Surface disc(double radius, int rings);
 // 10 * 4^s + 2 vertices.
 Surface icosphere(double radius, int subdivisions);
 
-// Two such icospheres, the second moved by `offset` along x (apart when offset > 2 radius): a surface in
-// two components, the second's vertices numbered after the first's.
-Surface two_icospheres(double radius, int subdivisions, double offset);
+// Two copies of `surface`, the second moved by `shift` along x (apart when the shift exceeds the
+// surface's width): two components in one surface, the second's vertices numbered after the first's.
+Surface two_copies(const Surface& surface, double shift);
 
 // disc(radius, rings) whose interior vertices are jittered by up to ~40% of the ring spacing, from a
 // fixed pseudo-random sequence of `seed`; no triangle is flipped. Many obtuse, thin triangles.
